@@ -1,0 +1,66 @@
+# Robotiq 3-Finger Adaptive Gripper — actuation, fingertips and modes for telegrasp.
+# Schema: robots/README.md. Units: actuator values in the manual's position counts (0 = open,
+# 255 = closed; real-valued so planners may interpolate, the driver rounds to the register byte).
+format: telegrasp-actuation/1
+name: robotiq_3f
+description: Robotiq 3-Finger Adaptive Gripper (4 motors, 11 joints, under-actuated fingers)
+urdf: robotiq_3f.urdf
+
+# Register order rPRA, rPRB, rPRC, rPRS. A = finger_middle, B = finger_2, C = finger_1.
+actuators:
+  - {name: finger_a, unit: counts, min: 0, max: 255, max_speed: 255, home: 0}
+  - {name: finger_b, unit: counts, min: 0, max: 255, max_speed: 255, home: 0}
+  - {name: finger_c, unit: counts, min: 0, max: 255, max_speed: 255, home: 0}
+  - {name: scissor,  unit: counts, min: 0, max: 255, max_speed: 255, home: 132.3}
+
+# Free-motion (no contact) under-actuation model (Indiana Univ. TR711 §4.1, as used by the ROS drivers),
+# with m1 = 1.2218/140 rad/count and m2 = 1.5708/100 rad/count:
+#   joint_1 = m1·g up to g = 140, then its limit 1.2218;
+#   joint_2 = 0 up to g = 140, then m2·(g − 140) up to its limit 1.5708 at g = 240;
+#   joint_3 = −m1·g until it reaches its limit −1.2217 (at g ≈ 140), so the distal phalanx keeps its
+#             orientation while the proximal one closes.
+# The ROS publishers jump joint_3 to its limit at g = 110 (a discontinuity); this model stays continuous
+# (planners interpolate in actuator space). Every joint is also clamped to its URDF limits, so below
+# g ≈ 6 the finger rests at joint_1 = 0.0495, joint_3 = −0.0523 and does not move.
+# Scissor: palm_finger_2 (B) = −0.192 + g·0.3704/255 and palm_finger_1 (C) = −(that).
+couplings:
+  - {joint: finger_middle_joint_1, actuator: finger_a, knots: [[0, 0.0], [140, 1.2218]]}
+  - {joint: finger_middle_joint_2, actuator: finger_a, knots: [[140, 0.0], [240, 1.5708]]}
+  - {joint: finger_middle_joint_3, actuator: finger_a, knots: [[0, 0.0], [140, -1.2218]]}
+  - {joint: finger_2_joint_1, actuator: finger_b, knots: [[0, 0.0], [140, 1.2218]]}
+  - {joint: finger_2_joint_2, actuator: finger_b, knots: [[140, 0.0], [240, 1.5708]]}
+  - {joint: finger_2_joint_3, actuator: finger_b, knots: [[0, 0.0], [140, -1.2218]]}
+  - {joint: finger_1_joint_1, actuator: finger_c, knots: [[0, 0.0], [140, 1.2218]]}
+  - {joint: finger_1_joint_2, actuator: finger_c, knots: [[140, 0.0], [240, 1.5708]]}
+  - {joint: finger_1_joint_3, actuator: finger_c, knots: [[0, 0.0], [140, -1.2218]]}
+  - {joint: palm_finger_2_joint, actuator: scissor, knots: [[0, -0.192], [255, 0.1784]]}
+  - {joint: palm_finger_1_joint, actuator: scissor, knots: [[0, 0.192], [255, -0.1784]]}
+
+fingertips:
+  - {name: finger_a, link: finger_middle_link_3, position: [0.03, 0.01, 0.0], normal: [0, 1, 0], max_force_n: 60}
+  - {name: finger_b, link: finger_2_link_3, position: [0.03, 0.01, 0.0], normal: [0, 1, 0], max_force_n: 60}
+  - {name: finger_c, link: finger_1_link_3, position: [0.03, 0.01, 0.0], normal: [0, 1, 0], max_force_n: 60}
+
+# Modes. Scissor counts: 0 = B and C spread to their limits (wide), 132.3 = parallel (0 rad),
+# 255 = B and C turned together (pinch). Operator fingers: index ↔ B (finger_2), middle ↔ C (finger_1).
+modes:
+  - name: basic
+    description: fingers B and C parallel, opposing A (power and precision wraps)
+    ready: {finger_a: 0, finger_b: 0, finger_c: 0, scissor: 132.3}
+    closing: {finger_a: 1, finger_b: 1, finger_c: 1}
+  - name: pinch
+    description: B and C turned together to act as one finger against A (palmar pinch, precision sphere)
+    ready: {finger_a: 0, finger_b: 0, finger_c: 0, scissor: 230}
+    closing: {finger_a: 1, finger_b: 1, finger_c: 1}
+  - name: wide
+    description: B and C spread to their limits (power sphere, large disks)
+    ready: {finger_a: 0, finger_b: 0, finger_c: 0, scissor: 0}
+    closing: {finger_a: 1, finger_b: 1, finger_c: 1}
+  - name: scissor
+    description: B and C close laterally on each other, A stays open (adduction grip)
+    ready: {finger_a: 0, finger_b: 0, finger_c: 0, scissor: 0}
+    closing: {scissor: 1}
+  - name: ring
+    description: individual finger control - A and C (the operator's thumb and middle) close, B stays out
+    ready: {finger_a: 0, finger_b: 0, finger_c: 0, scissor: 132.3}
+    closing: {finger_a: 1, finger_c: 1}

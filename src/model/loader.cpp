@@ -1,0 +1,586 @@
+#include "model/loader.hpp"
+
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <console_bridge/console.h>
+#include <cstdlib>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace telegrasp {
+namespace fs = std::filesystem;
+
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// Error helpers
+
+[[noreturn]] void fail(const std::string& message) { throw ModelError(message); }
+
+std::string where(const fs::path& file, const YAML::Node& node) {
+  std::ostringstream s;
+  s << file.string();
+  if (node.Mark().line >= 0) s << ":" << node.Mark().line + 1;
+  return s.str();
+}
+
+// urdfdom reports problems through console_bridge; collect them so the error names them.
+class CollectingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      if (!messages.empty()) messages += "; ";
+      messages += text;
+    }
+  }
+  std::string messages;
+};
+
+std::string read_file(const fs::path& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path.string() + ": cannot open " + what + " (does the file exist and is it readable?)");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+// ---------------------------------------------------------------------------------------------
+// YAML field access with messages naming file, line and field
+
+struct Yaml {
+  fs::path file;
+
+  YAML::Node require(const YAML::Node& parent, const std::string& key, const std::string& field) const {
+    if (!parent.IsMap()) fail(where(file, parent) + ": " + field + ": expected a mapping");
+    YAML::Node n = parent[key];
+    if (!n) fail(where(file, parent) + ": " + field + "." + key + ": missing (required)");
+    return n;
+  }
+
+  double number(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar()) fail(where(file, n) + ": " + field + ": expected a number");
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(where(file, n) + ": " + field + ": expected a number, got '" + n.Scalar() + "'");
+    }
+    if (!finite(v)) fail(where(file, n) + ": " + field + ": expected a finite number, got '" + n.Scalar() + "'");
+    return v;
+  }
+
+  std::string string(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsScalar() || n.Scalar().empty()) fail(where(file, n) + ": " + field + ": expected a non-empty string");
+    return n.Scalar();
+  }
+
+  Eigen::Vector3d vec3(const YAML::Node& n, const std::string& field) const {
+    if (!n.IsSequence() || n.size() != 3) fail(where(file, n) + ": " + field + ": expected a list of 3 numbers [x, y, z]");
+    return {number(n[0], field + "[0]"), number(n[1], field + "[1]"), number(n[2], field + "[2]")};
+  }
+
+  double number_or(const YAML::Node& parent, const std::string& key, double fallback, const std::string& field) const {
+    YAML::Node n = parent[key];
+    return n ? number(n, field + "." + key) : fallback;
+  }
+
+  void only_keys(const YAML::Node& n, std::initializer_list<const char*> allowed, const std::string& field) const {
+    for (const auto& kv : n) {
+      const std::string key = kv.first.Scalar();
+      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
+        std::string list;
+        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+        fail(where(file, kv.first) + ": " + field + ": unknown key '" + key + "'; expected one of: " + list);
+      }
+    }
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// package:// resolution
+
+fs::path resolve_mesh_uri(const std::string& uri, const fs::path& urdf_dir, const std::vector<fs::path>& extra) {
+  const std::string pkg_prefix = "package://";
+  const std::string file_prefix = "file://";
+  if (uri.rfind(file_prefix, 0) == 0) return fs::path(uri.substr(file_prefix.size()));
+  if (uri.rfind(pkg_prefix, 0) == 0) {
+    const std::string rest = uri.substr(pkg_prefix.size());
+    const auto slash = rest.find('/');
+    const std::string pkg = rest.substr(0, slash);
+    const std::string rel = slash == std::string::npos ? "" : rest.substr(slash + 1);
+    std::vector<fs::path> roots = extra;
+    if (const char* env = std::getenv("ROS_PACKAGE_PATH")) {
+      std::stringstream ss(env);
+      for (std::string item; std::getline(ss, item, ':');)
+        if (!item.empty()) roots.emplace_back(item);
+    }
+    for (const auto& root : roots) {
+      if (fs::exists(root / pkg / rel)) return root / pkg / rel;
+      if (root.filename() == pkg && fs::exists(root / rel)) return root / rel;
+    }
+    // Walk up from the URDF: a directory named like the package, or a sibling of an ancestor.
+    for (fs::path dir = fs::absolute(urdf_dir); !dir.empty(); dir = dir.parent_path()) {
+      if (dir.filename() == pkg && fs::exists(dir / rel)) return dir / rel;
+      if (fs::exists(dir / pkg / rel)) return dir / pkg / rel;
+      if (dir == dir.parent_path()) break;
+    }
+    return {};
+  }
+  fs::path p(uri);
+  return p.is_absolute() ? p : urdf_dir / p;
+}
+
+Pose pose_from_urdf(const urdf::Pose& pose, double scale) {
+  Pose X;
+  const auto& r = pose.rotation;
+  X.R = Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized().toRotationMatrix();
+  X.p = scale * Eigen::Vector3d(pose.position.x, pose.position.y, pose.position.z);
+  return X;
+}
+
+// ---------------------------------------------------------------------------------------------
+// URDF → kinematic tree
+
+void load_urdf(const fs::path& urdf_path, const LoadOptions& options, double scale, HandModel& model) {
+  const std::string xml = read_file(urdf_path, "URDF");
+  {
+    tinyxml2::XMLDocument doc;
+    if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
+      fail(urdf_path.string() + ":" + std::to_string(doc.ErrorLineNum()) + ": malformed XML: " + doc.ErrorStr());
+    if (!doc.RootElement() || std::string(doc.RootElement()->Name()) != "robot")
+      fail(urdf_path.string() + ": root element: expected <robot>");
+    // Names urdfdom would accept silently but that break later stages.
+    for (auto* j = doc.RootElement()->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+      const char* type = j->Attribute("type");
+      const char* name = j->Attribute("name");
+      const std::string jn = name ? name : "?";
+      if (type && (std::string(type) == "floating" || std::string(type) == "planar"))
+        fail(urdf_path.string() + ":" + std::to_string(j->GetLineNum()) + ": joint '" + jn + "': type '" + type +
+             "' is not supported; expected revolute, continuous, prismatic or fixed");
+      if (auto* lim = j->FirstChildElement("limit")) {
+        for (const char* attr : {"lower", "upper", "velocity", "effort"}) {
+          const char* v = lim->Attribute(attr);
+          if (!v) continue;
+          char* end = nullptr;
+          const double d = std::strtod(v, &end);
+          if (end == v || *end != '\0' || !std::isfinite(d))
+            fail(urdf_path.string() + ":" + std::to_string(lim->GetLineNum()) + ": joint '" + jn + "' <limit " +
+                 attr + "=\"" + v + "\">: expected a finite number");
+        }
+      }
+    }
+  }
+
+  CollectingHandler handler;
+  console_bridge::useOutputHandler(&handler);
+  urdf::ModelInterfaceSharedPtr urdf_model;
+  try {
+    urdf_model = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {
+    handler.messages += std::string(handler.messages.empty() ? "" : "; ") + e.what();
+  }
+  console_bridge::restorePreviousOutputHandler();
+  if (!urdf_model)
+    fail(urdf_path.string() + ": invalid URDF: " + (handler.messages.empty() ? "urdfdom rejected it" : handler.messages));
+
+  const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
+  if (!root) fail(urdf_path.string() + ": no root link");
+
+  const fs::path urdf_dir = urdf_path.parent_path();
+  // Depth-first over the tree; urdfdom's child lists are sorted by name, so the order is deterministic.
+  std::function<void(const urdf::LinkConstSharedPtr&, int, int)> visit = [&](const urdf::LinkConstSharedPtr& link,
+                                                                            int parent_link, int parent_joint) {
+    const int li = static_cast<int>(model.links.size());
+    model.links.push_back({link->name, parent_joint, parent_link});
+
+    for (const auto& col : link->collision_array) {
+      if (!col || !col->geometry) continue;
+      CollisionShape s;
+      s.link = li;
+      s.X_LS = pose_from_urdf(col->origin, scale);
+      const std::string ctx = urdf_path.string() + ": link '" + link->name + "' <collision>";
+      switch (col->geometry->type) {
+        case urdf::Geometry::BOX: {
+          const auto* b = dynamic_cast<const urdf::Box*>(col->geometry.get());
+          s.kind = CollisionShape::Kind::kBox;
+          s.box_size = scale * Eigen::Vector3d(b->dim.x, b->dim.y, b->dim.z);
+          if (!(s.box_size.minCoeff() > 0)) fail(ctx + " <box size>: expected three positive lengths");
+          break;
+        }
+        case urdf::Geometry::SPHERE: {
+          const auto* b = dynamic_cast<const urdf::Sphere*>(col->geometry.get());
+          s.kind = CollisionShape::Kind::kSphere;
+          s.radius = scale * b->radius;
+          if (!(s.radius > 0)) fail(ctx + " <sphere radius>: expected a positive radius");
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto* b = dynamic_cast<const urdf::Cylinder*>(col->geometry.get());
+          // Convention (robots/README.md): a cylinder in a <collision name="capsule..."> is the straight
+          // part of a capsule with hemispherical caps of the same radius.
+          s.kind = col->name.rfind("capsule", 0) == 0 ? CollisionShape::Kind::kCapsule : CollisionShape::Kind::kCylinder;
+          s.radius = scale * b->radius;
+          s.length = scale * b->length;
+          if (!(s.radius > 0) || !(s.length >= 0)) fail(ctx + " <cylinder>: expected radius > 0 and length >= 0");
+          break;
+        }
+        case urdf::Geometry::MESH: {
+          const auto* m = dynamic_cast<const urdf::Mesh*>(col->geometry.get());
+          s.kind = CollisionShape::Kind::kMesh;
+          s.mesh_uri = m->filename;
+          s.mesh_path = resolve_mesh_uri(m->filename, urdf_dir, options.package_paths);
+          if (options.load_meshes) {
+            if (s.mesh_path.empty() || !fs::exists(s.mesh_path))
+              fail(ctx + " <mesh filename=\"" + m->filename + "\">: file not found" +
+                   (s.mesh_path.empty() ? std::string(" (package not found; pass its parent directory as a package path)")
+                                        : " (looked at " + s.mesh_path.string() + ")"));
+            const Eigen::Vector3d mesh_scale = scale * Eigen::Vector3d(m->scale.x, m->scale.y, m->scale.z);
+            try {
+              load_mesh_file(s.mesh_path, mesh_scale, s.vertices_S, s.triangles);
+            } catch (const ModelError& e) {
+              fail(ctx + ": " + e.what());
+            }
+          }
+          break;
+        }
+      }
+      model.collision.push_back(std::move(s));
+    }
+
+    for (const auto& child_joint : link->child_joints) {
+      const auto child_link = urdf_model->getLink(child_joint->child_link_name);
+      Joint j;
+      j.name = child_joint->name;
+      j.parent_link = li;
+      j.X_PJ = pose_from_urdf(child_joint->parent_to_joint_origin_transform, scale);
+      const std::string ctx = urdf_path.string() + ": joint '" + j.name + "'";
+      switch (child_joint->type) {
+        case urdf::Joint::FIXED: j.type = JointType::kFixed; break;
+        case urdf::Joint::REVOLUTE: j.type = JointType::kRevolute; break;
+        case urdf::Joint::CONTINUOUS: j.type = JointType::kContinuous; break;
+        case urdf::Joint::PRISMATIC: j.type = JointType::kPrismatic; break;
+        default: fail(ctx + ": unsupported type; expected revolute, continuous, prismatic or fixed");
+      }
+      if (j.movable()) {
+        const auto& a = child_joint->axis;
+        Eigen::Vector3d axis(a.x, a.y, a.z);
+        if (!(axis.norm() > 1e-9) || !axis.allFinite()) fail(ctx + " <axis>: expected a non-zero direction");
+        j.axis_J = axis.normalized();
+        for (int k = 0; k < 3; ++k) {
+          Eigen::Vector3d e = Eigen::Vector3d::Unit(k);
+          if ((j.axis_J - e).norm() < 1e-12) { j.axis_index = k; j.axis_sign = 1.0; }
+          if ((j.axis_J + e).norm() < 1e-12) { j.axis_index = k; j.axis_sign = -1.0; }
+        }
+        if (j.type == JointType::kContinuous) {
+          j.lower = -INFINITY;
+          j.upper = INFINITY;
+        } else {
+          if (!child_joint->limits) fail(ctx + ": missing <limit>; expected lower and upper for a " +
+                                         (j.type == JointType::kPrismatic ? "prismatic" : "revolute") + " joint");
+          const double lin = j.type == JointType::kPrismatic ? scale : 1.0;
+          j.lower = lin * child_joint->limits->lower;
+          j.upper = lin * child_joint->limits->upper;
+          if (!(j.lower <= j.upper)) fail(ctx + " <limit>: expected lower <= upper");
+        }
+        if (child_joint->limits) {
+          j.max_velocity = child_joint->limits->velocity;
+          j.max_effort = child_joint->limits->effort;
+        }
+      }
+      const int ji = static_cast<int>(model.joints.size());
+      model.joints.push_back(j);
+      // The joint index of link i+1 is i: push the joint before visiting its child.
+      visit(child_link, li, ji);
+    }
+  };
+  // The DFS pushes a link after its parent joint, so links[i + 1] has parent joint i as documented.
+  visit(root, -1, -1);
+  for (size_t i = 1; i < model.links.size(); ++i) {
+    if (model.links[i].parent_joint != static_cast<int>(i - 1)) fail("internal: link/joint ordering");
+    model.joints[i - 1].child_link = static_cast<int>(i);
+  }
+  for (auto& j : model.joints) {
+    if (j.movable()) {
+      j.q_index = static_cast<int>(model.q_joint.size());
+      model.q_joint.push_back(static_cast<int>(&j - model.joints.data()));
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Actuation file
+
+void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandModel& model) {
+  // Actuators.
+  const YAML::Node acts = y.require(root, "actuators", "(top level)");
+  if (!acts.IsSequence() || acts.size() == 0) fail(where(y.file, acts) + ": actuators: expected a non-empty list");
+  for (size_t i = 0; i < acts.size(); ++i) {
+    const std::string f = "actuators[" + std::to_string(i) + "]";
+    const YAML::Node n = acts[i];
+    if (!n.IsMap()) fail(where(y.file, n) + ": " + f + ": expected a mapping with name, unit, min, max, max_speed");
+    y.only_keys(n, {"name", "unit", "min", "max", "max_speed", "home", "description"}, f);
+    Actuator a;
+    a.name = y.string(y.require(n, "name", f), f + ".name");
+    a.unit = y.string(y.require(n, "unit", f), f + ".unit");
+    a.min = y.number(y.require(n, "min", f), f + ".min");
+    a.max = y.number(y.require(n, "max", f), f + ".max");
+    a.max_speed = y.number(y.require(n, "max_speed", f), f + ".max_speed");
+    a.home = y.number_or(n, "home", a.min, f);
+    if (!(a.min < a.max)) fail(where(y.file, n) + ": " + f + ": expected min < max");
+    if (!(a.max_speed > 0)) fail(where(y.file, n) + ": " + f + ".max_speed: expected > 0 (" + a.unit + "/s)");
+    if (a.home < a.min || a.home > a.max) fail(where(y.file, n) + ": " + f + ".home: expected within [min, max]");
+    if (model.find_actuator(a.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate actuator '" + a.name + "'");
+    model.actuators.push_back(a);
+  }
+
+  // Couplings and held joints.
+  model.couplings.assign(model.q_joint.size(), Coupling{});
+  std::vector<bool> assigned(model.q_joint.size(), false);
+  auto joint_q = [&](const YAML::Node& n, const std::string& f) {
+    const std::string jn = y.string(y.require(n, "joint", f), f + ".joint");
+    const int ji = model.find_joint(jn);
+    if (ji < 0) fail(where(y.file, n) + ": " + f + ".joint: no joint '" + jn + "' in " + model.urdf_path.string());
+    const int qi = model.joints[ji].q_index;
+    if (qi < 0) fail(where(y.file, n) + ": " + f + ".joint: '" + jn + "' is fixed; expected a movable joint");
+    if (assigned[qi]) fail(where(y.file, n) + ": " + f + ".joint: '" + jn + "' is already coupled or held");
+    assigned[qi] = true;
+    return qi;
+  };
+  if (const YAML::Node cps = root["couplings"]) {
+    if (!cps.IsSequence()) fail(where(y.file, cps) + ": couplings: expected a list");
+    for (size_t i = 0; i < cps.size(); ++i) {
+      const std::string f = "couplings[" + std::to_string(i) + "]";
+      const YAML::Node n = cps[i];
+      if (!n.IsMap()) fail(where(y.file, n) + ": " + f + ": expected a mapping with joint, actuator and knots or multiplier");
+      y.only_keys(n, {"joint", "actuator", "knots", "multiplier", "offset"}, f);
+      const int qi = joint_q(n, f);
+      Coupling& c = model.couplings[qi];
+      const std::string an = y.string(y.require(n, "actuator", f), f + ".actuator");
+      c.actuator = model.find_actuator(an);
+      if (c.actuator < 0) fail(where(y.file, n) + ": " + f + ".actuator: no actuator named '" + an + "'");
+      const Actuator& act = model.actuators[c.actuator];
+      const Joint& jt = model.joints[model.q_joint[qi]];
+      const double lin = jt.type == JointType::kPrismatic ? scale : 1.0;
+      if (n["knots"] && n["multiplier"]) fail(where(y.file, n) + ": " + f + ": give either knots or multiplier, not both");
+      if (const YAML::Node k = n["knots"]) {
+        if (!k.IsSequence() || k.size() < 2) fail(where(y.file, k) + ": " + f + ".knots: expected a list of at least two [actuator, joint] pairs");
+        for (size_t m = 0; m < k.size(); ++m) {
+          const std::string kf = f + ".knots[" + std::to_string(m) + "]";
+          if (!k[m].IsSequence() || k[m].size() != 2) fail(where(y.file, k[m]) + ": " + kf + ": expected [actuator value, joint value]");
+          c.a_knots.push_back(y.number(k[m][0], kf + "[0]"));
+          c.q_knots.push_back(lin * y.number(k[m][1], kf + "[1]"));
+          if (m > 0 && !(c.a_knots[m] > c.a_knots[m - 1]))
+            fail(where(y.file, k[m]) + ": " + kf + ": expected actuator values strictly increasing");
+        }
+      } else if (const YAML::Node mult = n["multiplier"]) {
+        const double mk = y.number(mult, f + ".multiplier");
+        const double off = lin * y.number_or(n, "offset", 0.0, f);
+        c.a_knots = {act.min, act.max};
+        c.q_knots = {off + lin * mk * act.min, off + lin * mk * act.max};
+      } else {
+        fail(where(y.file, n) + ": " + f + ": expected 'knots' or 'multiplier'");
+      }
+    }
+  }
+  if (const YAML::Node held = root["held"]) {
+    if (!held.IsSequence()) fail(where(y.file, held) + ": held: expected a list of {joint, value}");
+    for (size_t i = 0; i < held.size(); ++i) {
+      const std::string f = "held[" + std::to_string(i) + "]";
+      y.only_keys(held[i], {"joint", "value"}, f);
+      const int qi = joint_q(held[i], f);
+      const Joint& jt = model.joints[model.q_joint[qi]];
+      double v = y.number(y.require(held[i], "value", f), f + ".value");
+      if (jt.type == JointType::kPrismatic) v *= scale;
+      if (v < jt.lower || v > jt.upper) fail(where(y.file, held[i]) + ": " + f + ".value: expected within the joint limits");
+      model.couplings[qi].held_value = v;
+    }
+  }
+  for (size_t qi = 0; qi < assigned.size(); ++qi) {
+    if (!assigned[qi])
+      fail(y.file.string() + ": couplings: movable joint '" + model.joints[model.q_joint[qi]].name +
+           "' is neither coupled to an actuator nor listed under held; expected one of the two");
+  }
+
+  // Fingertips.
+  if (const YAML::Node tips = root["fingertips"]) {
+    if (!tips.IsSequence()) fail(where(y.file, tips) + ": fingertips: expected a list");
+    for (size_t i = 0; i < tips.size(); ++i) {
+      const std::string f = "fingertips[" + std::to_string(i) + "]";
+      const YAML::Node n = tips[i];
+      y.only_keys(n, {"name", "link", "position", "normal", "max_force_n", "workspace", "description"}, f);
+      Fingertip t;
+      t.name = y.string(y.require(n, "name", f), f + ".name");
+      if (model.find_fingertip(t.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate fingertip '" + t.name + "'");
+      const std::string ln = y.string(y.require(n, "link", f), f + ".link");
+      t.link = model.find_link(ln);
+      if (t.link < 0) fail(where(y.file, n) + ": " + f + ".link: no link '" + ln + "' in " + model.urdf_path.string());
+      t.p_LF = scale * y.vec3(y.require(n, "position", f), f + ".position");
+      if (n["normal"]) {
+        t.n_L = y.vec3(n["normal"], f + ".normal");
+        if (!(t.n_L.norm() > 1e-9)) fail(where(y.file, n["normal"]) + ": " + f + ".normal: expected a non-zero vector");
+        t.n_L.normalize();
+      }
+      t.max_force = y.number_or(n, "max_force_n", 0.0, f);
+      if (t.max_force < 0) fail(where(y.file, n) + ": " + f + ".max_force_n: expected >= 0");
+      if (const YAML::Node ws = n["workspace"]) {
+        y.only_keys(ws, {"min", "max"}, f + ".workspace");
+        Eigen::Vector3d lo = scale * y.vec3(y.require(ws, "min", f + ".workspace"), f + ".workspace.min");
+        Eigen::Vector3d hi = scale * y.vec3(y.require(ws, "max", f + ".workspace"), f + ".workspace.max");
+        if (!(lo.array() < hi.array()).all()) fail(where(y.file, ws) + ": " + f + ".workspace: expected min < max on every axis");
+        t.workspace_B = std::make_pair(lo, hi);
+      }
+      for (int l = t.link; l > 0; l = model.links[l].parent_link) {
+        const int ji = model.links[l].parent_joint;
+        if (model.joints[ji].movable()) t.chain_joints.push_back(ji);
+      }
+      std::reverse(t.chain_joints.begin(), t.chain_joints.end());
+      model.fingertips.push_back(std::move(t));
+    }
+  }
+
+  // Modes.
+  if (const YAML::Node modes = root["modes"]) {
+    if (!modes.IsSequence()) fail(where(y.file, modes) + ": modes: expected a list");
+    for (size_t i = 0; i < modes.size(); ++i) {
+      const std::string f = "modes[" + std::to_string(i) + "]";
+      const YAML::Node n = modes[i];
+      y.only_keys(n, {"name", "description", "ready", "closing"}, f);
+      Mode m;
+      m.name = y.string(y.require(n, "name", f), f + ".name");
+      if (model.find_mode(m.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate mode '" + m.name + "'");
+      if (n["description"]) m.description = y.string(n["description"], f + ".description");
+      m.ready = model.home_actuators();
+      m.closing = Eigen::VectorXd::Zero(model.num_actuators());
+      auto read_map = [&](const char* key, Eigen::VectorXd& out, bool check_range) {
+        const YAML::Node mp = y.require(n, key, f);
+        if (!mp.IsMap()) fail(where(y.file, mp) + ": " + f + "." + key + ": expected a mapping actuator: value");
+        for (const auto& kv : mp) {
+          const std::string an = kv.first.Scalar();
+          const int ai = model.find_actuator(an);
+          if (ai < 0) fail(where(y.file, kv.first) + ": " + f + "." + key + ": no actuator named '" + an + "'");
+          out[ai] = y.number(kv.second, f + "." + key + "." + an);
+          const Actuator& a = model.actuators[ai];
+          if (check_range && (out[ai] < a.min || out[ai] > a.max))
+            fail(where(y.file, kv.second) + ": " + f + "." + key + "." + an + ": expected within [" +
+                 std::to_string(a.min) + ", " + std::to_string(a.max) + "] " + a.unit);
+        }
+      };
+      read_map("ready", m.ready, true);
+      read_map("closing", m.closing, false);
+      if (!(m.closing.norm() > 0)) fail(where(y.file, n) + ": " + f + ".closing: expected a non-zero direction");
+      m.closing.normalize();
+      model.modes.push_back(std::move(m));
+    }
+  }
+}
+
+}  // namespace
+
+// -----------------------------------------------------------------------------------------------
+
+HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) {
+  HandModel model;
+  model.actuation_path = actuation_file;
+  const std::string text = read_file(actuation_file, "actuation file");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    fail(actuation_file.string() + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+  }
+  const Yaml y{actuation_file};
+  if (!root.IsMap()) fail(actuation_file.string() + ": expected a YAML mapping at the top level");
+  y.only_keys(root, {"format", "name", "description", "urdf", "nominal_hand_length_m", "actuators", "couplings",
+                     "held", "fingertips", "modes"},
+              "(top level)");
+  const std::string format = y.string(y.require(root, "format", "(top level)"), "format");
+  if (format != "telegrasp-actuation/1")
+    fail(where(actuation_file, root["format"]) + ": format: expected 'telegrasp-actuation/1', got '" + format + "'");
+  model.name = y.string(y.require(root, "name", "(top level)"), "name");
+  if (root["description"]) model.description = y.string(root["description"], "description");
+
+  double scale = 1.0;
+  if (root["nominal_hand_length_m"]) {
+    model.nominal_hand_length = y.number(root["nominal_hand_length_m"], "nominal_hand_length_m");
+    if (!(*model.nominal_hand_length > 0)) fail(where(actuation_file, root["nominal_hand_length_m"]) + ": nominal_hand_length_m: expected > 0");
+  }
+  if (options.hand_length) {
+    if (!model.nominal_hand_length)
+      fail(actuation_file.string() + ": hand length given, but this hand declares no nominal_hand_length_m; expected a hand that scales (the human hand)");
+    if (!(std::isfinite(*options.hand_length) && *options.hand_length >= 0.10 && *options.hand_length <= 0.30))
+      fail("hand length " + std::to_string(*options.hand_length) + " m: expected between 0.10 and 0.30 m (wrist crease to middle fingertip)");
+    scale = *options.hand_length / *model.nominal_hand_length;
+  }
+  model.length_scale = scale;
+
+  if (options.urdf_path) {
+    model.urdf_path = *options.urdf_path;
+  } else {
+    const std::string rel = y.string(y.require(root, "urdf", "(top level)"), "urdf");
+    model.urdf_path = actuation_file.parent_path() / rel;
+  }
+  load_urdf(model.urdf_path, options, scale, model);
+  load_actuation(y, root, scale, model);
+  return model;
+}
+
+fs::path bundled_robots_dir() {
+  if (const char* env = std::getenv("TELEGRASP_ROBOTS_DIR"); env && *env) return fs::path(env);
+  return fs::path(TELEGRASP_DEFAULT_ROBOTS_DIR);
+}
+
+std::vector<std::string> bundled_robot_names() {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(bundled_robots_dir(), ec)) {
+    if (entry.is_directory() && fs::exists(entry.path() / "actuation.yaml")) names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+HandModel load_robot(const std::string& robot, const std::optional<fs::path>& actuation_file, LoadOptions options) {
+  const fs::path p(robot);
+  const std::string ext = p.extension().string();
+  if (ext == ".urdf" || ext == ".xml") {
+    if (!fs::exists(p)) fail(robot + ": URDF file not found");
+    fs::path act;
+    if (actuation_file) {
+      act = *actuation_file;
+    } else {
+      const fs::path a1 = p.parent_path() / (p.stem().string() + ".actuation.yaml");
+      const fs::path a2 = p.parent_path() / "actuation.yaml";
+      if (fs::exists(a1)) act = a1;
+      else if (fs::exists(a2)) act = a2;
+      else
+        fail(robot + ": no actuation file; expected " + a1.string() + " or " + a2.string() +
+             " (or pass --actuation FILE; the schema is in robots/README.md)");
+    }
+    options.urdf_path = p;
+    return load_hand(act, options);
+  }
+  if (ext == ".yaml" || ext == ".yml") {
+    if (!fs::exists(p)) fail(robot + ": actuation file not found");
+    return load_hand(p, options);
+  }
+  const fs::path bundled = bundled_robots_dir() / robot / "actuation.yaml";
+  if (robot.find('/') == std::string::npos && fs::exists(bundled)) {
+    if (actuation_file) return load_hand(*actuation_file, options);
+    return load_hand(bundled, options);
+  }
+  std::string names;
+  for (const auto& n : bundled_robot_names()) names += (names.empty() ? "" : ", ") + n;
+  fail("robot '" + robot + "': unknown; expected one of the bundled hands (" + names +
+       "), a path to a .urdf, or a path to an actuation .yaml");
+}
+
+}  // namespace telegrasp

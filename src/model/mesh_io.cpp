@@ -1,0 +1,48 @@
+// Mesh loading through assimp (Debian libassimp-dev): STL, COLLADA, OBJ and the other formats it reads.
+// Kept in its own translation unit so the assimp headers stay out of everything else.
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <assimp/Importer.hpp>
+#include <functional>
+
+#include "model/loader.hpp"
+
+namespace telegrasp {
+
+void load_mesh_file(const std::filesystem::path& path, const Eigen::Vector3d& scale,
+                    std::vector<Eigen::Vector3d>& vertices, std::vector<std::array<int, 3>>& triangles) {
+  Assimp::Importer importer;
+  // Keep COLLADA's <unit> scaling (metres) but not its Y-up → Z-up conversion: URDF tools use the file's axes.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                                              aiProcess_SortByPType);
+  if (!scene || !scene->mRootNode)
+    throw ModelError(path.string() + ": cannot read mesh: " + importer.GetErrorString());
+  vertices.clear();
+  triangles.clear();
+  std::function<void(const aiNode*, const aiMatrix4x4&)> walk = [&](const aiNode* node, const aiMatrix4x4& parent) {
+    const aiMatrix4x4 T = parent * node->mTransformation;
+    for (unsigned mi = 0; mi < node->mNumMeshes; ++mi) {
+      const aiMesh* mesh = scene->mMeshes[node->mMeshes[mi]];
+      const int base = static_cast<int>(vertices.size());
+      for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+        const aiVector3D w = T * mesh->mVertices[v];
+        vertices.emplace_back(scale.x() * w.x, scale.y() * w.y, scale.z() * w.z);
+      }
+      for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+        const aiFace& face = mesh->mFaces[f];
+        if (face.mNumIndices != 3) continue;
+        triangles.push_back({base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[1]),
+                             base + static_cast<int>(face.mIndices[2])});
+      }
+    }
+    for (unsigned c = 0; c < node->mNumChildren; ++c) walk(node->mChildren[c], T);
+  };
+  walk(scene->mRootNode, aiMatrix4x4());
+  if (triangles.empty()) throw ModelError(path.string() + ": mesh holds no triangles");
+  for (const auto& v : vertices)
+    if (!v.allFinite()) throw ModelError(path.string() + ": mesh has a non-finite vertex");
+}
+
+}  // namespace telegrasp

@@ -1,0 +1,29 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test support: a small xacro subset expander (to read the upstream reference descriptions) and paths.
+add_library(telegrasp_test_support STATIC support/mini_xacro.cpp support/test_paths.cpp support/reference_models.cpp)
+target_include_directories(telegrasp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(telegrasp_test_support PUBLIC telegrasp::kinematics tinyxml2::tinyxml2 urdfdom::urdfdom_model
+                                              PRIVATE telegrasp::warnings)
+target_compile_definitions(telegrasp_test_support PUBLIC
+  TELEGRASP_TEST_SHARED_DIR="${TELEGRASP_SHARED_DIR}"
+  TELEGRASP_TEST_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}"
+  TELEGRASP_TEST_BINARY="$<TARGET_FILE:telegrasp>")
+
+function(telegrasp_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE telegrasp_test_support GTest::gtest GTest::gtest_main telegrasp::warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+telegrasp_test(hand_model_loader_test model/hand_model_loader_test.cpp)
+telegrasp_test(collision_geometry_test model/collision_geometry_test.cpp)
+telegrasp_test(forward_kinematics_test kinematics/forward_kinematics_test.cpp)
+telegrasp_test(jacobian_test kinematics/jacobian_test.cpp)
+telegrasp_test(ik_test kinematics/ik_test.cpp)
+telegrasp_test(kinematics_no_alloc_test kinematics/no_alloc_test.cpp)
+telegrasp_test(robotiq_linear_map_test kinematics/robotiq_linear_map_test.cpp)
+telegrasp_test(telegrasp_cli_test cli/telegrasp_cli_test.cpp)
+add_dependencies(telegrasp_cli_test telegrasp)
+target_link_libraries(telegrasp_cli_test PRIVATE nlohmann_json::nlohmann_json)

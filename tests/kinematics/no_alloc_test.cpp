@@ -1,0 +1,92 @@
+// FK, Jacobians and IK allocate nothing after set-up: counted by replacing global operator new.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <random>
+
+#include "kinematics/ik.hpp"
+#include "kinematics/kinematics.hpp"
+#include "support/test_paths.hpp"
+
+// The replacement new/delete pair is malloc/free throughout; GCC 12 cannot see that across the pair.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace telegrasp {
+namespace {
+
+struct CountAllocations {
+  CountAllocations() {
+    g_allocations = 0;
+    g_counting = true;
+  }
+  ~CountAllocations() { g_counting = false; }
+  long count() const { return g_allocations.load(); }
+};
+
+TEST(KinematicsNoAlloc, CountingWorks) {
+  CountAllocations guard;
+  auto* p = new int(3);
+  delete p;
+  EXPECT_EQ(guard.count(), 1);  // the counter sees a real allocation
+}
+
+class KinematicsNoAlloc : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(KinematicsNoAlloc, ForwardKinematicsJacobiansAndIk) {
+  const HandModel m = test::bundled(GetParam());
+  KinematicsData d(m);
+  HandIk hand_ik(m);
+  std::vector<IkTarget> targets(m.fingertips.size());
+  std::mt19937 rng(21);
+  std::vector<Eigen::VectorXd> samples;
+  for (int k = 0; k < 50; ++k) {
+    Eigen::VectorXd a(m.num_actuators());
+    for (int i = 0; i < m.num_actuators(); ++i)
+      a[i] = std::uniform_real_distribution<double>(m.actuators[i].min, m.actuators[i].max)(rng);
+    samples.push_back(a);
+  }
+  const Eigen::VectorXd home = m.home_actuators();
+  Eigen::VectorXd x = home;
+  std::vector<FingerIk> finger_iks;
+  if (GetParam() == "robotiq_3f")
+    for (const char* f : {"finger_a", "finger_b", "finger_c"}) finger_iks.emplace_back(m, m.find_fingertip(f), m.find_actuator(f));
+  CountAllocations guard;
+  for (const auto& a : samples) {
+    update_kinematics(m, a, d);
+    for (int f = 0; f < m.num_fingertips(); ++f) targets[f] = {f, d.p_BF[f]};
+    x = home;
+    hand_ik.solve(targets, x);
+    for (const auto& ik : finger_iks) {
+      x = a;
+      ik.solve(d.p_BF[ik.fingertip()], x);
+    }
+    // Bad input on the tick: a status, no allocation, no throw.
+    targets[0].p_BF.x() = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(hand_ik.solve(targets, x).status, IkStatus::kInvalidInput);
+  }
+  EXPECT_EQ(guard.count(), 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(BundledHands, KinematicsNoAlloc,
+                         ::testing::Values("robotiq_3f", "schunk_svh", "human_hand", "haptic_3f"));
+
+}  // namespace
+}  // namespace telegrasp

@@ -1,0 +1,2 @@
+// placeholder, filled once the primitive fit is in
+#include <gtest/gtest.h>

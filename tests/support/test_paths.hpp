@@ -1,0 +1,24 @@
+// Paths the tests use: the bundled robots, the reference material in ../shared (optional), the CLI binary.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "model/hand_model.hpp"
+
+namespace telegrasp::test {
+
+std::filesystem::path robots_dir();
+/// ../shared, or empty when absent (tests that need it call GTEST_SKIP()).
+std::filesystem::path shared_dir();
+std::filesystem::path telegrasp_binary();
+/// A bundled hand by name (robotiq_3f, schunk_svh, human_hand, haptic_3f).
+HandModel bundled(const std::string& name);
+/// A fresh temporary directory for the calling test.
+std::filesystem::path temp_dir(const std::string& tag);
+
+}  // namespace telegrasp::test
+
+#define TELEGRASP_REQUIRE_SHARED(path_var)                                                  \
+  const std::filesystem::path path_var = ::telegrasp::test::shared_dir();                   \
+  if (path_var.empty()) GTEST_SKIP() << "../shared reference material is absent; skipping"
