@@ -75,7 +75,7 @@
   </link>
   <joint name="thumb_base_fixed" type="fixed">
     <parent link="hand_palm"/><child link="thumb_base"/>
-    <origin xyz="0.02000 0.03000 0.01000" rpy="2.094395 -0.000000 0.785398"/>
+    <origin xyz="0.02000 0.03000 0.01000" rpy="2.094395102393 -0.000000000000 0.785398163397"/>
   </joint>
   <joint name="thumb_cmc_abduction" type="revolute">
     <parent link="thumb_base"/><child link="thumb_link1"/>
@@ -85,7 +85,7 @@
   </joint>
   <joint name="thumb_cmc_flexion" type="revolute">
     <parent link="thumb_link1"/><child link="thumb_link2"/>
-    <origin xyz="0 0 0" rpy="-1.570796 0 0"/>
+    <origin xyz="0 0 0" rpy="-1.570796326795 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.3" upper="0.9" effort="5" velocity="10"/>
   </joint>
@@ -103,7 +103,7 @@
   </joint>
   <joint name="index_base_fixed" type="fixed">
     <parent link="hand_palm"/><child link="index_base"/>
-    <origin xyz="0.02200 0.08436 0.00000" rpy="3.141593 0.000000 1.570796"/>
+    <origin xyz="0.02200 0.08436 0.00000" rpy="3.141592653590 0.000000000000 1.570796326795"/>
   </joint>
   <joint name="index_abduction" type="revolute">
     <parent link="index_base"/><child link="index_link1"/>
@@ -113,7 +113,7 @@
   </joint>
   <joint name="index_mcp" type="revolute">
     <parent link="index_link1"/><child link="index_link2"/>
-    <origin xyz="0 0 0" rpy="-1.570796 0 0"/>
+    <origin xyz="0 0 0" rpy="-1.570796326795 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.35" upper="1.57" effort="5" velocity="10"/>
   </joint>
@@ -131,7 +131,7 @@
   </joint>
   <joint name="middle_base_fixed" type="fixed">
     <parent link="hand_palm"/><child link="middle_base"/>
-    <origin xyz="0.00000 0.08417 0.00000" rpy="3.141593 0.000000 1.570796"/>
+    <origin xyz="0.00000 0.08417 0.00000" rpy="3.141592653590 0.000000000000 1.570796326795"/>
   </joint>
   <joint name="middle_abduction" type="revolute">
     <parent link="middle_base"/><child link="middle_link1"/>
@@ -141,7 +141,7 @@
   </joint>
   <joint name="middle_mcp" type="revolute">
     <parent link="middle_link1"/><child link="middle_link2"/>
-    <origin xyz="0 0 0" rpy="-1.570796 0 0"/>
+    <origin xyz="0 0 0" rpy="-1.570796326795 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.35" upper="1.57" effort="5" velocity="10"/>
   </joint>
@@ -159,7 +159,7 @@
   </joint>
   <joint name="ring_base_fixed" type="fixed">
     <parent link="hand_palm"/><child link="ring_base"/>
-    <origin xyz="-0.02000 0.07714 0.00000" rpy="3.141593 0.000000 1.570796"/>
+    <origin xyz="-0.02000 0.07714 0.00000" rpy="3.141592653590 0.000000000000 1.570796326795"/>
   </joint>
   <joint name="ring_abduction" type="revolute">
     <parent link="ring_base"/><child link="ring_link1"/>
@@ -169,7 +169,7 @@
   </joint>
   <joint name="ring_mcp" type="revolute">
     <parent link="ring_link1"/><child link="ring_link2"/>
-    <origin xyz="0 0 0" rpy="-1.570796 0 0"/>
+    <origin xyz="0 0 0" rpy="-1.570796326795 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.35" upper="1.57" effort="5" velocity="10"/>
   </joint>
@@ -187,7 +187,7 @@
   </joint>
   <joint name="little_base_fixed" type="fixed">
     <parent link="hand_palm"/><child link="little_base"/>
-    <origin xyz="-0.03800 0.06935 0.00000" rpy="3.141593 0.000000 1.570796"/>
+    <origin xyz="-0.03800 0.06935 0.00000" rpy="3.141592653590 0.000000000000 1.570796326795"/>
   </joint>
   <joint name="little_abduction" type="revolute">
     <parent link="little_base"/><child link="little_link1"/>
@@ -197,7 +197,7 @@
   </joint>
   <joint name="little_mcp" type="revolute">
     <parent link="little_link1"/><child link="little_link2"/>
-    <origin xyz="0 0 0" rpy="-1.570796 0 0"/>
+    <origin xyz="0 0 0" rpy="-1.570796326795 0 0"/>
     <axis xyz="0 0 1"/>
     <limit lower="-0.35" upper="1.57" effort="5" velocity="10"/>
   </joint>

@@ -110,6 +110,38 @@ void FingerIk::tip_in_base(double a, Eigen::Vector3d& p_SF, Eigen::Vector3d* dp_
   }
 }
 
+double FingerIk::refine(const Eigen::Vector3d& t, double& x, double lo, double hi, double tol2, int max_iterations,
+                        int& iterations) const {
+  Eigen::Vector3d p, d, pn, dn;
+  tip_in_base(x, p, &d);
+  double cost = (p - t).squaredNorm();
+  for (int k = 0; k < max_iterations && cost > tol2; ++k, ++iterations) {
+    const double dd = d.squaredNorm();
+    if (!(dd > 1e-300)) break;  // flat here
+    double delta = -(p - t).dot(d) / dd;
+    bool improved = false;
+    for (int halving = 0; halving < 30; ++halving) {
+      const double xn = std::clamp(x + delta, lo, hi);
+      tip_in_base(xn, pn, &dn);
+      const double cn = (pn - t).squaredNorm();
+      if (cn < cost) {
+        improved = std::abs(xn - x) > 1e-12 * (a_max_ - a_min_);
+        x = xn;
+        p = pn;
+        d = dn;
+        cost = cn;
+        break;
+      }
+      delta *= 0.5;
+    }
+    // Let the bracket follow a minimum that sits just outside the table's cell.
+    if (x <= lo && lo > a_min_) lo = std::max(a_min_, lo - step_);
+    if (x >= hi && hi < a_max_) hi = std::min(a_max_, hi + step_);
+    if (!improved) break;
+  }
+  return cost;
+}
+
 IkResult FingerIk::solve(const Eigen::Vector3d& p_BF_target, Eigen::Ref<Eigen::VectorXd> a,
                          const IkOptions& options) const {
   IkResult result;
@@ -135,39 +167,32 @@ IkResult FingerIk::solve(const Eigen::Vector3d& p_BF_target, Eigen::Ref<Eigen::V
       best = k;
     }
   }
-  double x = a_min_ + best * step_;
-  double lo = std::max(a_min_, x - step_);
-  double hi = std::min(a_max_, x + step_);
-
-  Eigen::Vector3d p, d;
-  tip_in_base(x, p, &d);
-  double cost = (p - t).squaredNorm();
+  const double x0 = a_min_ + best * step_;
   const double tol2 = options.tolerance_m * options.tolerance_m * 1e-4;
   int it = 0;
-  for (; it < options.max_iterations && cost > tol2; ++it) {
-    const double dd = d.squaredNorm();
-    if (!(dd > 1e-300)) break;  // flat: the tip does not move here
-    double delta = -(p - t).dot(d) / dd;
-    bool improved = false;
-    for (int halving = 0; halving < 30; ++halving) {
-      const double xn = std::clamp(x + delta, lo, hi);
-      Eigen::Vector3d pn, dn;
-      tip_in_base(xn, pn, &dn);
-      const double cn = (pn - t).squaredNorm();
-      if (cn < cost) {
-        improved = std::abs(xn - x) > 1e-12 * (a_max_ - a_min_);
-        x = xn;
-        p = pn;
-        d = dn;
-        cost = cn;
-        break;
+  double x = x0;
+  double cost = refine(t, x, std::max(a_min_, x0 - step_), std::min(a_max_, x0 + step_), tol2, options.max_iterations, it);
+  if (cost > options.tolerance_m * options.tolerance_m) {
+    // Stalled: on a flat stretch (every joint of the chain at a limit, e.g. a Robotiq finger below ~6 or
+    // above 240 counts) Gauss–Newton has no direction. Restart from the first table samples on either side
+    // where the tip has moved, bracketing the end of the stretch.
+    auto moved = [&](int k) {
+      return std::abs(tx_[k] - tx_[best]) + std::abs(ty_[k] - ty_[best]) + std::abs(tz_[k] - tz_[best]) > 1e-12;
+    };
+    int k_lo = best - 1, k_hi = best + 1;
+    while (k_lo >= 0 && !moved(k_lo)) --k_lo;
+    while (k_hi < n && !moved(k_hi)) ++k_hi;
+    const double starts[4] = {std::max(a_min_, x0 - step_), std::min(a_max_, x0 + step_),
+                              k_lo >= 0 ? a_min_ + k_lo * step_ : x0, k_hi < n ? a_min_ + k_hi * step_ : x0};
+    for (const double start : starts) {
+      double xs = start;
+      const double cs = refine(t, xs, std::max(a_min_, start - step_), std::min(a_max_, start + step_), tol2,
+                               options.max_iterations, it);
+      if (cs < cost) {
+        cost = cs;
+        x = xs;
       }
-      delta *= 0.5;
     }
-    // Let the bracket follow a minimum that sits just outside the table's cell.
-    if (x <= lo && lo > a_min_) lo = std::max(a_min_, lo - step_);
-    if (x >= hi && hi < a_max_) hi = std::min(a_max_, hi + step_);
-    if (!improved) break;
   }
   a[actuator_] = x;
   result.residual_m = std::sqrt(cost);

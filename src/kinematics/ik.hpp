@@ -61,6 +61,9 @@ class FingerIk {
  private:
   // Tip position in the sub-chain base frame S and its derivative along the actuator.
   void tip_in_base(double a, Eigen::Vector3d& p_SF, Eigen::Vector3d* dp_da) const;
+  // Safeguarded Gauss–Newton on |p_SF(x) − t|² within [lo, hi] (the bracket may grow by table steps).
+  double refine(const Eigen::Vector3d& t, double& x, double lo, double hi, double tol2, int max_iterations,
+                int& iterations) const;
 
   const HandModel* model_;
   int fingertip_;

@@ -20,13 +20,15 @@ double evaluate_coupling(const Coupling& c, const Joint& joint, double a, double
     const auto& ak = c.a_knots;
     const auto& qk = c.q_knots;
     const size_t n = ak.size();
-    if (a <= ak[0]) {
+    // Outside the knots the joint is constant; at a knot the slope is the one on the inner side, so a
+    // solver sitting exactly at an actuator limit still sees how the joint moves into the range.
+    if (a < ak[0]) {
       q = qk[0];
-    } else if (a >= ak[n - 1]) {
+    } else if (a > ak[n - 1]) {
       q = qk[n - 1];
     } else {
       size_t k = 1;
-      while (a > ak[k]) ++k;  // ak[k-1] < a <= ak[k]
+      while (k < n - 1 && a > ak[k]) ++k;  // ak[k-1] <= a <= ak[k]
       slope = (qk[k] - qk[k - 1]) / (ak[k] - ak[k - 1]);
       q = qk[k - 1] + slope * (a - ak[k - 1]);
     }

@@ -24,8 +24,9 @@ Eigen::VectorXd random_actuators(const HandModel& m, std::mt19937& rng) {
 // Seed 000 eq. 1: the planar Robotiq finger,
 //   x = l0 + l1 C1 + l2 C12 + l3 C123,  y = −(l1 S1 + l2 S12 + l3 S123),  R = [[C123, S123], [−S123, C123]].
 // Our URDF's finger lies in the x–y plane of link_0 with the proximal segment bent by −0.5105 rad (the
-// (0.050, −0.028) joint offset) and the −0.52 rad frame twist at joint_2; the paper's angles are ours
-// mirrored (y → −y) plus those constant offsets, and its l3 is the distance from joint_3 to the pad centre.
+// (0.050, −0.028) joint offset) and the −0.52 rad frame twist at joint_2. The paper measures its angles the
+// other way round (its rotation [[C, S], [−S, C]] is Rz(−q)), so its angles are ours negated plus those
+// constant offsets, and its l3 is the distance from joint_3 to the pad centre.
 TEST(ForwardKinematics, RobotiqFingerEqualsSeedEquation1) {
   const HandModel m = bundled("robotiq_3f");
   KinematicsData d(m);
@@ -44,7 +45,7 @@ TEST(ForwardKinematics, RobotiqFingerEqualsSeedEquation1) {
       update_kinematics(m, random_actuators(m, rng), d);
       const double q1 = d.q[m.find_q(pre + "joint_1")], q2 = d.q[m.find_q(pre + "joint_2")],
                    q3 = d.q[m.find_q(pre + "joint_3")];
-      // Paper angles (mirrored frame).
+      // Paper angles.
       const double qf1 = -(q1 + beta1);
       const double qf2 = -(q2 - 0.52 - beta1);
       const double qf3 = -(q3 + gamma);
@@ -52,10 +53,10 @@ TEST(ForwardKinematics, RobotiqFingerEqualsSeedEquation1) {
       const double y = -l1 * std::sin(qf1) - l2 * std::sin(qf1 + qf2) - l3 * std::sin(qf1 + qf2 + qf3);
       const Eigen::Vector3d p_0F = d.X_BL[link0].inverse() * d.p_BF[f];
       EXPECT_NEAR(p_0F.x(), x, 1e-12);
-      EXPECT_NEAR(-p_0F.y(), y, 1e-12);  // mirrored
+      EXPECT_NEAR(p_0F.y(), y, 1e-12);
       EXPECT_NEAR(p_0F.z(), tip.p_LF.z(), 1e-12);
-      // Orientation: eq. 1's rotation is by −(q_F11+q_F12+q_F13) in the paper's frame; un-mirrored, link_3's
-      // x axis (γ off the segment to the pad) sits at −(q_F11+q_F12+q_F13) − γ in link_0's x–y plane.
+      // Orientation: eq. 1's tip frame is rotated by −(q_F11+q_F12+q_F13) about z; link_3's x axis is γ off
+      // the segment to the pad, so it sits at −(q_F11+q_F12+q_F13) − γ in link_0's x–y plane.
       const Eigen::Matrix3d R_03 = d.X_BL[link0].R.transpose() * d.X_BL[tip.link].R;
       EXPECT_NEAR(std::remainder(std::atan2(R_03(1, 0), R_03(0, 0)) + (qf1 + qf2 + qf3) + gamma, 2 * M_PI), 0.0, 1e-12);
       EXPECT_NEAR(R_03(2, 2), 1.0, 1e-12);

@@ -43,9 +43,10 @@ struct CountAllocations {
 
 TEST(KinematicsNoAlloc, CountingWorks) {
   CountAllocations guard;
-  auto* p = new int(3);
-  delete p;
-  EXPECT_EQ(guard.count(), 1);  // the counter sees a real allocation
+  std::vector<double> v(100, 1.0);  // a real allocation the compiler may not elide
+  const long seen = guard.count();
+  EXPECT_EQ(seen, 1);
+  EXPECT_EQ(v[99], 1.0);
 }
 
 class KinematicsNoAlloc : public ::testing::TestWithParam<std::string> {};

@@ -16,8 +16,11 @@ TEST(RobotiqLinearMap, ReproducesTheClosureEchoAndInvertsOnItsRange) {
   actuators_to_joints(m, echo, d);
   const auto q = map.joints(echo);
   for (int i = 0; i < 11; ++i) EXPECT_NEAR(q[i], d.q[map.q_index()[i]], 1e-12) << RobotiqLinearMap::joint_names()[i];
-  // Block structure: each joint moves with one motor only.
-  for (int i = 0; i < 11; ++i) EXPECT_EQ((map.A().row(i).array() != 0).count(), 1);
+  // Block structure: each joint moves with one motor at most. Finger C's echo (138) is still in phase 1,
+  // where joint_2 has not started, so the linear map can never move C's middle phalanx (its row is zero).
+  for (int i = 0; i < 11; ++i) EXPECT_LE((map.A().row(i).array() != 0).count(), 1);
+  EXPECT_EQ(map.A().row(9).norm(), 0.0);  // finger_1_joint_2
+  EXPECT_GT(map.A().row(5).norm(), 0.0);  // finger_2_joint_2: B's echo 142 is just into phase 3
   // A⁺ recovers any θ (A has full column rank).
   const Eigen::Vector4d theta(30, 200, 90, 140);
   EXPECT_LT((map.motors(map.joints(theta)) - theta).norm(), 1e-9);
