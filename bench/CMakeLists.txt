@@ -1,0 +1,4 @@
+find_package(benchmark REQUIRED)
+add_executable(kinematics_bench kinematics_bench.cpp)
+target_link_libraries(kinematics_bench PRIVATE telegrasp::kinematics benchmark::benchmark telegrasp::warnings)
+target_compile_definitions(kinematics_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")

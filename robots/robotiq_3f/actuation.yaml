@@ -36,10 +36,13 @@ couplings:
   - {joint: palm_finger_2_joint, actuator: scissor, knots: [[0, -0.192], [255, 0.1784]]}
   - {joint: palm_finger_1_joint, actuator: scissor, knots: [[0, 0.192], [255, -0.1784]]}
 
+# Fingertip frames (not in the upstream description): the centroid of the flat palmar face of link_3's
+# collision mesh (its largest face, 715 mm²); the normal is that face's outward normal, the mesh's +y
+# turned by the 0.52 rad mesh yaw, the way joints 1-3 curl the finger.
 fingertips:
-  - {name: finger_a, link: finger_middle_link_3, position: [0.03, 0.01, 0.0], normal: [0, 1, 0], max_force_n: 60}
-  - {name: finger_b, link: finger_2_link_3, position: [0.03, 0.01, 0.0], normal: [0, 1, 0], max_force_n: 60}
-  - {name: finger_c, link: finger_1_link_3, position: [0.03, 0.01, 0.0], normal: [0, 1, 0], max_force_n: 60}
+  - {name: finger_a, link: finger_middle_link_3, position: [0.0175, 0.0192, 0.0], normal: [-0.4969, 0.8678, 0.0], max_force_n: 60}
+  - {name: finger_b, link: finger_2_link_3, position: [0.0175, 0.0192, 0.0], normal: [-0.4969, 0.8678, 0.0], max_force_n: 60}
+  - {name: finger_c, link: finger_1_link_3, position: [0.0175, 0.0192, 0.0], normal: [-0.4969, 0.8678, 0.0], max_force_n: 60}
 
 # Modes. Scissor counts: 0 = B and C spread to their limits (wide), 132.3 = parallel (0 rad),
 # 255 = B and C turned together (pinch). Operator fingers: index ↔ B (finger_2), middle ↔ C (finger_1).

@@ -10,43 +10,95 @@
 <robot name="robotiq_3f">
   <link name="palm">
     <inertial><mass value="1.3"/><inertia ixx="0.006012" ixy="0.000079" ixz="-0.00024" iyy="0.012892" iyz="0" izz="0.002435"/></inertial>
+    <collision name="box">
+      <origin xyz="-0.00380 -0.00160 0.00000" rpy="0.00000 0.00000 0.00000"/>
+      <geometry><box size="0.13370 0.10520 0.13060"/></geometry>
+    </collision>
   </link>
   <link name="tool0"/>
   <link name="finger_1_link_0">
     <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <collision name="box">
+      <origin xyz="0.00470 0.00790 0.00000" rpy="0.00000 0.00000 0.00000"/>
+      <geometry><box size="0.04360 0.04500 0.03120"/></geometry>
+    </collision>
   </link>
   <link name="finger_1_link_1">
     <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <collision name="capsule">
+      <origin xyz="0.01955 -0.02240 -0.00000" rpy="0.00000 1.57080 2.65478"/>
+      <geometry><cylinder radius="0.02460" length="0.06370"/></geometry>
+    </collision>
   </link>
   <link name="finger_1_link_2">
     <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <collision name="capsule">
+      <origin xyz="0.01330 -0.00685 -0.00050" rpy="0.00000 1.57080 0.17914"/>
+      <geometry><cylinder radius="0.02140" length="0.03760"/></geometry>
+    </collision>
   </link>
   <link name="finger_1_link_3">
     <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <collision name="box">
+      <origin xyz="0.00980 0.00540 0.00000" rpy="0.00000 0.00000 -0.61450"/>
+      <geometry><box size="0.02300 0.05610 0.03120"/></geometry>
+    </collision>
   </link>
   <link name="finger_2_link_0">
     <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <collision name="box">
+      <origin xyz="0.00470 0.00790 0.00000" rpy="0.00000 0.00000 0.00000"/>
+      <geometry><box size="0.04360 0.04500 0.03120"/></geometry>
+    </collision>
   </link>
   <link name="finger_2_link_1">
     <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <collision name="capsule">
+      <origin xyz="0.01955 -0.02240 -0.00000" rpy="0.00000 1.57080 2.65478"/>
+      <geometry><cylinder radius="0.02460" length="0.06370"/></geometry>
+    </collision>
   </link>
   <link name="finger_2_link_2">
     <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <collision name="capsule">
+      <origin xyz="0.01330 -0.00685 -0.00050" rpy="0.00000 1.57080 0.17914"/>
+      <geometry><cylinder radius="0.02140" length="0.03760"/></geometry>
+    </collision>
   </link>
   <link name="finger_2_link_3">
     <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <collision name="box">
+      <origin xyz="0.00980 0.00540 0.00000" rpy="0.00000 0.00000 -0.61450"/>
+      <geometry><box size="0.02300 0.05610 0.03120"/></geometry>
+    </collision>
   </link>
   <link name="finger_middle_link_0">
     <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <collision name="box">
+      <origin xyz="0.00470 0.00790 0.00000" rpy="0.00000 0.00000 0.00000"/>
+      <geometry><box size="0.04360 0.04500 0.03120"/></geometry>
+    </collision>
   </link>
   <link name="finger_middle_link_1">
     <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <collision name="capsule">
+      <origin xyz="0.01955 -0.02240 -0.00000" rpy="0.00000 1.57080 2.65478"/>
+      <geometry><cylinder radius="0.02460" length="0.06370"/></geometry>
+    </collision>
   </link>
   <link name="finger_middle_link_2">
     <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <collision name="capsule">
+      <origin xyz="0.01330 -0.00685 -0.00050" rpy="0.00000 1.57080 0.17914"/>
+      <geometry><cylinder radius="0.02140" length="0.03760"/></geometry>
+    </collision>
   </link>
   <link name="finger_middle_link_3">
     <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <collision name="box">
+      <origin xyz="0.00980 0.00540 0.00000" rpy="0.00000 0.00000 -0.61450"/>
+      <geometry><box size="0.02300 0.05610 0.03120"/></geometry>
+    </collision>
   </link>
   <joint name="palm_finger_1_joint" type="revolute">
     <parent link="palm"/><child link="finger_1_link_0"/>

@@ -41,12 +41,14 @@ couplings:
   - {joint: right_hand_index_spread,           actuator: Finger_Spread, multiplier: 0.5}
   - {joint: right_hand_ring_spread,            actuator: Finger_Spread, multiplier: 0.5}
 
+# Fingertip frames (not upstream): where a +y ray from the middle of the palm-facing rubber pad of the
+# distal mesh meets its surface; +y is palmar (flexion about +z moves the chain along link +x toward +y).
 fingertips:
-  - {name: thumb,  link: right_hand_c, position: [0.02, 0.0, 0.0], normal: [0, 1, 0], max_force_n: 10}
-  - {name: index,  link: right_hand_t, position: [0.02, 0.0, 0.0], normal: [0, 1, 0], max_force_n: 10}
-  - {name: middle, link: right_hand_s, position: [0.02, 0.0, 0.0], normal: [0, 1, 0], max_force_n: 10}
-  - {name: ring,   link: right_hand_r, position: [0.02, 0.0, 0.0], normal: [0, 1, 0], max_force_n: 10}
-  - {name: pinky,  link: right_hand_q, position: [0.02, 0.0, 0.0], normal: [0, 1, 0], max_force_n: 10}
+  - {name: thumb,  link: right_hand_c, position: [0.0115, 0.0106, 0.0], normal: [0, 1, 0], max_force_n: 10}
+  - {name: index,  link: right_hand_t, position: [0.0125, 0.0082, 0.0], normal: [0, 1, 0], max_force_n: 10}
+  - {name: middle, link: right_hand_s, position: [0.0125, 0.0081, 0.0], normal: [0, 1, 0], max_force_n: 10}
+  - {name: ring,   link: right_hand_r, position: [0.0125, 0.0081, 0.0], normal: [0, 1, 0], max_force_n: 10}
+  - {name: pinky,  link: right_hand_q, position: [0.0125, 0.0081, 0.0], normal: [0, 1, 0], max_force_n: 10}
 
 # Seed 001's intents as SVH postures. Closing directions are unit vectors in channel space; a mode holds
 # the channels it does not name at their ready value.

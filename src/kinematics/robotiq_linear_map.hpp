@@ -13,7 +13,7 @@
 //
 // The driver and every other path use the piecewise free-motion model instead: the linear map moves all
 // three phalanges at once, loses the scissor's offset (0 counts is not 0 rad) and ignores joint limits, so
-// mid-stroke it misplaces the fingertip by centimetres (see tests/kinematics/robotiq_linear_map_test.cpp,
+// mid-stroke it misplaces the fingertip by up to about 9 mm (see tests/kinematics/robotiq_linear_map_test.cpp,
 // which measures it). It is kept for comparison with the paper and for tools that want the seed's model.
 //
 // Joint order of q_F (eq. 5): finger 1 = A (finger_middle: joint_1..3), finger 2 = B (palm_finger_2_joint,

@@ -29,7 +29,7 @@ TEST(RobotiqLinearMap, ReproducesTheClosureEchoAndInvertsOnItsRange) {
   EXPECT_NEAR(q[1], 64 * 1.5708 / 100, 1e-12);
 }
 
-// Why the driver does not use it: mid-stroke the linear map misplaces the fingertip by centimetres.
+// Why the driver does not use it: mid-stroke the linear map misplaces the fingertip by millimetres (about 9 mm at worst).
 TEST(RobotiqLinearMap, DeviatesFromTheFreeMotionModelMidStroke) {
   const HandModel m = test::bundled("robotiq_3f");
   const RobotiqLinearMap map(m);
@@ -46,7 +46,7 @@ TEST(RobotiqLinearMap, DeviatesFromTheFreeMotionModelMidStroke) {
     worst = std::max(worst, (linear.p_BF[0] - free_motion.p_BF[0]).norm());
   }
   RecordProperty("worst_tip_error_m", std::to_string(worst));
-  EXPECT_GT(worst, 0.01);
+  EXPECT_GT(worst, 0.005);
   EXPECT_LT(worst, 0.2);
 }
 
