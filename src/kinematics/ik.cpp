@@ -78,6 +78,7 @@ void FingerIk::tip_in_base(double a, Eigen::Vector3d& p_SF, Eigen::Vector3d* dp_
   const HandModel& m = *model_;
   std::array<Eigen::Vector3d, kMaxSubChain> axis_S, origin_S;
   std::array<double, kMaxSubChain> slope;
+  std::array<bool, kMaxSubChain> prismatic;
   Pose X_SL;  // current link in S
   int n = 0;
   for (int ji : sub_chain_) {
@@ -93,7 +94,8 @@ void FingerIk::tip_in_base(double a, Eigen::Vector3d& p_SF, Eigen::Vector3d* dp_
     if (j.movable() && s != 0.0) {
       axis_S[n] = X_SL.R * j.axis_J;
       origin_S[n] = X_SL.p;
-      slope[n] = j.type == JointType::kPrismatic ? -s : s;  // sign marks prismatic below
+      slope[n] = s;
+      prismatic[n] = j.type == JointType::kPrismatic;
       ++n;
     }
   }
@@ -101,11 +103,11 @@ void FingerIk::tip_in_base(double a, Eigen::Vector3d& p_SF, Eigen::Vector3d* dp_
   if (dp_da) {
     dp_da->setZero();
     for (int k = 0; k < n; ++k) {
-      // Revolute: ω × r; prismatic: the axis itself (slope stored negated as a marker).
-      if (slope[k] > 0 || m.joints[sub_chain_[0]].type != JointType::kPrismatic)
-        *dp_da += slope[k] * axis_S[k].cross(p_SF - origin_S[k]);
+      // Revolute: ω × r; prismatic: the axis itself.
+      if (prismatic[k])
+        *dp_da += slope[k] * axis_S[k];
       else
-        *dp_da += -slope[k] * axis_S[k];
+        *dp_da += slope[k] * axis_S[k].cross(p_SF - origin_S[k]);
     }
   }
 }
