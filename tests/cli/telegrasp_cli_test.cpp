@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -61,7 +62,10 @@ TEST(TelegraspCli, FkJsonHasEveryLinkAndFingertip) {
   EXPECT_EQ(j["frames"]["palm"]["p"], nlohmann::json({0.0, 0.0, 0.0}));
   EXPECT_EQ(j["frames"]["palm"]["q"], nlohmann::json({1.0, 0.0, 0.0, 0.0}));
   const auto& q = j["frames"]["finger_1_link_3"]["q"];
-  EXPECT_NEAR(std::hypot(q[0].get<double>(), q[1].get<double>(), q[2].get<double>()) + 0 * q[3].get<double>(), 1.0, 1.0);
+  const double qn = std::sqrt(q[0].get<double>() * q[0].get<double>() + q[1].get<double>() * q[1].get<double>() +
+                              q[2].get<double>() * q[2].get<double>() + q[3].get<double>() * q[3].get<double>());
+  EXPECT_NEAR(qn, 1.0, 1e-9);       // a unit quaternion [w, x, y, z]
+  EXPECT_GE(q[0].get<double>(), 0.0);  // w >= 0 as documented
   EXPECT_NEAR(j["joints"]["finger_middle_joint_1"].get<double>(), 100 * 1.2218 / 140, 1e-12);
 }
 
