@@ -20,9 +20,34 @@ add_library(telegrasp_kinematics
 add_library(telegrasp::kinematics ALIAS telegrasp_kinematics)
 target_link_libraries(telegrasp_kinematics PUBLIC telegrasp::model PRIVATE telegrasp::warnings)
 
+# ---- telegrasp::intent: grasp intent detection (seed 001), operator streams, simulated operator ----
+add_library(telegrasp_intent
+  geometry/min_sphere.cpp
+  intent/grasp_taxonomy.cpp
+  intent/operator_sample.cpp
+  intent/grasp_metrics.cpp
+  intent/calibration.cpp
+  intent/intent_detector.cpp
+  intent/glove_fk.cpp
+  intent/operator_csv.cpp
+  intent/simulated_operator.cpp
+  intent/intent_evaluation.cpp
+)
+add_library(telegrasp::intent ALIAS telegrasp_intent)
+target_link_libraries(telegrasp_intent PUBLIC telegrasp::kinematics PRIVATE telegrasp::warnings yaml-cpp)
+
+# ---- telegrasp::mapping: operator → hand commands (seed 000): contact sphere, joint, pose mappers ----
+add_library(telegrasp_mapping
+  mapping/mapper.cpp
+)
+add_library(telegrasp::mapping ALIAS telegrasp_mapping)
+target_link_libraries(telegrasp_mapping PUBLIC telegrasp::intent PRIVATE telegrasp::warnings)
+
 # ---- telegrasp: the command line ----
 add_executable(telegrasp
   cli/main.cpp
   cli/commands.cpp
+  cli/teleop_commands.cpp
 )
-target_link_libraries(telegrasp PRIVATE telegrasp::kinematics CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
+target_link_libraries(telegrasp PRIVATE telegrasp::mapping CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
+

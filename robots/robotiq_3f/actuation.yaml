@@ -67,3 +67,33 @@ modes:
     description: individual finger control - A and C (the operator's thumb and middle) close, B stays out
     ready: {finger_a: 0, finger_b: 0, finger_c: 0, scissor: 132.3}
     closing: {finger_a: 1, finger_c: 1}
+
+# Teleoperation: which operator finger drives which fingertip (seed 001: the thumb drives A, which
+# opposes B and C; Ring mode closes the thumb and middle, i.e. A and C).
+operator_fingers: {thumb: finger_a, index: finger_b, middle: finger_c}
+
+# Joint-to-joint mapper (seed 000 §II): actuator = offset + sum(gain * glove joint), counts per rad.
+# A finger's flexion (MCP + PIP + DIP, thumb CMC + MCP + IP) from open (~0.45 rad) to a fist (~2.3 rad)
+# spans the finger's first two phases; the scissor follows the index-middle spread (spread -> wide,
+# together -> pinch).
+joint_mapping:
+  - {actuator: finger_a, from: {thumb_cmc_flexion: 150, thumb_mcp: 150, thumb_ip: 150}, offset: -67}
+  - {actuator: finger_b, from: {index_mcp: 110, index_pip: 110, index_dip: 110}, offset: -50}
+  - {actuator: finger_c, from: {middle_mcp: 110, middle_pip: 110, middle_dip: 110}, offset: -50}
+  - {actuator: scissor, from: {index_abduction: -400, middle_abduction: 400}, offset: 152.3}
+
+# Pose mapper: one predefined pose per taxonomy grasp (seed 001 Table 1). Power grasps close through
+# the second phase (wrap); precision grasps stop in the first (fingertip contact).
+grasp_poses:
+  - {grasp: large_diameter,     mode: basic,   open: {}, closed: {finger_a: 170, finger_b: 170, finger_c: 170}}
+  - {grasp: small_diameter,     mode: basic,   open: {}, closed: {finger_a: 245, finger_b: 245, finger_c: 245}}
+  - {grasp: medium_wrap,        mode: basic,   open: {}, closed: {finger_a: 215, finger_b: 215, finger_c: 215}}
+  - {grasp: prismatic_2_finger, mode: basic,   open: {}, closed: {finger_a: 125, finger_b: 125, finger_c: 125}}
+  - {grasp: power_disk,         mode: basic,   open: {scissor: 60}, closed: {finger_a: 190, finger_b: 190, finger_c: 190, scissor: 60}}
+  - {grasp: power_sphere,       mode: basic,   open: {scissor: 20}, closed: {finger_a: 200, finger_b: 200, finger_c: 200, scissor: 20}}
+  - {grasp: precision_disk,     mode: basic,   open: {scissor: 60}, closed: {finger_a: 120, finger_b: 120, finger_c: 120, scissor: 60}}
+  - {grasp: palmar_pinch,       mode: pinch,   open: {}, closed: {finger_a: 135, finger_b: 135, finger_c: 135}}
+  - {grasp: precision_sphere,   mode: pinch,   open: {}, closed: {finger_a: 115, finger_b: 115, finger_c: 115}}
+  - {grasp: parallel_extension, mode: pinch,   open: {}, closed: {finger_a: 100, finger_b: 100, finger_c: 100}}
+  - {grasp: adduction_grip,     mode: scissor, open: {}, closed: {scissor: 200}}
+  - {grasp: tip_pinch,          mode: ring,    open: {}, closed: {finger_a: 135, finger_c: 135}}

@@ -73,3 +73,25 @@ modes:
     description: thumb and middle close while the index stays out
     ready: {Thumb_Opposition: 0.9, Finger_Spread: 0.2}
     closing: {Thumb_Flexion: 1, Middle_Finger_Proximal: 1, Middle_Finger_Distal: 1}
+
+# Teleoperation: operator fingers map to the SVH fingertips of the same name (listed for clarity).
+operator_fingers: {thumb: thumb, index: index, middle: middle, ring: ring, pinky: pinky}
+
+# Joint-to-joint mapper (seed 000 §II): channel = offset + sum(gain * glove joint), rad per rad.
+joint_mapping:
+  - {actuator: Thumb_Flexion,          from: {thumb_cmc_flexion: 0.5, thumb_mcp: 0.5, thumb_ip: 0.3}, offset: -0.1}
+  - {actuator: Thumb_Opposition,       from: {thumb_cmc_abduction: 1.0}, offset: 0.1}
+  - {actuator: Index_Finger_Proximal,  from: {index_mcp: 0.8}, offset: 0.0}
+  - {actuator: Index_Finger_Distal,    from: {index_pip: 0.5, index_dip: 0.4}, offset: 0.0}
+  - {actuator: Middle_Finger_Proximal, from: {middle_mcp: 0.8}, offset: 0.0}
+  - {actuator: Middle_Finger_Distal,   from: {middle_pip: 0.5, middle_dip: 0.4}, offset: 0.0}
+  - {actuator: Ring_Finger,            from: {ring_mcp: 0.4, ring_pip: 0.3, ring_dip: 0.2}, offset: 0.0}
+  - {actuator: Pinky,                  from: {little_mcp: 0.4, little_pip: 0.3, little_dip: 0.2}, offset: 0.0}
+  - {actuator: Finger_Spread,          from: {index_abduction: 1.0, little_abduction: -1.0}, offset: 0.0}
+
+# Pose mapper: predefined poses per taxonomy grasp (rad); grasps not listed follow their mode.
+grasp_poses:
+  - {grasp: medium_wrap,      mode: basic, open: {}, closed: {Thumb_Flexion: 0.7, Index_Finger_Proximal: 0.7, Index_Finger_Distal: 1.0, Middle_Finger_Proximal: 0.7, Middle_Finger_Distal: 1.0, Ring_Finger: 0.8, Pinky: 0.8}}
+  - {grasp: precision_disk,   mode: basic, open: {Finger_Spread: 0.4}, closed: {Thumb_Flexion: 0.35, Index_Finger_Proximal: 0.45, Index_Finger_Distal: 0.3, Middle_Finger_Proximal: 0.45, Middle_Finger_Distal: 0.3, Ring_Finger: 0.4, Pinky: 0.4, Finger_Spread: 0.4}}
+  - {grasp: palmar_pinch,     mode: pinch, open: {}, closed: {Thumb_Flexion: 0.45, Index_Finger_Proximal: 0.55, Index_Finger_Distal: 0.35, Middle_Finger_Proximal: 0.55, Middle_Finger_Distal: 0.35}}
+  - {grasp: tip_pinch,        mode: ring,  open: {}, closed: {Thumb_Flexion: 0.45, Middle_Finger_Proximal: 0.6, Middle_Finger_Distal: 0.5}}

@@ -22,4 +22,24 @@ int cmd_ik(const RobotArgs& robot, const std::vector<std::string>& fingertips, c
            const std::optional<std::string>& seed, double tolerance_m, bool json);
 int cmd_tour(bool json);
 
+struct StreamArgs {
+  std::string input;                       ///< operator CSV
+  std::optional<std::string> calibration;  ///< operator calibration YAML
+  std::optional<double> hand_length;       ///< m, for glove-only input (human-hand FK)
+};
+int cmd_detect(const StreamArgs& in, bool json);
+int cmd_calibrate(const StreamArgs& in, const std::string& output, const std::string& operator_name, bool json);
+int cmd_map(const StreamArgs& in, const RobotArgs& robot, const std::string& mapper, const std::optional<std::string>& grasp,
+            const std::string& output, bool json);
+struct SimulateArgs {
+  unsigned long long seed = 1;
+  int gestures = 12;
+  std::string ranges = "evaluation";  ///< evaluation | training | stress
+  std::string output;
+  std::optional<std::string> labels;
+  bool glove = true;
+};
+int cmd_simulate_operator(const SimulateArgs& a, bool json);
+int cmd_intent_eval(int operators, unsigned long long first_seed, const std::string& ranges, bool json);
+
 }  // namespace telegrasp::cli

@@ -61,6 +61,78 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-9, 1.0));
   ik->add_flag("--json", json, "Print only a JSON document on stdout");
 
+  // ---- intent and mapping core ----
+  auto add_stream = [](CLI::App* cmd, telegrasp::cli::StreamArgs& a, bool with_calibration) {
+    cmd->add_option("--input", a.input,
+                    "Operator CSV: t (s) and thumb_/index_/middle_{x,y,z} (m, device frame), optional ring_/pinky_ "
+                    "fingertips and glove joints (rad, human_hand joint names); glove-only files go through the "
+                    "human-hand FK")
+        ->required();
+    if (with_calibration)
+      cmd->add_option("--calibration", a.calibration,
+                      "Operator calibration (YAML from 'telegrasp calibrate'); without one the detector starts from "
+                      "typical hand dimensions and adapts to the operator online");
+    cmd->add_option("--glove-hand-length", a.hand_length, "Operator hand length in m for glove-only input (default 0.19)")
+        ->check(CLI::Range(0.10, 0.30));
+  };
+  telegrasp::cli::StreamArgs det_in;
+  auto* detect = app.add_subcommand("detect",
+                                    "Grasp intent (seed 001): segment grasps from the thumb-index-middle triangle area "
+                                    "and choose each grasp's mode (basic, pinch, scissor, ring)");
+  add_stream(detect, det_in, true);
+  detect->add_flag("--json", json, "One JSON object per line per grasp: t_start, t_end (s; null if still held), mode, t_decided");
+
+  telegrasp::cli::StreamArgs cal_in;
+  std::string cal_out, cal_name = "operator";
+  auto* calibrate = app.add_subcommand("calibrate",
+                                       "Per-operator calibration from a recording of the hand opening and closing "
+                                       "(ranges of d0..d3, open-hand spread)");
+  add_stream(calibrate, cal_in, false);
+  calibrate->add_option("--output", cal_out, "Calibration YAML to write")->required();
+  calibrate->add_option("--operator", cal_name, "Operator name stored in the file");
+  calibrate->add_flag("--json", json, "Print only a JSON document on stdout");
+
+  telegrasp::cli::StreamArgs map_in;
+  telegrasp::cli::RobotArgs map_robot;
+  std::string map_mapper = "contact_sphere", map_out;
+  std::optional<std::string> map_grasp;
+  auto* map = app.add_subcommand("map",
+                                 "Map an operator recording onto a hand: per sample time, mode, held flag and actuator "
+                                 "commands in the hand's units (Robotiq counts, SVH rad)");
+  add_stream(map, map_in, true);
+  add_robot_options(map, map_robot);
+  map->add_option("--mapper", map_mapper,
+                  "contact_sphere (seed 000: minimal sphere of the fingertips, thumb and finger scale factors, IK), "
+                  "joint (glove joints through the hand's joint_mapping) or pose (a predefined pose per grasp)")
+      ->check(CLI::IsMember({"contact_sphere", "joint", "pose"}));
+  map->add_option("--grasp", map_grasp, "Pose mapper: the taxonomy grasp to use in every mode (default: one per mode)");
+  map->add_option("--output", map_out, "Output CSV")->required();
+  map->add_flag("--json", json, "Print only a JSON summary on stdout");
+
+  telegrasp::cli::SimulateArgs sim;
+  auto* simulate = app.add_subcommand("simulate-operator",
+                                      "Write a simulated operator's recording (human-hand model performing labelled "
+                                      "gestures; hand size, speed, tremor, noise, rate, jitter and drops from --seed)");
+  simulate->add_option("--seed", sim.seed, "Operator seed (every parameter is drawn from it)");
+  simulate->add_option("--gestures", sim.gestures, "Number of gestures, each mode equally often (default 12)");
+  simulate->add_option("--ranges", sim.ranges, "Parameter ranges: evaluation (default), training or stress")
+      ->check(CLI::IsMember({"evaluation", "training", "stress"}));
+  simulate->add_option("--output", sim.output, "Operator CSV to write (fingertips and glove joints)")->required();
+  simulate->add_option("--labels", sim.labels, "Write the gesture labels as JSON lines");
+  simulate->add_flag("--json", json, "Print only a JSON summary on stdout");
+
+  int eval_ops = 40;
+  unsigned long long eval_seed = 1000;
+  std::string eval_ranges = "evaluation";
+  auto* intent_eval = app.add_subcommand("intent-eval",
+                                         "Score grasp detection on simulated operators: confusion matrix (beside seed "
+                                         "001 Table 2), missed/spurious grasps, decision latency");
+  intent_eval->add_option("--operators", eval_ops, "How many operators (default 40)");
+  intent_eval->add_option("--first-seed", eval_seed, "Seed of the first operator (default 1000; the classifier was tuned on 0-39)");
+  intent_eval->add_option("--ranges", eval_ranges, "evaluation (default), training or stress")
+      ->check(CLI::IsMember({"evaluation", "training", "stress"}));
+  intent_eval->add_flag("--json", json, "Print only a JSON document on stdout");
+
   auto* tour = app.add_subcommand("tour", "Kinematics tour of the bundled hands (the default command)");
   tour->add_flag("--json", json, "Print only a JSON document on stdout");
 
@@ -78,6 +150,11 @@ int main(int argc, char** argv) {
     if (robots->parsed()) return telegrasp::cli::cmd_robots(json);
     if (fk->parsed()) return telegrasp::cli::cmd_fk(fk_robot, fk_actuators, fk_joints, json);
     if (ik->parsed()) return telegrasp::cli::cmd_ik(ik_robot, ik_tips, ik_mode, ik_seed, ik_tol, json);
+    if (detect->parsed()) return telegrasp::cli::cmd_detect(det_in, json);
+    if (calibrate->parsed()) return telegrasp::cli::cmd_calibrate(cal_in, cal_out, cal_name, json);
+    if (map->parsed()) return telegrasp::cli::cmd_map(map_in, map_robot, map_mapper, map_grasp, map_out, json);
+    if (simulate->parsed()) return telegrasp::cli::cmd_simulate_operator(sim, json);
+    if (intent_eval->parsed()) return telegrasp::cli::cmd_intent_eval(eval_ops, eval_seed, eval_ranges, json);
     return telegrasp::cli::cmd_tour(json);
   } catch (const std::exception& e) {
     std::cerr << "error: internal: " << e.what() << "\n";

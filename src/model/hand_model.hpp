@@ -106,6 +106,23 @@ struct Mode {
   Eigen::VectorXd closing;  ///< na, unit norm
 };
 
+/// Linear glove → actuator map for the joint-to-joint mapper: a = offset + Σ gain_j · q_human_j.
+struct JointMapEntry {
+  int actuator = -1;
+  std::vector<std::pair<std::string, double>> from;  ///< human_hand joint name, gain (actuator unit / rad)
+  double offset = 0.0;                               ///< actuator unit
+};
+
+/// A predefined pose for one taxonomy grasp (pose mapper): the hand moves from open to closed as the
+/// operator closes. Actuator values in the actuation file's units; unnamed actuators take the mode's
+/// ready value (open) or the open value (closed).
+struct GraspPose {
+  std::string grasp;        ///< snake_case grasp name (seed 001 Table 1)
+  Eigen::VectorXd open;     ///< na
+  Eigen::VectorXd closed;   ///< na
+  std::string where;        ///< "file:line" of the entry, for error messages
+};
+
 class HandModel {
  public:
   std::string name;
@@ -123,6 +140,11 @@ class HandModel {
   std::vector<Fingertip> fingertips;
   std::vector<Mode> modes;
   std::vector<CollisionShape> collision;
+  /// Operator finger (thumb, index, middle, ring, pinky) → fingertip index or −1. From the actuation
+  /// file's operator_fingers, else by equal names ("little" counts as pinky).
+  std::array<int, 5> operator_fingertips{{-1, -1, -1, -1, -1}};
+  std::vector<JointMapEntry> joint_mapping;  ///< empty: the hand has no joint-to-joint map
+  std::vector<GraspPose> grasp_poses;        ///< may be empty (the pose mapper then uses the modes)
 
   int num_q() const { return static_cast<int>(q_joint.size()); }
   int num_actuators() const { return static_cast<int>(actuators.size()); }

@@ -481,6 +481,87 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
       model.modes.push_back(std::move(m));
     }
   }
+
+  // Operator fingers → fingertips.
+  static constexpr const char* kOperatorFingers[5] = {"thumb", "index", "middle", "ring", "pinky"};
+  if (const YAML::Node of = root["operator_fingers"]) {
+    if (!of.IsMap()) fail(where(y.file, of) + ": operator_fingers: expected a mapping finger: fingertip");
+    for (const auto& kv : of) {
+      const std::string finger = kv.first.Scalar();
+      int k = -1;
+      for (int i = 0; i < 5; ++i)
+        if (finger == kOperatorFingers[i]) k = i;
+      if (k < 0) fail(where(y.file, kv.first) + ": operator_fingers: unknown finger '" + finger + "' (expected thumb, index, middle, ring, pinky)");
+      const std::string tip = y.string(kv.second, "operator_fingers." + finger);
+      const int f = model.find_fingertip(tip);
+      if (f < 0) fail(where(y.file, kv.second) + ": operator_fingers." + finger + ": no fingertip named '" + tip + "'");
+      model.operator_fingertips[static_cast<size_t>(k)] = f;
+    }
+  } else {
+    for (int k = 0; k < 5; ++k) {
+      int f = model.find_fingertip(kOperatorFingers[k]);
+      if (f < 0 && k == 4) f = model.find_fingertip("little");
+      model.operator_fingertips[static_cast<size_t>(k)] = f;
+    }
+  }
+
+  // Joint-to-joint map.
+  if (const YAML::Node jm = root["joint_mapping"]) {
+    if (!jm.IsSequence()) fail(where(y.file, jm) + ": joint_mapping: expected a list");
+    for (size_t i = 0; i < jm.size(); ++i) {
+      const std::string f = "joint_mapping[" + std::to_string(i) + "]";
+      const YAML::Node n = jm[i];
+      y.only_keys(n, {"actuator", "from", "offset"}, f);
+      JointMapEntry e;
+      const std::string an = y.string(y.require(n, "actuator", f), f + ".actuator");
+      e.actuator = model.find_actuator(an);
+      if (e.actuator < 0) fail(where(y.file, n["actuator"]) + ": " + f + ".actuator: no actuator named '" + an + "'");
+      const YAML::Node from = y.require(n, "from", f);
+      if (!from.IsMap() || from.size() == 0)
+        fail(where(y.file, from) + ": " + f + ".from: expected a mapping human_joint: gain");
+      for (const auto& kv : from) e.from.emplace_back(kv.first.Scalar(), y.number(kv.second, f + ".from." + kv.first.Scalar()));
+      e.offset = y.number_or(n, "offset", 0.0, f + ".offset");
+      model.joint_mapping.push_back(std::move(e));
+    }
+  }
+
+  // Grasp poses.
+  if (const YAML::Node gp = root["grasp_poses"]) {
+    if (!gp.IsSequence()) fail(where(y.file, gp) + ": grasp_poses: expected a list");
+    for (size_t i = 0; i < gp.size(); ++i) {
+      const std::string f = "grasp_poses[" + std::to_string(i) + "]";
+      const YAML::Node n = gp[i];
+      y.only_keys(n, {"grasp", "mode", "open", "closed"}, f);
+      GraspPose pose;
+      pose.grasp = y.string(y.require(n, "grasp", f), f + ".grasp");
+      pose.where = where(y.file, n) + ": " + f;
+      pose.open = model.home_actuators();
+      if (const YAML::Node mn = n["mode"]) {
+        const std::string mode = y.string(mn, f + ".mode");
+        const int mi = model.find_mode(mode);
+        if (mi < 0) fail(where(y.file, mn) + ": " + f + ".mode: no mode named '" + mode + "'");
+        pose.open = model.modes[static_cast<size_t>(mi)].ready;
+      }
+      auto read = [&](const char* key, Eigen::VectorXd& out) {
+        const YAML::Node mp = y.require(n, key, f);
+        if (!mp.IsMap()) fail(where(y.file, mp) + ": " + f + "." + key + ": expected a mapping actuator: value");
+        for (const auto& kv : mp) {
+          const std::string an = kv.first.Scalar();
+          const int ai = model.find_actuator(an);
+          if (ai < 0) fail(where(y.file, kv.first) + ": " + f + "." + key + ": no actuator named '" + an + "'");
+          out[ai] = y.number(kv.second, f + "." + key + "." + an);
+          const Actuator& a = model.actuators[static_cast<size_t>(ai)];
+          if (out[ai] < a.min || out[ai] > a.max)
+            fail(where(y.file, kv.second) + ": " + f + "." + key + "." + an + ": expected within [" +
+                 std::to_string(a.min) + ", " + std::to_string(a.max) + "] " + a.unit);
+        }
+      };
+      read("open", pose.open);
+      pose.closed = pose.open;
+      read("closed", pose.closed);
+      model.grasp_poses.push_back(std::move(pose));
+    }
+  }
 }
 
 }  // namespace
@@ -500,7 +581,7 @@ HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) 
   const Yaml y{actuation_file};
   if (!root.IsMap()) fail(actuation_file.string() + ": expected a YAML mapping at the top level");
   y.only_keys(root, {"format", "name", "description", "urdf", "nominal_hand_length_m", "actuators", "couplings",
-                     "held", "fingertips", "modes"},
+                     "held", "fingertips", "modes", "operator_fingers", "joint_mapping", "grasp_poses"},
               "(top level)");
   const std::string format = y.string(y.require(root, "format", "(top level)"), "format");
   if (format != "telegrasp-actuation/1")

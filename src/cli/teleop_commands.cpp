@@ -1,0 +1,244 @@
+// Commands of the intent and mapping core: detect, calibrate, map, simulate-operator, intent-eval.
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "intent/glove_fk.hpp"
+#include "intent/intent_detector.hpp"
+#include "intent/intent_evaluation.hpp"
+#include "intent/operator_csv.hpp"
+#include "intent/simulated_operator.hpp"
+#include "mapping/mapper.hpp"
+#include "model/loader.hpp"
+
+namespace telegrasp::cli {
+namespace {
+
+using nlohmann::json;
+
+struct Loaded {
+  OperatorRecording rec;
+  std::optional<OperatorCalibration> calibration;
+};
+
+// Reads the CSV (running glove-only input through the human-hand FK) and the calibration.
+Loaded load_stream(const StreamArgs& a) {
+  Loaded l;
+  l.rec = read_operator_csv(a.input);
+  if (!l.rec.has_positions) {
+    LoadOptions lo;
+    lo.hand_length = a.hand_length;
+    lo.load_meshes = false;
+    const HandModel human = load_robot("human_hand", std::nullopt, lo);
+    GloveFk fk(human);
+    for (OperatorSample& s : l.rec.samples) fk.apply(s);  // rows with NaN joints keep no fingertips: rejected later
+  } else if (a.hand_length) {
+    throw CsvError(a.input + ": --glove-hand-length applies to glove-only input (this file has fingertip columns)");
+  }
+  if (a.calibration) l.calibration = load_calibration(*a.calibration);
+  return l;
+}
+
+OperatorRanges ranges_named(const std::string& name) {
+  if (name == "evaluation") return evaluation_ranges();
+  if (name == "training") return training_ranges();
+  if (name == "stress") return stress_ranges();
+  throw std::invalid_argument("--ranges: '" + name + "' is not one of evaluation, training, stress");
+}
+
+int guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const CsvError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const CalibrationError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const ModelError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  }
+  return 2;
+}
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+}  // namespace
+
+int cmd_detect(const StreamArgs& a, bool as_json) {
+  return guarded([&] {
+    const Loaded l = load_stream(a);
+    IntentDetector det({}, l.calibration);
+    struct Grasp {
+      double t_start, t_decided, t_end;
+      ControlMode mode;
+    };
+    std::vector<Grasp> grasps;
+    int rejected = 0;
+    for (const OperatorSample& s : l.rec.samples) {
+      const IntentState& st = det.update(s);
+      if (st.fault != SampleFault::kNone) ++rejected;
+      if (st.event.kind == IntentEvent::Kind::kGraspStart) grasps.push_back({st.event.t, st.event.t_decided, NAN, st.event.mode});
+      if (st.event.kind == IntentEvent::Kind::kGraspEnd && !grasps.empty()) grasps.back().t_end = st.event.t;
+    }
+    if (as_json) {
+      for (const Grasp& g : grasps)
+        std::cout << json{{"t_start", g.t_start}, {"t_end", number_or_null(g.t_end)}, {"mode", to_string(g.mode)},
+                          {"t_decided", g.t_decided}}.dump()
+                  << "\n";
+    } else {
+      std::cout << grasps.size() << " grasps in " << l.rec.samples.size() << " samples (" << rejected
+                << " rejected)\n  t_start    t_end      mode     decided after\n";
+      for (const Grasp& g : grasps)
+        std::cout << "  " << std::fixed << std::setprecision(3) << std::setw(9) << g.t_start << "  " << std::setw(9)
+                  << g.t_end << "  " << std::setw(8) << to_string(g.mode) << " " << std::setprecision(0)
+                  << 1000 * (g.t_decided - g.t_start) << " ms\n";
+    }
+    if (rejected > 0) std::cerr << "warning: " << rejected << " samples rejected (NaN, jumps or time errors) and held\n";
+    return 0;
+  });
+}
+
+int cmd_calibrate(const StreamArgs& a, const std::string& output, const std::string& name, bool as_json) {
+  return guarded([&] {
+    if (a.calibration) throw std::invalid_argument("calibrate: --calibration is an input of detect/map, not of calibrate");
+    const Loaded l = load_stream(a);
+    const OperatorCalibration c = calibration_from_samples(l.rec.samples, name);
+    save_calibration(c, output);
+    json j = {{"operator", c.operator_name}, {"output", output}};
+    const char* names[] = {"d0", "d1", "d2", "d3"};
+    for (int k = 0; k < kNumGraspDistances; ++k) j[names[k]] = {c.d[static_cast<size_t>(k)].lo, c.d[static_cast<size_t>(k)].hi};
+    if (as_json) std::cout << j.dump() << "\n";
+    else std::cout << "wrote " << output << " (" << j.dump() << ")\n";
+    return 0;
+  });
+}
+
+int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_name, const std::optional<std::string>& grasp,
+            const std::string& output, bool as_json) {
+  return guarded([&] {
+    const Loaded l = load_stream(a);
+    LoadOptions lo;
+    lo.hand_length = r.hand_length;
+    lo.load_meshes = false;
+    for (const auto& p : r.package_paths) lo.package_paths.emplace_back(p);
+    std::optional<std::filesystem::path> act;
+    if (r.actuation) act = *r.actuation;
+    const HandModel hand = load_robot(r.robot, act, lo);
+    MapperOptions mo;
+    if (l.calibration) mo.calibration = *l.calibration;
+    if (grasp) mo.grasp = *grasp;
+    const auto mapper = make_mapper(mapper_name, hand, mo);
+    IntentDetector det({}, l.calibration);
+    std::ofstream out(output);
+    if (!out) throw CsvError(output + ": cannot write");
+    out << "t,mode,held";
+    for (const auto& act_i : hand.actuators) out << ',' << act_i.name;
+    out << '\n';
+    out.precision(10);
+    Eigen::VectorXd cmd = hand.modes[static_cast<size_t>(mapper->hand_mode(ControlMode::kBasic))].ready;
+    int held = 0, unreachable = 0;
+    for (const OperatorSample& s : l.rec.samples) {
+      const IntentState& st = det.update(s);
+      const MapResult res = mapper->map(s, st, cmd);
+      held += res.held ? 1 : 0;
+      unreachable += res.unreachable ? 1 : 0;
+      out << s.t << ',' << to_string(st.mode) << ',' << (res.held ? 1 : 0);
+      for (int i = 0; i < cmd.size(); ++i) out << ',' << cmd[i];
+      out << '\n';
+    }
+    if (!out) throw CsvError(output + ": write failed");
+    const json j = {{"samples", l.rec.samples.size()}, {"held", held}, {"unreachable", unreachable},
+                    {"robot", hand.name}, {"mapper", std::string(mapper->name())}, {"output", output}};
+    if (as_json) std::cout << j.dump() << "\n";
+    else std::cout << "mapped " << l.rec.samples.size() << " samples onto " << hand.name << " with " << mapper->name()
+                   << " -> " << output << " (" << held << " held on bad input, " << unreachable << " IK unreachable)\n";
+    return 0;
+  });
+}
+
+int cmd_simulate_operator(const SimulateArgs& a, bool as_json) {
+  return guarded([&] {
+    const OperatorRanges ranges = ranges_named(a.ranges);
+    if (a.gestures < 1 || a.gestures > 10000) throw std::invalid_argument("--gestures: expected 1..10000");
+    const HandModel human = load_robot("human_hand", std::nullopt, {});
+    Rng rng(a.seed);
+    const std::vector<ControlMode> script = SimulatedOperator::balanced_script(a.gestures, rng);
+    SimulatedOperator op(human, OperatorProfile::draw(a.seed, ranges), script);
+    const std::vector<OperatorSample> samples = op.generate();
+    write_operator_csv(a.output, samples, a.glove);
+    if (a.labels) {
+      std::ofstream lab(*a.labels);
+      if (!lab) throw CsvError(*a.labels + ": cannot write");
+      for (const GestureLabel& g : op.labels())
+        lab << json{{"mode", to_string(g.mode)}, {"t_close", g.t_close}, {"t_onset", g.t_onset}, {"t_closed", g.t_closed},
+                    {"t_open", g.t_open}, {"t_opened", g.t_opened}}.dump()
+            << "\n";
+    }
+    const OperatorProfile& p = op.profile();
+    const json j = {{"samples", samples.size()}, {"duration_s", op.duration()}, {"gestures", op.labels().size()},
+                    {"hand_length_m", p.hand_length_m}, {"rate_hz", p.rate_hz}, {"output", a.output}};
+    if (as_json) std::cout << j.dump() << "\n";
+    else std::cout << "wrote " << samples.size() << " samples (" << op.labels().size() << " gestures, " << std::fixed
+                   << std::setprecision(1) << op.duration() << " s, " << std::setprecision(0) << p.rate_hz << " Hz) to "
+                   << a.output << "\n";
+    return 0;
+  });
+}
+
+int cmd_intent_eval(int operators, unsigned long long first_seed, const std::string& ranges, bool as_json) {
+  return guarded([&] {
+    if (operators < 1 || operators > 10000) throw std::invalid_argument("--operators: expected 1..10000");
+    const HandModel human = load_robot("human_hand", std::nullopt, {});
+    IntentEvaluationOptions o;
+    o.operators = operators;
+    o.first_seed = first_seed;
+    o.ranges = ranges_named(ranges);
+    const IntentEvaluation ev = evaluate_intent(human, o);
+    const char* modes[] = {"basic", "pinch", "scissor", "ring"};
+    json conf = json::object();
+    for (int i = 0; i < kNumGraspModes; ++i) {
+      json row = json::object();
+      for (int j = 0; j < kNumGraspModes; ++j) row[modes[j]] = ev.confusion[static_cast<size_t>(i)][static_cast<size_t>(j)];
+      conf[modes[i]] = row;
+    }
+    auto ms = [](const std::vector<double>& v) {
+      return json{{"p50", 1000 * quantile(v, 0.5)}, {"p95", 1000 * quantile(v, 0.95)}, {"max", 1000 * quantile(v, 1.0)}};
+    };
+    const json j = {{"operators", operators}, {"first_seed", first_seed}, {"ranges", ranges},
+                    {"gestures", ev.real}, {"missed", ev.missed}, {"spurious", ev.spurious},
+                    {"accuracy", ev.accuracy()}, {"confusion", conf},
+                    {"decision_after_start_ms", ms(ev.decision_after_start_s)},
+                    {"decision_after_onset_ms", ms(ev.decision_after_onset_s)},
+                    {"start_error_ms", ms(ev.start_error_s)}, {"end_error_ms", ms(ev.end_error_s)}};
+    if (as_json) {
+      std::cout << j.dump(2) << "\n";
+      return 0;
+    }
+    std::cout << "Simulated operators " << first_seed << ".." << first_seed + static_cast<unsigned long long>(operators) - 1
+              << " (" << ranges << " ranges): " << ev.real << " gestures, " << ev.missed << " missed, " << ev.spurious
+              << " spurious\n\n| true \\ predicted | basic | pinch | scissor | ring |\n|---|---|---|---|---|\n";
+    for (int i = 0; i < kNumGraspModes; ++i) {
+      int n = 0;
+      for (int v : ev.confusion[static_cast<size_t>(i)]) n += v;
+      std::cout << "| " << modes[i];
+      for (int k = 0; k < kNumGraspModes; ++k)
+        std::cout << " | " << std::fixed << std::setprecision(1)
+                  << (n ? 100.0 * ev.confusion[static_cast<size_t>(i)][static_cast<size_t>(k)] / n : 0.0);
+      std::cout << " |\n";
+    }
+    std::cout << "\noverall " << std::setprecision(1) << 100 * ev.accuracy() << " % (seed 001 Table 2: 94.7 %)\n"
+              << "mode decided after the detected start: p50 " << std::setprecision(0) << j["decision_after_start_ms"]["p50"].get<double>()
+              << " ms, p95 " << j["decision_after_start_ms"]["p95"].get<double>() << " ms; after the kinematic onset: p50 "
+              << j["decision_after_onset_ms"]["p50"].get<double>() << " ms, p95 " << j["decision_after_onset_ms"]["p95"].get<double>()
+              << " ms\n";
+    return 0;
+  });
+}
+
+}  // namespace telegrasp::cli

@@ -1,0 +1,31 @@
+// Data-glove joint angles → fingertip positions through the human-hand model (seed 000 eq. 3 DH),
+// scaled to the operator's hand length. Fingertips come out in the human hand's base frame (the
+// glove's wrist), which then plays the role of the device frame D.
+#pragma once
+
+#include <array>
+#include <memory>
+
+#include "intent/operator_sample.hpp"
+#include "kinematics/kinematics.hpp"
+#include "model/hand_model.hpp"
+
+namespace telegrasp {
+
+class GloveFk {
+ public:
+  /// human_hand: the human-hand model (already scaled to the operator). Throws ModelError when it lacks
+  /// the five fingertips or the 20 glove joints.
+  explicit GloveFk(const HandModel& human_hand);
+  /// Fills s.p_D for all five fingers from s.glove_q (joint values clamped to the model's limits).
+  /// Returns false (s untouched) when s has no glove data or a joint is not finite. Allocation-free.
+  bool apply(OperatorSample& s);
+
+ private:
+  const HandModel* model_;
+  KinematicsData data_;
+  Eigen::VectorXd a_;
+  std::array<int, kNumOperatorFingers> tip_{};
+};
+
+}  // namespace telegrasp
