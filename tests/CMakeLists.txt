@@ -4,7 +4,7 @@ include(GoogleTest)
 # Test support: a small xacro subset expander (to read the upstream reference descriptions) and paths.
 add_library(telegrasp_test_support STATIC support/mini_xacro.cpp support/test_paths.cpp support/reference_models.cpp)
 target_include_directories(telegrasp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(telegrasp_test_support PUBLIC telegrasp::kinematics tinyxml2::tinyxml2 urdfdom::urdfdom_model
+target_link_libraries(telegrasp_test_support PUBLIC telegrasp::mapping tinyxml2::tinyxml2 urdfdom::urdfdom_model
                                               PRIVATE telegrasp::warnings)
 target_compile_definitions(telegrasp_test_support PUBLIC
   TELEGRASP_TEST_SHARED_DIR="${TELEGRASP_SHARED_DIR}"
@@ -24,6 +24,8 @@ telegrasp_test(jacobian_test kinematics/jacobian_test.cpp)
 telegrasp_test(ik_test kinematics/ik_test.cpp)
 telegrasp_test(kinematics_no_alloc_test kinematics/no_alloc_test.cpp)
 telegrasp_test(robotiq_linear_map_test kinematics/robotiq_linear_map_test.cpp)
+telegrasp_test(grasp_metrics_test intent/grasp_metrics_test.cpp)
+telegrasp_test(intent_detector_test intent/intent_detector_test.cpp)
 telegrasp_test(telegrasp_cli_test cli/telegrasp_cli_test.cpp)
 add_dependencies(telegrasp_cli_test telegrasp)
 target_link_libraries(telegrasp_cli_test PRIVATE nlohmann_json::nlohmann_json)

@@ -19,8 +19,11 @@ inline constexpr int kNumGloveJoints = 20;  ///< human_hand actuators: 5 fingers
 const char* operator_finger_name(int finger);
 
 struct OperatorSample {
+  OperatorSample() {
+    for (auto& p : p_D) p.setZero();
+  }
   double t = 0.0;                                       ///< s, strictly increasing along a stream
-  std::array<Eigen::Vector3d, kNumOperatorFingers> p_D{};  ///< fingertip positions in D (m)
+  std::array<Eigen::Vector3d, kNumOperatorFingers> p_D;  ///< fingertip positions in D (m)
   std::uint8_t fingers = 0;                             ///< bit f set: p_D[f] is present
   bool has_glove = false;                               ///< glove_q holds joint angles
   std::array<double, kNumGloveJoints> glove_q{};        ///< rad, human_hand actuator order
