@@ -11,6 +11,7 @@
 #include "kinematics/ik.hpp"
 #include "kinematics/kinematics.hpp"
 #include "model/loader.hpp"
+#include "latency.hpp"
 
 namespace telegrasp {
 namespace {
@@ -33,33 +34,6 @@ std::vector<Eigen::VectorXd> samples(const HandModel& m, unsigned seed) {
     out.push_back(a);
   }
   return out;
-}
-
-// Records per-call latency percentiles as counters (p50, p99, max in ns).
-class Latency {
- public:
-  void add(double ns) { ns_.push_back(ns); }
-  void report(benchmark::State& state) {
-    if (ns_.empty()) return;
-    std::sort(ns_.begin(), ns_.end());
-    auto at = [&](double q) { return ns_[std::min(ns_.size() - 1, static_cast<size_t>(q * ns_.size()))]; };
-    state.counters["p50_ns"] = at(0.50);
-    state.counters["p99_ns"] = at(0.99);
-    state.counters["max_ns"] = ns_.back();
-  }
-
- private:
-  std::vector<double> ns_;
-};
-
-template <class F>
-void timed(benchmark::State& state, Latency& lat, F&& f) {
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    lat.add(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count());
-  }
-  lat.report(state);
 }
 
 void BM_ForwardKinematicsAllFrames(benchmark::State& state, const std::string& name) {

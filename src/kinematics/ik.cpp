@@ -127,7 +127,8 @@ double FingerIk::refine(const Eigen::Vector3d& t, double& x, double lo, double h
       tip_in_base(xn, pn, &dn);
       const double cn = (pn - t).squaredNorm();
       if (cn < cost) {
-        improved = std::abs(xn - x) > 1e-12 * (a_max_ - a_min_);
+        // Converged (the nearest point of an unreachable target, or a reached one) once steps vanish.
+        improved = std::abs(xn - x) > 1e-9 * (a_max_ - a_min_);
         x = xn;
         p = pn;
         d = dn;
@@ -174,7 +175,10 @@ IkResult FingerIk::solve(const Eigen::Vector3d& p_BF_target, Eigen::Ref<Eigen::V
   int it = 0;
   double x = x0;
   double cost = refine(t, x, std::max(a_min_, x0 - step_), std::min(a_max_, x0 + step_), tol2, options.max_iterations, it);
-  if (cost > options.tolerance_m * options.tolerance_m) {
+  Eigen::Vector3d p_end, d_end;
+  tip_in_base(x, p_end, &d_end);
+  const bool flat = !(d_end.squaredNorm() > 1e-18);
+  if (cost > options.tolerance_m * options.tolerance_m && (flat || x <= a_min_ || x >= a_max_)) {
     // Stalled: on a flat stretch (every joint of the chain at a limit, e.g. a Robotiq finger below ~6 or
     // above 240 counts) Gauss–Newton has no direction. Restart from the first table samples on either side
     // where the tip has moved, bracketing the end of the stretch.
@@ -283,9 +287,14 @@ double HandIk::run(std::span<const IkTarget> targets, Eigen::VectorXd& a, const 
       for (size_t k = 0; k < targets.size(); ++k) c += (data_.p_BF[targets[k].fingertip] - targets[k].p_BF).squaredNorm();
       if (c < cost) {
         a = a_try_;
+        const double previous = cost;
         cost = evaluate(targets, a, true);
         lambda = std::max(lambda * 0.2, 1e-12);
         accepted = true;
+        if (previous - cost < options.stall * previous) {  // stationary: the nearest reachable point
+          evaluate(targets, a, false);
+          return max_error();
+        }
       } else {
         lambda *= 5.0;
       }
@@ -317,7 +326,7 @@ IkResult HandIk::solve(std::span<const IkTarget> targets, Eigen::Ref<Eigen::Vect
   double best = std::numeric_limits<double>::infinity();
   int iterations = 0;
   // Starts: the caller's seed, then home, mid-range, and the quarter points (free actuators only).
-  for (int s = 0; s < 5 && best > options.tolerance_m; ++s) {
+  for (int s = 0; s < std::clamp(options.starts, 1, 5) && best > options.tolerance_m; ++s) {
     a_try_ = start_;
     for (int i = 0; i < na; ++i) {
       if (!active_[i]) continue;

@@ -42,6 +42,9 @@ struct IkResult {
 struct IkOptions {
   double tolerance_m = 1e-5;  ///< a target counts as reached within this distance
   int max_iterations = 60;    ///< per start
+  int starts = 5;             ///< HandIk: the caller's seed, then home, mid-range and quarter points (1 = seed only,
+                              ///< for tracking a continuous stream from the previous solution)
+  double stall = 1e-6;        ///< HandIk: stop when an accepted step lowers the cost by less than this fraction
 };
 
 class FingerIk {

@@ -44,7 +44,9 @@ namespace telegrasp {
 struct MapperOptions {
   OperatorCalibration calibration = typical_calibration();
   std::string grasp;  ///< pose mapper: use this grasp's pose in every mode (empty: default per mode)
-  IkOptions ik{2e-4, 30};
+  /// Targets within 0.5 mm count as reached; one warm start from the previous command (the stream is
+  /// continuous), at most 15 iterations, stop when a step gains less than 0.1 %.
+  IkOptions ik{5e-4, 15, 1, 1e-3};
   SampleGuard::Options guard{};
 };
 

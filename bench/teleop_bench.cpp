@@ -1,0 +1,82 @@
+// Per-sample cost of the teleoperation core: intent detection + mapping + IK, one operator sample in,
+// one actuator command out (issue 3 targets on this machine: ≤ 5 µs Robotiq, ≤ 20 µs SVH median).
+// The samples are a simulated operator's recording (12 gestures of all four modes at its own rate),
+// replayed in a loop, so every mode, the Halt phases and the IK's warm starts are all represented.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "intent/intent_detector.hpp"
+#include "intent/simulated_operator.hpp"
+#include "latency.hpp"
+#include "mapping/mapper.hpp"
+#include "model/loader.hpp"
+
+namespace telegrasp {
+namespace {
+
+HandModel load(const std::string& name) {
+  LoadOptions lo;
+  lo.load_meshes = false;
+  return load_hand(std::filesystem::path(TELEGRASP_BENCH_ROBOTS_DIR) / name / "actuation.yaml", lo);
+}
+
+const std::vector<OperatorSample>& recording() {
+  static const std::vector<OperatorSample> samples = [] {
+    const HandModel human = load("human_hand");
+    Rng rng(7);
+    SimulatedOperator op(human, OperatorProfile::draw(7), SimulatedOperator::balanced_script(12, rng));
+    return op.generate();
+  }();
+  return samples;
+}
+
+void BM_IntentMapIk(benchmark::State& state, const std::string& robot, const std::string& mapper_name) {
+  const HandModel hand = load(robot);
+  const auto& samples = recording();
+  auto mapper = make_mapper(mapper_name, hand);
+  IntentDetector det;
+  Eigen::VectorXd a = hand.home_actuators();
+  size_t k = 0;
+  double t_offset = 0.0;
+  Latency lat;
+  timed(state, lat, [&] {
+    if (k == samples.size()) {  // loop the recording with time moving on
+      k = 0;
+      t_offset += samples.back().t + 0.01;
+    }
+    OperatorSample s = samples[k++];
+    s.t += t_offset;
+    const IntentState& st = det.update(s);
+    benchmark::DoNotOptimize(mapper->map(s, st, a));
+    benchmark::DoNotOptimize(a.data());
+  });
+}
+
+void BM_IntentOnly(benchmark::State& state) {
+  const auto& samples = recording();
+  IntentDetector det;
+  size_t k = 0;
+  double t_offset = 0.0;
+  Latency lat;
+  timed(state, lat, [&] {
+    if (k == samples.size()) {
+      k = 0;
+      t_offset += samples.back().t + 0.01;
+    }
+    OperatorSample s = samples[k++];
+    s.t += t_offset;
+    benchmark::DoNotOptimize(det.update(s).area_rate);
+  });
+}
+
+BENCHMARK(BM_IntentOnly);
+BENCHMARK_CAPTURE(BM_IntentMapIk, robotiq_contact_sphere, std::string("robotiq_3f"), std::string("contact_sphere"));
+BENCHMARK_CAPTURE(BM_IntentMapIk, svh_contact_sphere, std::string("schunk_svh"), std::string("contact_sphere"));
+BENCHMARK_CAPTURE(BM_IntentMapIk, robotiq_joint, std::string("robotiq_3f"), std::string("joint"));
+BENCHMARK_CAPTURE(BM_IntentMapIk, robotiq_pose, std::string("robotiq_3f"), std::string("pose"));
+
+}  // namespace
+}  // namespace telegrasp
+
+BENCHMARK_MAIN();

@@ -1,0 +1,76 @@
+// The per-sample path (intent detector + mapper + IK) allocates nothing after set-up: counted by
+// replacing global operator new.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <random>
+
+#include "intent/intent_detector.hpp"
+#include "intent/simulated_operator.hpp"
+#include "mapping/mapper.hpp"
+#include "support/test_paths.hpp"
+
+// The replacement new/delete pair is malloc/free throughout; GCC 12 cannot see that across the pair.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+namespace {
+std::atomic<long> g_allocations{0};
+std::atomic<bool> g_counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace telegrasp {
+namespace {
+
+struct CountAllocations {
+  CountAllocations() {
+    g_allocations = 0;
+    g_counting = true;
+  }
+  ~CountAllocations() { g_counting = false; }
+};
+
+TEST(TeleopNoAlloc, DetectorAndMappersPerSample) {
+  const HandModel human = test::bundled("human_hand");
+  Rng rng(4);
+  SimulatedOperator op(human, OperatorProfile::draw(4), SimulatedOperator::balanced_script(8, rng));
+  std::vector<OperatorSample> samples = op.generate();
+  // Sprinkle bad samples: the rejection path must not allocate either.
+  for (size_t i = 7; i < samples.size(); i += 97) samples[i].p_D[kThumb].x() = NAN;
+  for (const char* robot : {"robotiq_3f", "schunk_svh"}) {
+    const HandModel hand = test::bundled(robot);
+    for (const char* name : {"contact_sphere", "joint", "pose"}) {
+      IntentDetector det;
+      auto mapper = make_mapper(name, hand);
+      Eigen::VectorXd a = hand.home_actuators();
+      int grasps = 0;
+      long allocations = 0;
+      {
+        CountAllocations count;
+        for (const OperatorSample& s : samples) {
+          const IntentState& st = det.update(s);
+          grasps += st.event.kind == IntentEvent::Kind::kGraspStart ? 1 : 0;
+          (void)mapper->map(s, st, a);
+        }
+        allocations = g_allocations.load();
+      }
+      EXPECT_EQ(allocations, 0) << robot << " " << name;
+      EXPECT_GE(grasps, 6) << robot << " " << name;  // the loop really ran through grasps and modes
+    }
+  }
+}
+
+}  // namespace
+}  // namespace telegrasp
