@@ -3,12 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "geometry/min_sphere.hpp"
 #include "intent/grasp_metrics.hpp"
 #include "intent/grasp_taxonomy.hpp"
 #include "intent/line_fit_differentiator.hpp"
+#include "support/test_paths.hpp"
+
+#include <fstream>
+#include <sstream>
 
 #include <Eigen/Geometry>
 
@@ -163,6 +168,32 @@ TEST(GraspTaxonomy, TwelveGraspsInTableOneWithModes) {
   EXPECT_EQ(closing_metric(ControlMode::kRing), 3);
   EXPECT_EQ(parse_control_mode("ring"), ControlMode::kRing);
   EXPECT_FALSE(parse_control_mode("wide").has_value());
+}
+
+// Table 1's grasps carry the Feix (and, where there is one, Cutkosky) numbers whose names they are.
+TEST(GraspTaxonomy, NamesAndNumbersAgreeWithTheReferenceTaxonomies) {
+  TELEGRASP_REQUIRE_SHARED(shared);
+  const auto path = shared / "reference/taxonomy/feix2016_grasp_taxonomy.csv";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " absent";
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);  // header: feix_id,name,type,opposition,thumb,vf1,vf2,vf3,cutkosky_id,...
+  std::map<int, std::pair<std::string, std::string>> feix;  // id → snake name, cutkosky id
+  while (std::getline(in, line)) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+    if (c.size() < 9) continue;
+    std::string snake;
+    for (char ch : c[1]) snake += (ch == ' ' || ch == '-') ? '_' : static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    feix[std::stoi(c[0])] = {snake, c[8]};
+  }
+  ASSERT_EQ(feix.size(), 33u);
+  for (const auto& g : grasp_table()) {
+    ASSERT_TRUE(feix.count(g.feix_id)) << g.name;
+    EXPECT_EQ(feix[g.feix_id].first, g.name) << "Feix #" << g.feix_id;
+    EXPECT_EQ(feix[g.feix_id].second, g.cutkosky_id ? std::to_string(g.cutkosky_id) : std::string()) << g.name;
+  }
 }
 
 }  // namespace
