@@ -316,7 +316,12 @@ int cmd_tour(bool as_json) {
                   << std::defaultfloat;
       }
     }
-    if (as_json) std::cout << out.dump(2) << "\n";
+    if (as_json) {
+      out["operator"] = json::parse(teleop_tour(true));
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << teleop_tour(false);
+    }
     return 0;
   });
 }

@@ -21,6 +21,9 @@ int cmd_fk(const RobotArgs& robot, const std::optional<std::string>& actuators,
 int cmd_ik(const RobotArgs& robot, const std::vector<std::string>& fingertips, const std::optional<std::string>& mode,
            const std::optional<std::string>& seed, double tolerance_m, bool json);
 int cmd_tour(bool json);
+/// The intent and mapping part of the tour: a simulated operator's gestures, detected and mapped onto
+/// the Robotiq and the SVH. Returns the text to print, or a JSON document when json.
+std::string teleop_tour(bool json);
 
 struct StreamArgs {
   std::string input;                       ///< operator CSV

@@ -1,4 +1,5 @@
 // Commands of the intent and mapping core: detect, calibrate, map, simulate-operator, intent-eval.
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -69,6 +70,60 @@ int guarded(const std::function<int()>& body) {
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 }  // namespace
+
+std::string teleop_tour(bool as_json) {
+  const HandModel human = load_robot("human_hand", std::nullopt, {});
+  const std::vector<ControlMode> script{ControlMode::kBasic, ControlMode::kPinch, ControlMode::kScissor, ControlMode::kRing,
+                                        ControlMode::kRing,  ControlMode::kBasic, ControlMode::kScissor, ControlMode::kPinch};
+  SimulatedOperator op(human, OperatorProfile::draw(1), script);
+  const std::vector<OperatorSample> samples = op.generate();
+  json j = {{"samples", samples.size()}, {"rate_hz", op.profile().rate_hz}, {"script", json::array()},
+            {"detected", json::array()}, {"mapped", json::object()}};
+  for (ControlMode m : script) j["script"].push_back(to_string(m));
+  std::ostringstream text;
+  text << "== simulated operator: " << script.size() << " gestures, " << samples.size() << " samples at "
+       << std::fixed << std::setprecision(0) << op.profile().rate_hz << " Hz (hand " << std::setprecision(3)
+       << op.profile().hand_length_m << " m)\n";
+  for (const char* robot : {"robotiq_3f", "schunk_svh"}) {
+    LoadOptions lo;
+    lo.load_meshes = false;
+    const HandModel hand = load_robot(robot, std::nullopt, lo);
+    IntentDetector det;
+    auto mapper = make_mapper("contact_sphere", hand);
+    Eigen::VectorXd a = hand.modes[static_cast<size_t>(mapper->hand_mode(ControlMode::kBasic))].ready;
+    Eigen::VectorXd lo_a = Eigen::VectorXd::Constant(a.size(), INFINITY), hi_a = -lo_a;
+    std::vector<std::string> detected;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const OperatorSample& s : samples) {
+      const IntentState& st = det.update(s);
+      if (st.event.kind == IntentEvent::Kind::kGraspStart) detected.emplace_back(to_string(st.event.mode));
+      (void)mapper->map(s, st, a);
+      lo_a = lo_a.cwiseMin(a);
+      hi_a = hi_a.cwiseMax(a);
+    }
+    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
+                      static_cast<double>(samples.size());
+    if (j["detected"].empty())
+      for (const auto& d : detected) j["detected"].push_back(d);
+    json ranges = json::object();
+    for (int i = 0; i < hand.num_actuators(); ++i) ranges[hand.actuators[static_cast<size_t>(i)].name] = {lo_a[i], hi_a[i]};
+    j["mapped"][robot] = {{"actuator_ranges", ranges}, {"mean_us_per_sample", us}};
+    if (std::string(robot) == "robotiq_3f") {
+      int agree = 0;
+      for (size_t k = 0; k < std::min(detected.size(), script.size()); ++k) agree += detected[k] == to_string(script[k]);
+      text << "   detected " << detected.size() << " grasps, " << agree << " in the scripted mode:";
+      for (const auto& d : detected) text << " " << d;
+      text << "\n";
+    }
+    text << "   mapped onto " << robot << " (contact sphere + IK, " << std::setprecision(1) << us
+         << " us/sample incl. detection); actuator ranges used:";
+    for (int i = 0; i < hand.num_actuators(); ++i)
+      text << " " << hand.actuators[static_cast<size_t>(i)].name << "=[" << std::setprecision(hand.actuators[static_cast<size_t>(i)].unit == "counts" ? 0 : 2)
+           << lo_a[i] << "," << hi_a[i] << "]";
+    text << "\n";
+  }
+  return as_json ? j.dump() : text.str();
+}
 
 int cmd_detect(const StreamArgs& a, bool as_json) {
   return guarded([&] {

@@ -1,23 +1,32 @@
 // Grasp intent detection (seed 001 §3.1–3.2): segmentation of the operator's grasps from the area of
 // the thumb–index–middle triangle, and the choice of control mode at grasp start.
 //
-// Per sample (allocation-free, never throws):
+// Per sample (allocation-free, never throws; docs/intent.md has the derivations and measurements):
 //  1. Reject bad samples (SampleGuard: NaN, time going backwards, corrupt positions, jumps); the state
 //     of the last good sample is held and the fault reported.
-//  2. Distances d0..d3 and the area A (eq. 1, 3), through a 100 ms line-fit low-pass differentiator
-//     (LineFitDifferentiator: exact time stamps, so jitter and dropped samples are handled).
-//  3. Normalisation (eq. 2) with the operator's ranges: from --calibration, or — without one — from
-//     typical hand dimensions that adapt online: every range widens to cover the smoothed values seen,
-//     and after the first complete grasp (start and end seen) each range is replaced by the span
-//     observed so far, provided that span is at least 30 % of the typical one (so a hand much smaller
-//     or larger than typical gets its own scale from its second grasp on).
-//  4. Segmentation on the normalised area rate r = dÂ/dt (1/s): in Halt, a candidate start is set
-//     where r crosses zero going negative; it becomes a grasp start (reported at the crossing time)
-//     once −r ≥ start_threshold (0.4 /s, the seed's value) and Â has fallen by start_hysteresis since
-//     the crossing; it is dropped if r rises above +cancel_rate first. The end is the mirror image.
-//     The hysteresis on Â is what keeps the wiggles of a still hand from ending or starting grasps.
-//  5. At the start, the mode from the finger motion between the crossing and the decision (the
-//     normalised fall of each distance, classify_gesture()).
+//  2. Distances d0..d3 (eq. 1, p_c the midpoint of index and middle) through a 100 ms line-fit
+//     low-pass differentiator (LineFitDifferentiator: exact time stamps, so jitter and dropped samples
+//     change the noise, not the answer).
+//  3. Normalisation (eq. 2) with the operator's ranges: from a calibration, or from typical hand
+//     dimensions that adapt online (each range widens to the smoothed values seen; after the first
+//     complete grasp each range becomes the span seen so far if that span is ≥ 30 % of the typical one).
+//  4. The area A is Heron's formula (eq. 3) on the normalised distances d̂1, d̂2, d̂3 (clamped to [0, 1]),
+//     the reading under which the seed's threshold "0.4" is in normalised units. (On metric distances
+//     the triangle first grows in a Ring gesture, since the index stays out while the middle leaves
+//     it; on normalised ones it falls.) Rates and hysteresis are in units of the operator's open-hand
+//     area Â_open (initially the area of d̂ = (0.3, 1, 1), then following the areas grasps start from).
+//  5. Segmentation: in Halt, a grasp starts at the last zero crossing of dA/dt going negative, once
+//     −dÂ/dt ≥ start_threshold (0.4 /s) and Â has fallen start_hysteresis below its largest value since
+//     the hand last opened briskly. It ends at the last zero crossing going positive once
+//     dÂ/dt ≥ end_threshold, Â has risen end_hysteresis above its least value since the hand last closed
+//     briskly, and the mode's own closing distance (d0, d1 or d3) has reopened end_signal_rise of its
+//     depth. After an end, Halt re-arms only when the hand has stopped opening (every rate below
+//     settle_rate for settle_s): these hystereses are what keep a still hand's wiggles, and the bulges
+//     of the normalised triangle while a hand opens, from ending or starting grasps.
+//  6. The mode, from the finger motion between the crossing and the decision (classify_gesture on the
+//     relative fall of each distance), decided once some distance has fallen by decide_fall or
+//     decide_wait_s after the start was confirmed; a "start" whose thumb distances all grow (opening)
+//     or whose fingers hardly moved is dropped.
 #pragma once
 
 #include <array>
@@ -33,10 +42,11 @@ namespace telegrasp {
 
 struct IntentOptions {
   double window_s = 0.1;           ///< differentiator window (s), seed 001: 100 ms
-  double start_threshold = 0.4;    ///< −dÂ/dt (1/s) that confirms a start
+  // Â is the normalised-distance triangle area in units of the operator's open-hand area.
+  double start_threshold = 0.4;    ///< −dÂ/dt (1/s) that confirms a start (seed 001: 0.4)
   double end_threshold = 0.4;      ///< +dÂ/dt (1/s) that confirms an end
-  double start_hysteresis = 0.05;  ///< fall of Â since the zero crossing needed to confirm a start
-  double end_hysteresis = 0.15;    ///< rise of Â since the zero crossing needed to confirm an end
+  double start_hysteresis = 0.05;  ///< fall of Â below its baseline (largest since the hand last opened) for a start
+  double end_hysteresis = 0.15;    ///< rise of Â above its baseline (least since the hand last closed) for an end
   double end_signal_rise = 0.10;   ///< and the mode's closing distance (d0/d1/d3) must have reopened this
                                    ///< fraction of the way from its least value back to its value at the start
   double reset_rate = 0.3;         ///< |dÂ/dt| (1/s) in the opposite direction that resets the hysteresis baseline
@@ -88,9 +98,9 @@ struct IntentState {
   ControlMode mode = ControlMode::kHalt;        ///< kHalt between grasps
   ControlMode grasp_mode = ControlMode::kBasic; ///< mode of the current or last grasp (mapping follows it)
   GraspMetrics metrics{};                       ///< raw, m / m²
-  GraspMetrics smoothed{};                      ///< the differentiator's line at the newest sample
-  std::array<double, kNumGraspDistances> d_hat{};  ///< normalised, eq. 2 (may leave [0, 1] slightly)
-  double area_hat = 0.0;
+  GraspMetrics smoothed{};                      ///< d: the differentiator's line at the newest sample; area: raw
+  std::array<double, kNumGraspDistances> d_hat{};  ///< smoothed and normalised (eq. 2), clamped to [0, 1]
+  double area_hat = 0.0;    ///< Â: Heron on d̂1..d̂3, in units of the open-hand area
   double area_rate = 0.0;   ///< dÂ/dt (1/s)
   double closure = 0.0;     ///< 1 − d̂ of grasp_mode's closing distance, clamped to [0, 1]
   bool ready = false;       ///< the differentiator window has filled
