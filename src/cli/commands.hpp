@@ -33,7 +33,7 @@ struct StreamArgs {
 int cmd_detect(const StreamArgs& in, bool json);
 int cmd_calibrate(const StreamArgs& in, const std::string& output, const std::string& operator_name, bool json);
 int cmd_map(const StreamArgs& in, const RobotArgs& robot, const std::string& mapper, const std::optional<std::string>& grasp,
-            const std::string& output, bool json);
+            const std::string& output, bool with_flags, bool json);
 struct SimulateArgs {
   unsigned long long seed = 1;
   int gestures = 12;

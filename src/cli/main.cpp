@@ -97,8 +97,8 @@ int main(int argc, char** argv) {
   std::string map_mapper = "contact_sphere", map_out;
   std::optional<std::string> map_grasp;
   auto* map = app.add_subcommand("map",
-                                 "Map an operator recording onto a hand: per sample time, mode, held flag and actuator "
-                                 "commands in the hand's units (Robotiq counts, SVH rad)");
+                                 "Map an operator recording onto a hand: per sample time, mode and the actuator commands "
+                                 "in the hand's units (Robotiq counts, SVH rad)");
   add_stream(map, map_in, true);
   add_robot_options(map, map_robot);
   map->add_option("--mapper", map_mapper,
@@ -106,7 +106,13 @@ int main(int argc, char** argv) {
                   "joint (glove joints through the hand's joint_mapping) or pose (a predefined pose per grasp)")
       ->check(CLI::IsMember({"contact_sphere", "joint", "pose"}));
   map->add_option("--grasp", map_grasp, "Pose mapper: the taxonomy grasp to use in every mode (default: one per mode)");
-  map->add_option("--output", map_out, "Output CSV")->required();
+  map->add_option("--output", map_out,
+                  "Output CSV: per sample t (s), mode, then the actuator commands in the hand's actuator order")
+      ->required();
+  bool map_flags = false;
+  map->add_flag("--flags", map_flags,
+                "Append columns held (1: bad input, previous command kept) and unreachable (1: IK gave the nearest "
+                "reachable pose)");
   map->add_flag("--json", json, "Print only a JSON summary on stdout");
 
   telegrasp::cli::SimulateArgs sim;
@@ -152,7 +158,7 @@ int main(int argc, char** argv) {
     if (ik->parsed()) return telegrasp::cli::cmd_ik(ik_robot, ik_tips, ik_mode, ik_seed, ik_tol, json);
     if (detect->parsed()) return telegrasp::cli::cmd_detect(det_in, json);
     if (calibrate->parsed()) return telegrasp::cli::cmd_calibrate(cal_in, cal_out, cal_name, json);
-    if (map->parsed()) return telegrasp::cli::cmd_map(map_in, map_robot, map_mapper, map_grasp, map_out, json);
+    if (map->parsed()) return telegrasp::cli::cmd_map(map_in, map_robot, map_mapper, map_grasp, map_out, map_flags, json);
     if (simulate->parsed()) return telegrasp::cli::cmd_simulate_operator(sim, json);
     if (intent_eval->parsed()) return telegrasp::cli::cmd_intent_eval(eval_ops, eval_seed, eval_ranges, json);
     return telegrasp::cli::cmd_tour(json);

@@ -175,7 +175,7 @@ int cmd_calibrate(const StreamArgs& a, const std::string& output, const std::str
 }
 
 int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_name, const std::optional<std::string>& grasp,
-            const std::string& output, bool as_json) {
+            const std::string& output, bool with_flags, bool as_json) {
   return guarded([&] {
     const Loaded l = load_stream(a);
     LoadOptions lo;
@@ -192,8 +192,9 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
     IntentDetector det({}, l.calibration);
     std::ofstream out(output);
     if (!out) throw CsvError(output + ": cannot write");
-    out << "t,mode,held";
+    out << "t,mode";
     for (const auto& act_i : hand.actuators) out << ',' << act_i.name;
+    if (with_flags) out << ",held,unreachable";
     out << '\n';
     out.precision(10);
     Eigen::VectorXd cmd = hand.modes[static_cast<size_t>(mapper->hand_mode(ControlMode::kBasic))].ready;
@@ -203,8 +204,9 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
       const MapResult res = mapper->map(s, st, cmd);
       held += res.held ? 1 : 0;
       unreachable += res.unreachable ? 1 : 0;
-      out << s.t << ',' << to_string(st.mode) << ',' << (res.held ? 1 : 0);
+      out << s.t << ',' << to_string(st.mode);
       for (int i = 0; i < cmd.size(); ++i) out << ',' << cmd[i];
+      if (with_flags) out << ',' << (res.held ? 1 : 0) << ',' << (res.unreachable ? 1 : 0);
       out << '\n';
     }
     if (!out) throw CsvError(output + ": write failed");

@@ -83,7 +83,11 @@ TEST(TeleopCli, SimulateDetectCalibrateMap) {
       std::ifstream in(out);
       std::string header;
       std::getline(in, header);
-      EXPECT_EQ(header.rfind("t,mode,held,", 0), 0u) << header;
+      EXPECT_EQ(header, std::string("t,mode,") + (std::string(robot) == "robotiq_3f"
+                                                       ? "finger_a,finger_b,finger_c,scissor"
+                                                       : "Thumb_Flexion,Thumb_Opposition,Index_Finger_Distal,"
+                                                         "Index_Finger_Proximal,Middle_Finger_Distal,"
+                                                         "Middle_Finger_Proximal,Ring_Finger,Pinky,Finger_Spread"));
       int rows = 0, modes_seen = 0;
       std::set<std::string> modes;
       for (std::string line; std::getline(in, line); ++rows) {
