@@ -6,3 +6,7 @@ target_compile_definitions(kinematics_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="
 add_executable(teleop_bench teleop_bench.cpp)
 target_link_libraries(teleop_bench PRIVATE telegrasp::mapping benchmark::benchmark telegrasp::warnings)
 target_compile_definitions(teleop_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
+
+add_executable(collision_bench collision_bench.cpp)
+target_link_libraries(collision_bench PRIVATE telegrasp::collision benchmark::benchmark telegrasp::warnings)
+target_compile_definitions(collision_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")

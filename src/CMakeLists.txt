@@ -43,6 +43,13 @@ add_library(telegrasp_mapping
 add_library(telegrasp::mapping ALIAS telegrasp_mapping)
 target_link_libraries(telegrasp_mapping PUBLIC telegrasp::intent PRIVATE telegrasp::warnings)
 
+# ---- telegrasp::collision: FCL checks, allowed-collision matrix, continuous step check ----
+add_library(telegrasp_collision
+  collision/collision_checker.cpp
+)
+add_library(telegrasp::collision ALIAS telegrasp_collision)
+target_link_libraries(telegrasp_collision PUBLIC telegrasp::kinematics PRIVATE telegrasp::dep_fcl telegrasp::warnings)
+
 # ---- telegrasp: the command line ----
 add_executable(telegrasp
   cli/main.cpp

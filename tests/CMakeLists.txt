@@ -2,10 +2,11 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Test support: a small xacro subset expander (to read the upstream reference descriptions) and paths.
-add_library(telegrasp_test_support STATIC support/mini_xacro.cpp support/test_paths.cpp support/reference_models.cpp)
+add_library(telegrasp_test_support STATIC support/mini_xacro.cpp support/test_paths.cpp support/reference_models.cpp
+            support/reference_collision.cpp)
 target_include_directories(telegrasp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(telegrasp_test_support PUBLIC telegrasp::mapping tinyxml2::tinyxml2 urdfdom::urdfdom_model
-                                              PRIVATE telegrasp::warnings)
+target_link_libraries(telegrasp_test_support PUBLIC telegrasp::mapping telegrasp::collision tinyxml2::tinyxml2
+                                              urdfdom::urdfdom_model PRIVATE telegrasp::dep_fcl telegrasp::warnings)
 target_compile_definitions(telegrasp_test_support PUBLIC
   TELEGRASP_TEST_SHARED_DIR="${TELEGRASP_SHARED_DIR}"
   TELEGRASP_TEST_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}"
@@ -28,9 +29,14 @@ telegrasp_test(grasp_metrics_test intent/grasp_metrics_test.cpp)
 telegrasp_test(intent_detector_test intent/intent_detector_test.cpp)
 telegrasp_test(mapper_test mapping/mapper_test.cpp)
 telegrasp_test(teleop_no_alloc_test mapping/teleop_no_alloc_test.cpp)
+telegrasp_test(collision_conservative_test collision/conservative_test.cpp)
 telegrasp_test(telegrasp_cli_test cli/telegrasp_cli_test.cpp)
 add_dependencies(telegrasp_cli_test telegrasp)
 target_link_libraries(telegrasp_cli_test PRIVATE nlohmann_json::nlohmann_json)
 telegrasp_test(teleop_cli_test cli/teleop_cli_test.cpp)
 add_dependencies(teleop_cli_test telegrasp)
 target_link_libraries(teleop_cli_test PRIVATE nlohmann_json::nlohmann_json)
+
+# Tool (not a test): fits collision boxes around the upstream meshes for the bundled URDFs.
+add_executable(fit_collision_boxes tools/fit_collision_boxes.cpp)
+target_link_libraries(fit_collision_boxes PRIVATE telegrasp_test_support telegrasp::warnings)

@@ -3,101 +3,199 @@
      Link and joint names, origins, axes and limits follow the ROS-Industrial articulated description
      (robotiq_3f_gripper_visualization, kinetic-devel) so that ROS data lines up.
      Physical finger A = finger_middle (the "thumb", fixed to the palm), B = finger_2, C = finger_1.
-     Collision geometry: capsules (a cylinder in a <collision name="capsule...">, plus hemispherical
-     caps, see robots/README.md) and boxes fitted to cover the upstream collision meshes; coverage and
-     excess volume are measured in tests/model/collision_coverage_test.cpp and listed in robots/README.md.
+     Collision geometry: oriented boxes fitted around the upstream collision meshes (each link's mesh cut
+     into up to four slabs along its longest axis, one box per slab, inflated 0.2 mm) by
+     tests/tools/fit_collision_boxes; coverage is tested in tests/model/collision_geometry_test.cpp and the
+     false-alarm rate against the meshes in tests/collision/conservative_test.cpp.
      Base frame: palm. Units: m, rad. -->
 <robot name="robotiq_3f">
   <link name="palm">
     <inertial><mass value="1.3"/><inertia ixx="0.006012" ixy="0.000079" ixz="-0.00024" iyy="0.012892" iyz="0" izz="0.002435"/></inertial>
+    <!-- palm: 1 box(es), volume 0.00182 m^3 = 1.00 x its vertex AABB -->
     <collision name="box">
-      <origin xyz="-0.00380 -0.00160 0.00000" rpy="0.00000 0.00000 0.00000"/>
-      <geometry><box size="0.13370 0.10520 0.13060"/></geometry>
+      <origin xyz="-0.00378 -0.00159 0.00000" rpy="0.00000 -0.00000 0.00000"/>
+      <geometry><box size="0.13364 0.10518 0.13057"/></geometry>
     </collision>
   </link>
   <link name="tool0"/>
   <link name="finger_1_link_0">
     <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <!-- finger_1_link_0: 1 box(es), volume 5.89e-05 m^3 = 1.00 x its vertex AABB -->
     <collision name="box">
-      <origin xyz="0.00470 0.00790 0.00000" rpy="0.00000 0.00000 0.00000"/>
-      <geometry><box size="0.04360 0.04500 0.03120"/></geometry>
+      <origin xyz="0.00471 0.00794 0.00000" rpy="0.00000 -0.00000 0.00000"/>
+      <geometry><box size="0.04351 0.04485 0.03113"/></geometry>
     </collision>
   </link>
   <link name="finger_1_link_1">
     <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
-    <collision name="capsule">
-      <origin xyz="0.01955 -0.02240 -0.00000" rpy="0.00000 1.57080 2.65478"/>
-      <geometry><cylinder radius="0.02460" length="0.06370"/></geometry>
+    <!-- finger_1_link_1: 2 box(es), volume 0.000136 m^3 = 0.68 x its vertex AABB -->
+    <collision name="box">
+      <origin xyz="-0.00207 -0.01145 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.05251 0.04558 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.04231 -0.03889 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.05251 0.04038 0.03113"/></geometry>
     </collision>
   </link>
   <link name="finger_1_link_2">
     <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
-    <collision name="capsule">
-      <origin xyz="0.01330 -0.00685 -0.00050" rpy="0.00000 1.57080 0.17914"/>
-      <geometry><cylinder radius="0.02140" length="0.03760"/></geometry>
+    <!-- finger_1_link_2: 4 box(es), volume 6.47e-05 m^3 = 0.83 x its vertex AABB -->
+    <collision name="box">
+      <origin xyz="-0.01394 -0.01623 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
+      <geometry><box size="0.01803 0.02907 0.02541"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.00281 -0.01065 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
+      <geometry><box size="0.01803 0.03471 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.01998 -0.00662 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
+      <geometry><box size="0.01803 0.03349 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.03755 -0.00406 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
+      <geometry><box size="0.01803 0.02905 0.03113"/></geometry>
     </collision>
   </link>
   <link name="finger_1_link_3">
     <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <!-- finger_1_link_3: 4 box(es), volume 3.04e-05 m^3 = 0.49 x its vertex AABB -->
     <collision name="box">
-      <origin xyz="0.00980 0.00540 0.00000" rpy="0.00000 0.00000 -0.61450"/>
-      <geometry><box size="0.02300 0.05610 0.03120"/></geometry>
+      <origin xyz="-0.00222 -0.01161 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.02305 0.01429 0.02602"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.00566 -0.00018 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.02279 0.01429 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.01453 0.01058 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.01899 0.01429 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.02458 0.02051 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.01230 0.01429 0.02983"/></geometry>
     </collision>
   </link>
   <link name="finger_2_link_0">
     <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <!-- finger_2_link_0: 1 box(es), volume 5.89e-05 m^3 = 1.00 x its vertex AABB -->
     <collision name="box">
-      <origin xyz="0.00470 0.00790 0.00000" rpy="0.00000 0.00000 0.00000"/>
-      <geometry><box size="0.04360 0.04500 0.03120"/></geometry>
+      <origin xyz="0.00471 0.00794 0.00000" rpy="0.00000 -0.00000 0.00000"/>
+      <geometry><box size="0.04351 0.04485 0.03113"/></geometry>
     </collision>
   </link>
   <link name="finger_2_link_1">
     <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
-    <collision name="capsule">
-      <origin xyz="0.01955 -0.02240 -0.00000" rpy="0.00000 1.57080 2.65478"/>
-      <geometry><cylinder radius="0.02460" length="0.06370"/></geometry>
+    <!-- finger_2_link_1: 2 box(es), volume 0.000136 m^3 = 0.68 x its vertex AABB -->
+    <collision name="box">
+      <origin xyz="-0.00207 -0.01145 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.05251 0.04558 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.04231 -0.03889 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.05251 0.04038 0.03113"/></geometry>
     </collision>
   </link>
   <link name="finger_2_link_2">
     <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
-    <collision name="capsule">
-      <origin xyz="0.01330 -0.00685 -0.00050" rpy="0.00000 1.57080 0.17914"/>
-      <geometry><cylinder radius="0.02140" length="0.03760"/></geometry>
+    <!-- finger_2_link_2: 4 box(es), volume 6.47e-05 m^3 = 0.83 x its vertex AABB -->
+    <collision name="box">
+      <origin xyz="-0.01394 -0.01623 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
+      <geometry><box size="0.01803 0.02907 0.02541"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.00281 -0.01065 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
+      <geometry><box size="0.01803 0.03471 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.01998 -0.00662 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
+      <geometry><box size="0.01803 0.03349 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.03755 -0.00406 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
+      <geometry><box size="0.01803 0.02905 0.03113"/></geometry>
     </collision>
   </link>
   <link name="finger_2_link_3">
     <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <!-- finger_2_link_3: 4 box(es), volume 3.04e-05 m^3 = 0.49 x its vertex AABB -->
     <collision name="box">
-      <origin xyz="0.00980 0.00540 0.00000" rpy="0.00000 0.00000 -0.61450"/>
-      <geometry><box size="0.02300 0.05610 0.03120"/></geometry>
+      <origin xyz="-0.00222 -0.01161 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.02305 0.01429 0.02602"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.00566 -0.00018 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.02279 0.01429 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.01453 0.01058 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.01899 0.01429 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.02458 0.02051 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.01230 0.01429 0.02983"/></geometry>
     </collision>
   </link>
   <link name="finger_middle_link_0">
     <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <!-- finger_middle_link_0: 1 box(es), volume 5.89e-05 m^3 = 1.00 x its vertex AABB -->
     <collision name="box">
-      <origin xyz="0.00470 0.00790 0.00000" rpy="0.00000 0.00000 0.00000"/>
-      <geometry><box size="0.04360 0.04500 0.03120"/></geometry>
+      <origin xyz="0.00471 0.00794 0.00000" rpy="0.00000 -0.00000 0.00000"/>
+      <geometry><box size="0.04351 0.04485 0.03113"/></geometry>
     </collision>
   </link>
   <link name="finger_middle_link_1">
     <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
-    <collision name="capsule">
-      <origin xyz="0.01955 -0.02240 -0.00000" rpy="0.00000 1.57080 2.65478"/>
-      <geometry><cylinder radius="0.02460" length="0.06370"/></geometry>
+    <!-- finger_middle_link_1: 2 box(es), volume 0.000136 m^3 = 0.68 x its vertex AABB -->
+    <collision name="box">
+      <origin xyz="-0.00207 -0.01145 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.05251 0.04558 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.04231 -0.03889 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.05251 0.04038 0.03113"/></geometry>
     </collision>
   </link>
   <link name="finger_middle_link_2">
     <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
-    <collision name="capsule">
-      <origin xyz="0.01330 -0.00685 -0.00050" rpy="0.00000 1.57080 0.17914"/>
-      <geometry><cylinder radius="0.02140" length="0.03760"/></geometry>
+    <!-- finger_middle_link_2: 4 box(es), volume 6.47e-05 m^3 = 0.83 x its vertex AABB -->
+    <collision name="box">
+      <origin xyz="-0.01394 -0.01623 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
+      <geometry><box size="0.01803 0.02907 0.02541"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.00281 -0.01065 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
+      <geometry><box size="0.01803 0.03471 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.01998 -0.00662 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
+      <geometry><box size="0.01803 0.03349 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.03755 -0.00406 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
+      <geometry><box size="0.01803 0.02905 0.03113"/></geometry>
     </collision>
   </link>
   <link name="finger_middle_link_3">
     <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <!-- finger_middle_link_3: 4 box(es), volume 3.04e-05 m^3 = 0.49 x its vertex AABB -->
     <collision name="box">
-      <origin xyz="0.00980 0.00540 0.00000" rpy="0.00000 0.00000 -0.61450"/>
-      <geometry><box size="0.02300 0.05610 0.03120"/></geometry>
+      <origin xyz="-0.00222 -0.01161 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.02305 0.01429 0.02602"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.00566 -0.00018 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.02279 0.01429 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.01453 0.01058 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.01899 0.01429 0.03113"/></geometry>
+    </collision>
+    <collision name="box">
+      <origin xyz="0.02458 0.02051 0.00000" rpy="3.14159 -3.14159 2.53945"/>
+      <geometry><box size="0.01230 0.01429 0.02983"/></geometry>
     </collision>
   </link>
   <joint name="palm_finger_1_joint" type="revolute">

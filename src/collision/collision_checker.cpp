@@ -1,0 +1,666 @@
+#include "collision/collision_checker.hpp"
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <random>
+#include <set>
+#include <stdexcept>
+
+namespace telegrasp {
+
+// ------------------------------------------------------------------------------ allowed collisions
+bool AllowedCollisions::allowed(int a, int b) const {
+  if (a > b) std::swap(a, b);
+  for (const Entry& e : entries)
+    if (e.link_a == a && e.link_b == b) return true;
+  return false;
+}
+
+const char* AllowedCollisions::to_string(Reason r) {
+  switch (r) {
+    case Reason::kAdjacent: return "adjacent";
+    case Reason::kDefault: return "default";
+    case Reason::kAlways: return "always";
+  }
+  return "?";
+}
+
+namespace {
+
+using fcl::CollisionGeometryd;
+using fcl::CollisionObjectd;
+
+std::shared_ptr<CollisionGeometryd> make_geometry(const CollisionShape& s) {
+  using K = CollisionShape::Kind;
+  switch (s.kind) {
+    case K::kBox: return std::make_shared<fcl::Boxd>(s.box_size.x(), s.box_size.y(), s.box_size.z());
+    case K::kSphere: return std::make_shared<fcl::Sphered>(s.radius);
+    case K::kCylinder: return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    case K::kCapsule: return std::make_shared<fcl::Capsuled>(s.radius, s.length);
+    case K::kMesh: {
+      if (s.vertices_S.empty() || s.triangles.empty())
+        throw ModelError("collision mesh " + s.mesh_uri + ": no vertices loaded (load the model with meshes)");
+      auto m = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      m->beginModel(static_cast<int>(s.triangles.size()), static_cast<int>(s.vertices_S.size()));
+      std::vector<Eigen::Vector3d> v(s.vertices_S.begin(), s.vertices_S.end());
+      std::vector<fcl::Triangle> t;
+      for (const auto& tri : s.triangles) t.emplace_back(tri[0], tri[1], tri[2]);
+      m->addSubModel(v, t);
+      m->endModel();
+      return m;
+    }
+  }
+  throw ModelError("unknown collision shape kind");
+}
+
+// Bounding sphere of a shape about its own frame origin.
+double shape_radius(const CollisionShape& s) {
+  using K = CollisionShape::Kind;
+  switch (s.kind) {
+    case K::kBox: return 0.5 * s.box_size.norm();
+    case K::kSphere: return s.radius;
+    case K::kCylinder: return std::hypot(s.radius, 0.5 * s.length);
+    case K::kCapsule: return 0.5 * s.length + s.radius;
+    case K::kMesh: {
+      double r = 0;
+      for (const auto& v : s.vertices_S) r = std::max(r, v.norm());
+      return r;
+    }
+  }
+  return 0;
+}
+
+// Distance between segments p0 + s·u and q0 + t·v, s, t ∈ [−1, 1] (Ericson, Real-Time Collision Detection 5.1.9).
+double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& u, const Eigen::Vector3d& q, const Eigen::Vector3d& v) {
+  // Parametrise as P(s) = p − u + s·2u, s ∈ [0, 1].
+  const Eigen::Vector3d p1 = p - u, d1 = 2 * u, q1 = q - v, d2 = 2 * v, r = p1 - q1;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  double s = 0, t = 0;
+  if (a <= 1e-18 && e <= 1e-18) return r.norm();
+  if (a <= 1e-18) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= 1e-18) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 1e-18 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return ((p1 + s * d1) - (q1 + t * d2)).norm();
+}
+
+fcl::Transform3d to_fcl(const Pose& X) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  T.linear() = X.R;
+  T.translation() = X.p;
+  return T;
+}
+
+}  // namespace
+
+namespace {
+template <class B>
+void set_obb(B& b, const CollisionShape& s) {
+  using K = CollisionShape::Kind;
+  b.is_box = s.kind != K::kMesh;
+  switch (s.kind) {
+    case K::kBox: b.half = 0.5 * s.box_size; break;
+    case K::kSphere: b.half = Eigen::Vector3d::Constant(s.radius); break;
+    case K::kCylinder: b.half = Eigen::Vector3d(s.radius, s.radius, 0.5 * s.length); break;
+    case K::kCapsule:
+      b.half = Eigen::Vector3d(s.radius, s.radius, 0.5 * s.length + s.radius);
+      b.is_capsule = true;
+      b.cap_r = s.radius;
+      b.cap_half = 0.5 * s.length;
+      break;
+    case K::kMesh: break;
+  }
+}
+}  // namespace
+
+struct CollisionChecker::Impl {
+  struct Body {
+    int link = -1;        // −1 for objects
+    int object = -1;      // object id for objects
+    Pose X_LS;            // shape in its link (objects: in B)
+    double radius = 0.0;  // bounding sphere about the shape origin
+    std::unique_ptr<CollisionObjectd> obj;
+    Eigen::Vector3d c_B = Eigen::Vector3d::Zero();  // shape origin in B at the current configuration
+    Eigen::Matrix3d R_BS = Eigen::Matrix3d::Identity();
+    bool is_box = false;   // has an oriented bounding box (every primitive; not meshes)
+    bool is_capsule = false;
+    double cap_r = 0.0, cap_half = 0.0;              // capsule radius, half segment length (along S's z)
+    Eigen::Vector3d half = Eigen::Vector3d::Zero();  // OBB half extents in S
+    bool active = true;
+  };
+  struct LinkGroup {  // the shape pairs of one (link|object, link|object) pair, contiguous in pairs
+    int la, lb;
+    int first, count;
+  };
+  struct Pair {
+    int i, j;        // bodies
+    int la, lb;      // report indices (link, or −1 − object)
+    int group;       // index into coeff_ (per link pair) for the motion bound
+  };
+  struct Object {
+    std::string name;
+    std::vector<int> touch_allowed;
+  };
+
+  explicit Impl(const HandModel& m) : model(m), data(m) {}
+
+  const HandModel& model;
+  const AllowedCollisions* acm = nullptr;
+  AllowedCollisions acm_copy;
+  KinematicsData data;
+  std::vector<Body> bodies;
+  std::vector<Object> objects;
+  std::vector<Pair> pairs;
+  std::vector<LinkGroup> groups;
+  // Bounding sphere of each link's shapes (centre in the link frame, radius) and its centre in B.
+  std::vector<Eigen::Vector3d> link_c_L, link_c_B;
+  std::vector<double> link_r;
+  std::vector<double> group_bound;
+  Eigen::VectorXd lo, hi, a_cur, a_tmp, da;
+  // Motion bound: disp(link L) ≤ Σ_k link_coeff(L, k)·|Δa_k|.
+  Eigen::MatrixXd link_coeff;  // (links + 1) × na; last row (objects) is zero
+  std::vector<double> pair_bound, pair_lb;
+  std::vector<int> witness;  // last separating axis per box pair
+  std::vector<int> order;
+  fcl::DistanceRequestd dreq;
+  fcl::DistanceResultd dres;
+
+  int report_index(const Body& b) const { return b.link >= 0 ? b.link : -1 - b.object; }
+
+  void rebuild_pairs() {
+    pairs.clear();
+    groups.clear();
+    std::vector<Pair> all;
+    for (size_t i = 0; i < bodies.size(); ++i)
+      for (size_t j = i + 1; j < bodies.size(); ++j) {
+        const Body& A = bodies[i];
+        const Body& B = bodies[j];
+        if (!A.active || !B.active) continue;
+        if (A.link >= 0 && B.link >= 0) {
+          if (A.link == B.link || acm_copy.allowed(A.link, B.link)) continue;
+        } else if (A.link < 0 && B.link < 0) {
+          continue;  // objects do not move relative to each other here
+        } else {
+          const Body& obj = A.link < 0 ? A : B;
+          const Body& lnk = A.link < 0 ? B : A;
+          const auto& ta = objects[static_cast<size_t>(obj.object)].touch_allowed;
+          if (std::find(ta.begin(), ta.end(), lnk.link) != ta.end()) continue;
+        }
+        Pair p{static_cast<int>(i), static_cast<int>(j), report_index(A), report_index(B), 0};
+        if (p.la > p.lb) std::swap(p.la, p.lb), std::swap(p.i, p.j);
+        all.push_back(p);
+      }
+    std::stable_sort(all.begin(), all.end(), [](const Pair& x, const Pair& y) { return std::tie(x.la, x.lb) < std::tie(y.la, y.lb); });
+    for (const Pair& p : all) {
+      if (groups.empty() || groups.back().la != p.la || groups.back().lb != p.lb)
+        groups.push_back({p.la, p.lb, static_cast<int>(pairs.size()), 0});
+      pairs.push_back(p);
+      ++groups.back().count;
+    }
+    group_bound.assign(groups.size(), 0.0);
+    witness.assign(pairs.size(), 0);
+    pair_bound.assign(pairs.size(), 0.0);
+    pair_lb.assign(pairs.size(), 0.0);
+    order.assign(pairs.size(), 0);
+  }
+
+  void pose_bodies() {
+    for (Body& b : bodies) {
+      if (b.link < 0) continue;
+      const Pose X_BS = data.X_BL[static_cast<size_t>(b.link)] * b.X_LS;
+      b.c_B = X_BS.p;
+      b.R_BS = X_BS.R;
+      b.obj->setTransform(to_fcl(X_BS));
+    }
+    for (size_t l = 0; l < link_c_L.size(); ++l) link_c_B[l] = data.X_BL[l] * link_c_L[l];
+  }
+
+  // Centre and radius of a group member's bounding sphere in B: links use their link sphere; objects
+  // (report index −1 − id) their own shape's.
+  double group_lower_bound(const LinkGroup& g) const {
+    auto sphere = [&](int idx, Eigen::Vector3d& c) -> double {
+      if (idx >= 0) {
+        c = link_c_B[static_cast<size_t>(idx)];
+        return link_r[static_cast<size_t>(idx)];
+      }
+      for (const Body& b : bodies)
+        if (b.link < 0 && b.object == -1 - idx) {
+          c = b.c_B;
+          return b.radius;
+        }
+      c.setZero();
+      return 1e9;
+    };
+    Eigen::Vector3d ca, cb;
+    const double ra = sphere(g.la, ca), rb = sphere(g.lb, cb);
+    return (ca - cb).norm() - ra - rb;
+  }
+
+  // Lower bound on the distance of a shape pair: bounding spheres; two capsules their exact segment
+  // distance less the radii; otherwise the largest gap along the 15 separating axes of the shapes'
+  // oriented bounding boxes (a projection gap of enclosing boxes never exceeds the distance). Returns as soon as the
+  // bound exceeds `enough`; the pair's last separating axis is tried first (temporal coherence).
+  double box_gap(const Body& A, const Body& B, const Eigen::Vector3d& t, int axis) const {
+    const Eigen::Vector3d& a = A.half;
+    const Eigen::Vector3d& b = B.half;
+    Eigen::Vector3d L;
+    if (axis < 3) {
+      L = A.R_BS.col(axis);
+    } else if (axis < 6) {
+      L = B.R_BS.col(axis - 3);
+    } else {
+      L = A.R_BS.col((axis - 6) / 3).cross(B.R_BS.col((axis - 6) % 3));
+      const double n = L.norm();
+      if (n < 1e-9) return -1e9;
+      L /= n;
+    }
+    const double ra = a.x() * std::abs(L.dot(A.R_BS.col(0))) + a.y() * std::abs(L.dot(A.R_BS.col(1))) +
+                      a.z() * std::abs(L.dot(A.R_BS.col(2)));
+    const double rb = b.x() * std::abs(L.dot(B.R_BS.col(0))) + b.y() * std::abs(L.dot(B.R_BS.col(1))) +
+                      b.z() * std::abs(L.dot(B.R_BS.col(2)));
+    return std::abs(L.dot(t)) - ra - rb;
+  }
+  double lower_bound(const Pair& p, double enough = std::numeric_limits<double>::infinity()) {
+    const Body& A = bodies[static_cast<size_t>(p.i)];
+    const Body& B = bodies[static_cast<size_t>(p.j)];
+    const Eigen::Vector3d t = B.c_B - A.c_B;
+    const double lb = t.norm() - A.radius - B.radius;
+    if (lb > enough || !A.is_box || !B.is_box) return lb;
+    if (A.is_capsule && B.is_capsule)  // exact: segment distance minus the radii
+      return std::max(lb, segment_distance(A.c_B, A.cap_half * A.R_BS.col(2), B.c_B, B.cap_half * B.R_BS.col(2)) -
+                              A.cap_r - B.cap_r);
+    const size_t k = static_cast<size_t>(&p - pairs.data());
+    int& cached = witness[k];
+    double gap = box_gap(A, B, t, cached);
+    if (gap > enough) return std::max(lb, gap);
+    for (int axis = 0; axis < 15; ++axis) {
+      if (axis == cached) continue;
+      const double g = box_gap(A, B, t, axis);
+      if (g > gap) {
+        gap = g;
+        cached = axis;
+        if (gap > enough) break;
+      }
+    }
+    return std::max(lb, gap);
+  }
+
+  long exact_calls = 0;
+  double exact(const Pair& p) {
+    ++exact_calls;
+    dres.clear();
+    const double d = fcl::distance(bodies[static_cast<size_t>(p.i)].obj.get(), bodies[static_cast<size_t>(p.j)].obj.get(), dreq, dres);
+    return std::isfinite(d) ? std::max(d, 0.0) : 0.0;  // FCL: −1 when overlapping (GJK path) → contact
+  }
+
+  double link_bound(int link, const Eigen::VectorXd& step) const {
+    if (link < 0) return 0.0;
+    double b = 0;
+    for (int k = 0; k < step.size(); ++k) b += link_coeff(link, k) * std::abs(step[k]);
+    return b;
+  }
+};
+
+CollisionChecker::CollisionChecker(const HandModel& model, const AllowedCollisions& allowed)
+    : model_(&model), impl_(std::make_unique<Impl>(model)) {
+  Impl& I = *impl_;
+  I.acm_copy = allowed;
+  const int na = model.num_actuators();
+  I.lo.resize(na);
+  I.hi.resize(na);
+  for (int i = 0; i < na; ++i) {
+    I.lo[i] = model.actuators[static_cast<size_t>(i)].min;
+    I.hi[i] = model.actuators[static_cast<size_t>(i)].max;
+  }
+  I.a_cur = model.home_actuators();
+  I.a_tmp = I.a_cur;
+  I.da = Eigen::VectorXd::Zero(na);
+  std::vector<double> link_radius(model.links.size(), 0.0);
+  for (const CollisionShape& s : model.collision) {
+    Impl::Body b;
+    b.link = s.link;
+    b.X_LS = s.X_LS;
+    b.radius = shape_radius(s) * (1.0 + 1e-9) + 1e-9;
+    b.obj = std::make_unique<CollisionObjectd>(make_geometry(s));
+    set_obb(b, s);
+    I.bodies.push_back(std::move(b));
+    link_radius[static_cast<size_t>(s.link)] =
+        std::max(link_radius[static_cast<size_t>(s.link)], s.X_LS.p.norm() + shape_radius(s));
+  }
+  // Motion-bound coefficients. Largest coupling slope per joint, sampled densely over the actuator's
+  // range (the couplings are piecewise linear; the 1 % allowance covers the sampling).
+  const int nq = model.num_q();
+  std::vector<double> slope(static_cast<size_t>(nq), 0.0);
+  for (int qi = 0; qi < nq; ++qi) {
+    const Coupling& c = model.couplings[static_cast<size_t>(qi)];
+    if (c.actuator < 0) continue;
+    const Actuator& act = model.actuators[static_cast<size_t>(c.actuator)];
+    const Joint& j = model.joints[static_cast<size_t>(model.q_joint[static_cast<size_t>(qi)])];
+    double s_max = 0;
+    for (int k = 0; k <= 4000; ++k) {
+      double d = 0;
+      evaluate_coupling(c, j, act.min + (act.max - act.min) * k / 4000.0, &d);
+      s_max = std::max(s_max, std::abs(d));
+    }
+    for (size_t k = 1; k < c.a_knots.size(); ++k)
+      s_max = std::max(s_max, std::abs((c.q_knots[k] - c.q_knots[k - 1]) / (c.a_knots[k] - c.a_knots[k - 1])));
+    slope[static_cast<size_t>(qi)] = 1.01 * s_max;
+  }
+  I.link_coeff = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(model.links.size()) + 1, na);
+  for (size_t L = 1; L < model.links.size(); ++L) {
+    // Walk up the chain: reach accumulates the offsets (and prismatic travel) between joint j and L.
+    double reach = link_radius[L];
+    int link = static_cast<int>(L);
+    while (link > 0) {
+      const Joint& j = model.joints[static_cast<size_t>(model.links[static_cast<size_t>(link)].parent_joint)];
+      if (j.movable()) {
+        const Coupling& c = model.couplings[static_cast<size_t>(j.q_index)];
+        if (c.actuator >= 0) {
+          const double per_unit = slope[static_cast<size_t>(j.q_index)] * (j.type == JointType::kPrismatic ? 1.0 : reach);
+          I.link_coeff(static_cast<Eigen::Index>(L), c.actuator) += per_unit;
+        }
+        if (j.type == JointType::kPrismatic) reach += std::max(std::abs(j.lower), std::abs(j.upper));
+      }
+      reach += j.X_PJ.p.norm();
+      link = j.parent_link;
+    }
+  }
+  // Bounding sphere per link: centre at the mean of its shape origins, radius reaching every shape.
+  I.link_c_L.assign(model.links.size(), Eigen::Vector3d::Zero());
+  I.link_c_B = I.link_c_L;
+  I.link_r.assign(model.links.size(), 0.0);
+  std::vector<int> count(model.links.size(), 0);
+  for (const auto& b : I.bodies) I.link_c_L[static_cast<size_t>(b.link)] += b.X_LS.p, ++count[static_cast<size_t>(b.link)];
+  for (size_t l = 0; l < model.links.size(); ++l)
+    if (count[l]) I.link_c_L[l] /= count[l];
+  for (const auto& b : I.bodies)
+    I.link_r[static_cast<size_t>(b.link)] = std::max(I.link_r[static_cast<size_t>(b.link)],
+                                                     (b.X_LS.p - I.link_c_L[static_cast<size_t>(b.link)]).norm() + b.radius);
+  I.dreq.enable_nearest_points = false;
+  I.dreq.enable_signed_distance = false;
+  I.rebuild_pairs();
+  set_configuration(I.a_cur);
+}
+
+CollisionChecker::~CollisionChecker() = default;
+
+int CollisionChecker::add_object(const std::string& name, const CollisionShape& shape, const Pose& X_BO,
+                                 const std::vector<int>& touch_allowed) {
+  Impl& I = *impl_;
+  Impl::Body b;
+  b.object = static_cast<int>(I.objects.size());
+  b.X_LS = X_BO;
+  b.radius = shape_radius(shape) * (1.0 + 1e-9) + 1e-9;
+  b.obj = std::make_unique<CollisionObjectd>(make_geometry(shape));
+  b.obj->setTransform(to_fcl(X_BO));
+  b.c_B = X_BO.p;
+  b.R_BS = X_BO.R;
+  set_obb(b, shape);
+  I.objects.push_back({name, touch_allowed});
+  I.bodies.push_back(std::move(b));
+  I.rebuild_pairs();
+  return static_cast<int>(I.objects.size()) - 1;
+}
+
+void CollisionChecker::set_object_pose(int id, const Pose& X_BO) {
+  for (auto& b : impl_->bodies)
+    if (b.link < 0 && b.object == id) {
+      b.X_LS = X_BO;
+      b.c_B = X_BO.p;
+      b.R_BS = X_BO.R;
+      b.obj->setTransform(to_fcl(X_BO));
+    }
+}
+
+void CollisionChecker::remove_objects() {
+  Impl& I = *impl_;
+  I.bodies.erase(std::remove_if(I.bodies.begin(), I.bodies.end(), [](const Impl::Body& b) { return b.link < 0; }),
+                 I.bodies.end());
+  I.objects.clear();
+  I.rebuild_pairs();
+}
+
+int CollisionChecker::num_objects() const { return static_cast<int>(impl_->objects.size()); }
+const std::string& CollisionChecker::object_name(int id) const { return impl_->objects.at(static_cast<size_t>(id)).name; }
+int CollisionChecker::num_tested_pairs() const { return static_cast<int>(impl_->pairs.size()); }
+long CollisionChecker::exact_calls() const { return impl_->exact_calls; }
+
+std::string CollisionChecker::body_name(int index) const {
+  if (index >= 0) return model_->links.at(static_cast<size_t>(index)).name;
+  return "object:" + object_name(-1 - index);
+}
+
+void CollisionChecker::set_configuration(const Eigen::Ref<const Eigen::VectorXd>& a) {
+  Impl& I = *impl_;
+  I.a_cur = a.cwiseMax(I.lo).cwiseMin(I.hi);
+  actuators_to_joints(*model_, I.a_cur, I.data);
+  forward_kinematics(*model_, I.data);
+  I.pose_bodies();
+}
+
+bool CollisionChecker::in_collision(double margin) {
+  Impl& I = *impl_;
+  for (const Impl::LinkGroup& g : I.groups) {
+    if (I.group_lower_bound(g) > margin) continue;
+    for (int k = g.first; k < g.first + g.count; ++k) {
+      const Impl::Pair& p = I.pairs[static_cast<size_t>(k)];
+      if (I.lower_bound(p, margin) > margin) continue;
+      if (I.exact(p) <= margin) return true;
+    }
+  }
+  return false;
+}
+
+CollisionQuery CollisionChecker::query(double margin) {
+  Impl& I = *impl_;
+  CollisionQuery q;
+  q.min_distance_m = std::numeric_limits<double>::infinity();
+  const size_t n = I.pairs.size();
+  for (size_t k = 0; k < n; ++k) {
+    I.pair_lb[k] = I.lower_bound(I.pairs[k]);
+    I.order[k] = static_cast<int>(k);
+  }
+  // Exact distances in order of increasing lower bound, until no remaining pair can be closer or collide.
+  std::sort(I.order.begin(), I.order.end(), [&](int x, int y) { return I.pair_lb[static_cast<size_t>(x)] < I.pair_lb[static_cast<size_t>(y)]; });
+  for (size_t r = 0; r < n; ++r) {
+    const size_t k = static_cast<size_t>(I.order[r]);
+    const double lb = I.pair_lb[k];
+    if (lb > margin && lb >= q.min_distance_m) break;
+    const Impl::Pair& p = I.pairs[k];
+    const double d = I.exact(p);
+    if (d < q.min_distance_m) {
+      q.min_distance_m = d;
+      q.closest_a = p.la;
+      q.closest_b = p.lb;
+    }
+    if (d <= margin) {
+      q.collision = true;
+      if (q.num_colliding < CollisionQuery::kMaxReported) q.colliding[static_cast<size_t>(q.num_colliding)] = {p.la, p.lb};
+      ++q.num_colliding;
+    }
+  }
+  if (!std::isfinite(q.min_distance_m)) q.min_distance_m = 0.0;  // nothing to test
+  return q;
+}
+
+void CollisionChecker::colliding_pairs(std::vector<std::pair<int, int>>& out, double margin) {
+  Impl& I = *impl_;
+  out.clear();
+  for (const Impl::Pair& p : I.pairs) {
+    if (I.lower_bound(p, margin) > margin) continue;
+    if (I.exact(p) <= margin) {
+      std::pair<int, int> pr{p.la, p.lb};
+      if (pr.first > pr.second) std::swap(pr.first, pr.second);
+      if (std::find(out.begin(), out.end(), pr) == out.end()) out.push_back(pr);
+    }
+  }
+}
+
+bool CollisionChecker::valid(const Eigen::Ref<const Eigen::VectorXd>& a, double margin) {
+  Impl& I = *impl_;
+  if (!a.allFinite()) return false;
+  for (int i = 0; i < a.size(); ++i)
+    if (a[i] < I.lo[i] - 1e-9 || a[i] > I.hi[i] + 1e-9) return false;
+  set_configuration(a);
+  return !in_collision(margin);
+}
+
+StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& a0, const Eigen::Ref<const Eigen::VectorXd>& a1,
+                                       double margin, int max_advances) {
+  Impl& I = *impl_;
+  StepCheck out;
+  if (!a0.allFinite() || !a1.allFinite()) return out;
+  const Eigen::VectorXd& lo = I.lo;
+  const Eigen::VectorXd& hi = I.hi;
+  I.da = a1.cwiseMax(lo).cwiseMin(hi) - a0.cwiseMax(lo).cwiseMin(hi);
+  // Motion bound per link pair for the whole step (the same for all its shape pairs).
+  for (size_t g = 0; g < I.groups.size(); ++g) {
+    I.group_bound[g] = I.link_bound(I.groups[g].la, I.da) + I.link_bound(I.groups[g].lb, I.da);
+    out.motion_bound_m = std::max(out.motion_bound_m, I.group_bound[g]);
+  }
+  double s = 0.0;
+  out.start_clearance_m = std::numeric_limits<double>::infinity();
+  for (int it = 0; it < max_advances; ++it) {
+    out.advances = it + 1;
+    I.a_tmp = a0.cwiseMax(lo).cwiseMin(hi) + s * I.da;
+    set_configuration(I.a_tmp);
+    const double remaining = 1.0 - s;
+    double advance = std::numeric_limits<double>::infinity();
+    for (size_t gi = 0; gi < I.groups.size(); ++gi) {
+      const Impl::LinkGroup& g = I.groups[gi];
+      const double b = I.group_bound[gi];
+      const double glb = I.group_lower_bound(g);
+      // A whole link pair that cannot close its gap in the rest of the step needs no shape test.
+      if (glb - margin > b * remaining) {
+        if (it == 0) out.start_clearance_m = std::min(out.start_clearance_m, glb);
+        if (b > 0) advance = std::min(advance, (glb - margin) / b);
+        continue;
+      }
+      for (int k = g.first; k < g.first + g.count; ++k) {
+        const Impl::Pair& p = I.pairs[static_cast<size_t>(k)];
+        double d = I.lower_bound(p, margin + b * remaining);
+        if (d - margin <= b * remaining || d <= margin) {
+          d = I.exact(p);
+          if (d <= margin) {
+            out.reached = s;
+            out.blocking_a = p.la;
+            out.blocking_b = p.lb;
+            if (it == 0) out.start_clearance_m = std::min(out.start_clearance_m, d);
+            return out;
+          }
+        }
+        if (it == 0) out.start_clearance_m = std::min(out.start_clearance_m, d);
+        if (b > 0) {
+          const double a = (d - margin) / b;
+          if (a < advance) {
+            advance = a;
+            out.blocking_a = p.la;
+            out.blocking_b = p.lb;
+          }
+        }
+      }
+    }
+    if (advance >= remaining) {
+      out.safe = true;
+      out.reached = 1.0;
+      out.blocking_a = out.blocking_b = -1;
+      set_configuration(a1);
+      return out;
+    }
+    if (advance < 1e-6) break;  // creeping towards contact: not provably safe
+    s += advance;
+  }
+  out.reached = s;
+  return out;
+}
+
+// ------------------------------------------------------------------------------ the ACM by sampling
+AllowedCollisions compute_allowed_collisions(const HandModel& model, const AllowedCollisionOptions& options) {
+  AllowedCollisions acm;
+  const int nl = static_cast<int>(model.links.size());
+  // Rigid groups: links joined through fixed joints.
+  std::vector<int> group(static_cast<size_t>(nl));
+  for (int l = 0; l < nl; ++l) {
+    int g = l;
+    while (g > 0) {
+      const Joint& j = model.joints[static_cast<size_t>(model.links[static_cast<size_t>(g)].parent_joint)];
+      if (j.movable()) break;
+      g = j.parent_link;
+    }
+    group[static_cast<size_t>(l)] = g;
+  }
+  auto parent_group = [&](int g) {
+    if (g == 0) return -1;
+    const Joint& j = model.joints[static_cast<size_t>(model.links[static_cast<size_t>(g)].parent_joint)];
+    return group[static_cast<size_t>(j.parent_link)];
+  };
+  std::set<std::pair<int, int>> done;
+  auto add = [&](int a, int b, AllowedCollisions::Reason r) {
+    if (a > b) std::swap(a, b);
+    if (a == b || done.count({a, b})) return;
+    done.insert({a, b});
+    acm.entries.push_back({a, b, r});
+  };
+  for (int a = 0; a < nl; ++a)
+    for (int b = a + 1; b < nl; ++b) {
+      const int ga = group[static_cast<size_t>(a)], gb = group[static_cast<size_t>(b)];
+      if (ga == gb || parent_group(ga) == gb || parent_group(gb) == ga) add(a, b, AllowedCollisions::Reason::kAdjacent);
+    }
+  // Which link pairs have shapes at all.
+  std::vector<char> has_shape(static_cast<size_t>(nl), 0);
+  for (const auto& s : model.collision) has_shape[static_cast<size_t>(s.link)] = 1;
+  CollisionChecker cc(model, acm);
+  std::vector<std::pair<int, int>> pairs;
+  auto contacts = [&](const Eigen::VectorXd& a, std::map<std::pair<int, int>, int>& count) {
+    cc.set_configuration(a);
+    cc.colliding_pairs(pairs, 0.0);
+    for (const auto& pr : pairs) ++count[pr];
+  };
+  std::map<std::pair<int, int>, int> at_home, sampled;
+  cc.set_configuration(model.home_actuators());
+  cc.colliding_pairs(pairs, options.default_margin_m);
+  for (const auto& pr : pairs) ++at_home[pr];
+  for (const auto& [pr, c] : at_home) add(pr.first, pr.second, AllowedCollisions::Reason::kDefault);
+  std::mt19937_64 rng(options.seed);
+  Eigen::VectorXd a(model.num_actuators());
+  for (int n = 0; n < options.samples; ++n) {
+    for (int i = 0; i < a.size(); ++i)
+      a[i] = std::uniform_real_distribution<double>(model.actuators[static_cast<size_t>(i)].min,
+                                                    model.actuators[static_cast<size_t>(i)].max)(rng);
+    contacts(a, sampled);
+  }
+  for (const auto& [pr, c] : sampled)
+    if (c >= options.always_fraction * options.samples) add(pr.first, pr.second, AllowedCollisions::Reason::kAlways);
+  std::sort(acm.entries.begin(), acm.entries.end(), [](const auto& x, const auto& y) {
+    return std::tie(x.link_a, x.link_b) < std::tie(y.link_a, y.link_b);
+  });
+  return acm;
+}
+
+}  // namespace telegrasp
