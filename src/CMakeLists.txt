@@ -57,4 +57,3 @@ add_executable(telegrasp
   cli/teleop_commands.cpp
 )
 target_link_libraries(telegrasp PRIVATE telegrasp::mapping CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
-

@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
                                     "Grasp intent (seed 001): segment grasps from the thumb-index-middle triangle area "
                                     "and choose each grasp's mode (basic, pinch, scissor, ring)");
   add_stream(detect, det_in, true);
-  detect->add_flag("--json", json, "One JSON object per line per grasp: t_start, t_end (s; null if still held), mode, t_decided");
+  detect->add_flag("--json", json, "One JSON object per line per grasp: t_start, t_end (s; null if still held), mode");
 
   telegrasp::cli::StreamArgs cal_in;
   std::string cal_out, cal_name = "operator";

@@ -37,7 +37,8 @@ Loaded load_stream(const StreamArgs& a) {
     lo.load_meshes = false;
     const HandModel human = load_robot("human_hand", std::nullopt, lo);
     GloveFk fk(human);
-    for (OperatorSample& s : l.rec.samples) fk.apply(s);  // rows with NaN joints keep no fingertips: rejected later
+    for (OperatorSample& s : l.rec.samples)
+      if (!fk.apply(s)) s.fingers = 0;  // NaN or corrupt glove frame: no fingertips, rejected downstream
   } else if (a.hand_length) {
     throw CsvError(a.input + ": --glove-hand-length applies to glove-only input (this file has fingertip columns)");
   }
@@ -143,8 +144,7 @@ int cmd_detect(const StreamArgs& a, bool as_json) {
     }
     if (as_json) {
       for (const Grasp& g : grasps)
-        std::cout << json{{"t_start", g.t_start}, {"t_end", number_or_null(g.t_end)}, {"mode", to_string(g.mode)},
-                          {"t_decided", g.t_decided}}.dump()
+        std::cout << json{{"t_start", g.t_start}, {"t_end", number_or_null(g.t_end)}, {"mode", to_string(g.mode)}}.dump()
                   << "\n";
     } else {
       std::cout << grasps.size() << " grasps in " << l.rec.samples.size() << " samples (" << rejected
@@ -269,7 +269,7 @@ int cmd_intent_eval(int operators, unsigned long long first_seed, const std::str
     };
     const json j = {{"operators", operators}, {"first_seed", first_seed}, {"ranges", ranges},
                     {"gestures", ev.real}, {"missed", ev.missed}, {"spurious", ev.spurious},
-                    {"accuracy", ev.accuracy()}, {"confusion", conf},
+                    {"accuracy", ev.accuracy()}, {"accuracy_of_all", ev.accuracy_of_all()}, {"confusion", conf},
                     {"decision_after_start_ms", ms(ev.decision_after_start_s)},
                     {"decision_after_onset_ms", ms(ev.decision_after_onset_s)},
                     {"start_error_ms", ms(ev.start_error_s)}, {"end_error_ms", ms(ev.end_error_s)}};
@@ -289,7 +289,8 @@ int cmd_intent_eval(int operators, unsigned long long first_seed, const std::str
                   << (n ? 100.0 * ev.confusion[static_cast<size_t>(i)][static_cast<size_t>(k)] / n : 0.0);
       std::cout << " |\n";
     }
-    std::cout << "\noverall " << std::setprecision(1) << 100 * ev.accuracy() << " % (seed 001 Table 2: 94.7 %)\n"
+    std::cout << "\noverall " << std::setprecision(1) << 100 * ev.accuracy() << " % of detected grasps, "
+              << 100 * ev.accuracy_of_all() << " % of all gestures (misses as errors); seed 001 Table 2: 94.7 %\n"
               << "mode decided after the detected start: p50 " << std::setprecision(0) << j["decision_after_start_ms"]["p50"].get<double>()
               << " ms, p95 " << j["decision_after_start_ms"]["p95"].get<double>() << " ms; after the kinematic onset: p50 "
               << j["decision_after_onset_ms"]["p50"].get<double>() << " ms, p95 " << j["decision_after_onset_ms"]["p95"].get<double>()

@@ -28,10 +28,10 @@ double percentile(std::vector<double> v, double q) {
 
 void OperatorCalibration::validate(const std::string& where) const {
   auto check = [&](const MetricRange& r, const std::string& field) {
-    if (!std::isfinite(r.lo) || !std::isfinite(r.hi) || r.lo < 0.0 || r.hi <= r.lo) {
+    if (!std::isfinite(r.lo) || !std::isfinite(r.hi) || r.lo < 0.0 || r.hi - r.lo < 0.002 || r.hi > 0.5) {
       std::ostringstream s;
-      s << where << ": " << field << ": expected [closed, open] with 0 <= closed < open, got [" << r.lo << ", "
-        << r.hi << "]";
+      s << where << ": " << field << ": expected [closed, open] in m with 0 <= closed, open - closed >= 0.002 and "
+        << "open <= 0.5, got [" << r.lo << ", " << r.hi << "]";
       throw CalibrationError(s.str());
     }
   };
@@ -106,19 +106,26 @@ OperatorCalibration calibration_from_samples(std::span<const OperatorSample> sam
 OperatorCalibration load_calibration(const std::filesystem::path& path) {
   const std::string where = path.string();
   YAML::Node root;
+  if (std::filesystem::is_directory(path)) throw CalibrationError(where + ": is a directory, expected a calibration file");
   try {
     root = YAML::LoadFile(path.string());
   } catch (const YAML::BadFile&) {
     throw CalibrationError(where + ": cannot open calibration file");
   } catch (const YAML::Exception& e) {
     throw CalibrationError(where + ": not valid YAML: " + e.what());
+  } catch (const std::exception& e) {
+    throw CalibrationError(where + ": cannot read: " + e.what());
   }
   if (!root.IsMap()) throw CalibrationError(where + ": expected a mapping with format: " + std::string(kFormat));
   if (!root["format"] || root["format"].as<std::string>("") != kFormat)
     throw CalibrationError(where + ": format: expected '" + std::string(kFormat) + "'");
   OperatorCalibration c;
   c.measured = true;
-  c.operator_name = root["operator"] ? root["operator"].as<std::string>("") : path.stem().string();
+  c.operator_name = path.stem().string();
+  if (const YAML::Node op = root["operator"]) {
+    if (!op.IsScalar()) throw CalibrationError(where + ": operator: expected a name (text)");
+    c.operator_name = op.Scalar();
+  }
   auto range = [&](const char* field) {
     const YAML::Node n = root[field];
     if (!n || !n.IsSequence() || n.size() != 2)

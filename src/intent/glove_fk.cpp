@@ -22,6 +22,7 @@ bool GloveFk::apply(OperatorSample& s) {
     const double q = s.glove_q[static_cast<size_t>(i)];
     if (!std::isfinite(q)) return false;
     const Actuator& act = model_->actuators[static_cast<size_t>(i)];
+    if (q < act.min - kGloveSlack || q > act.max + kGloveSlack) return false;  // a corrupt glove frame
     a_[i] = std::clamp(q, act.min, act.max);
   }
   actuators_to_joints(*model_, a_, data_);

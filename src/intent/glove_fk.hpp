@@ -18,7 +18,9 @@ class GloveFk {
   /// the five fingertips or the 20 glove joints.
   explicit GloveFk(const HandModel& human_hand);
   /// Fills s.p_D for all five fingers from s.glove_q (joint values clamped to the model's limits).
-  /// Returns false (s untouched) when s has no glove data or a joint is not finite. Allocation-free.
+  /// Returns false (s untouched) when s has no glove data, a joint is not finite, or a joint lies more
+  /// than kGloveSlack outside the human-hand joint range (a corrupt frame). Allocation-free.
+  static constexpr double kGloveSlack = 0.35;  ///< rad
   bool apply(OperatorSample& s);
 
  private:

@@ -30,6 +30,10 @@ void IntentOptions::validate() const {
   positive(scissor_d0_ratio, "scissor_d0_ratio", 10.0);
   positive(pinch_d1_ratio, "pinch_d1_ratio", 10.0);
   positive(ring_d2_ratio, "ring_d2_ratio", 10.0);
+  positive(ring_d1_ratio, "ring_d1_ratio", 10.0);
+  positive(guard.max_position_m, "guard.max_position_m", 100.0);
+  positive(guard.max_speed_m_s, "guard.max_speed_m_s", 1000.0);
+  positive(guard.rebase_after_s, "guard.rebase_after_s", 10.0);
 }
 
 ControlMode classify_gesture(const GestureFeatures& f, const IntentOptions& o) {
@@ -37,7 +41,7 @@ ControlMode classify_gesture(const GestureFeatures& f, const IntentOptions& o) {
   // on how wide a range the normalisation has seen (d1's range spans side-by-side to Ring's spread).
   const double g0 = f.relative[0], g1 = f.relative[1], g2 = f.relative[2], g3 = f.relative[3];
   if (g1 > 0.0 && g0 < o.scissor_d0_ratio * g1) return ControlMode::kScissor;
-  if (g1 >= o.pinch_d1_ratio * g0) return ControlMode::kPinch;
+  if (g0 > 0.0 && g1 > 0.0 && g1 >= o.pinch_d1_ratio * g0) return ControlMode::kPinch;
   // Ring: d2 lags d3 (the thumb goes to the middle, the index stays out), or the middle leaves the index.
   if (g3 > 0.0 && (g2 < o.ring_d2_ratio * g3 || -g1 > o.ring_d1_ratio * g3)) return ControlMode::kRing;
   return ControlMode::kBasic;
@@ -79,13 +83,23 @@ double IntentDetector::norm_d(int k, double x) const {
   return normalise(x, r.lo, r.hi);
 }
 
+// How far an uncalibrated range may widen. d1 grows past the open hand's spread only in gestures
+// (Ring's index stays out while the middle closes): letting that set d1's scale would squeeze
+// fingers-side-by-side and Scissor into the bottom few percent of it, so d1 stops at its typical top.
+// d0, d2, d3 scale with hand size and may double.
+double IntentDetector::widen_cap(int k) const {
+  const MetricRange& t = typical_.d[static_cast<size_t>(k)];
+  return k == 1 ? std::max(t.hi, initial_.d[1].hi) : 2.0 * t.hi;
+}
+
 void IntentDetector::adapt_after_grasp() {
   if (!options_.adapt || initial_.measured || adapted_ || !seen_any_) return;
   adapted_ = true;
   for (int k = 0; k < kNumGraspDistances; ++k) {
-    const MetricRange& s = seen_d_[static_cast<size_t>(k)];
+    MetricRange s = seen_d_[static_cast<size_t>(k)];
+    s.hi = std::min(s.hi, widen_cap(k));
     const MetricRange& t = typical_.d[static_cast<size_t>(k)];
-    if (s.hi - s.lo >= 0.3 * (t.hi - t.lo)) ranges_.d[static_cast<size_t>(k)] = s;
+    if (s.hi - s.lo >= 0.3 * (t.hi - t.lo) && s.hi > s.lo) ranges_.d[static_cast<size_t>(k)] = s;
   }
 }
 
@@ -96,15 +110,21 @@ double IntentDetector::normalised_area(const GraspMetrics& m) const {
   return heron_area(n[1], n[2], n[3]);
 }
 
-void IntentDetector::widen(const GraspMetrics& smoothed) {
+void IntentDetector::widen(const GraspMetrics& smoothed, double dt) {
+  // A range follows values beyond it with a 50 ms time constant, so a few-sample tracker glitch that
+  // passed the guard moves it by a fraction of the excess, while a real larger hand widens it within
+  // a grasp. A calibration is authoritative: without adaptation the ranges stay as loaded.
+  const double alpha = 1.0 - std::exp(-std::clamp(dt, 0.0, 0.1) / 0.05);
   for (int k = 0; k < kNumGraspDistances; ++k) {
     const double v = smoothed.d[static_cast<size_t>(k)];
     MetricRange& seen = seen_d_[static_cast<size_t>(k)];
-    seen = seen_any_ ? MetricRange{std::min(seen.lo, v), std::max(seen.hi, v)} : MetricRange{v, v};
-    if (options_.adapt) {
+    if (!seen_any_) seen = {v, v};
+    seen.lo += alpha * std::min(0.0, v - seen.lo);
+    seen.hi += alpha * std::max(0.0, v - seen.hi);
+    if (options_.adapt && !initial_.measured) {
       MetricRange& r = ranges_.d[static_cast<size_t>(k)];
-      r.lo = std::min(r.lo, v);
-      r.hi = std::max(r.hi, v);
+      r.lo += alpha * std::min(0.0, v - r.lo);
+      r.hi = std::min(r.hi + alpha * std::max(0.0, v - r.hi), widen_cap(k));
     }
   }
   seen_any_ = true;
@@ -115,6 +135,7 @@ const IntentState& IntentDetector::update(const OperatorSample& s) {
   state_.fault = guard_.check(s);
   if (state_.fault != SampleFault::kNone) return state_;
 
+  if (!diff_.size()) last_t_ = s.t;
   state_.t = s.t;
   state_.metrics = compute_grasp_metrics(s.p_D[kThumb], s.p_D[kIndex], s.p_D[kMiddle]);
   std::array<double, kNumGraspDistances + 1> x{};
@@ -125,7 +146,8 @@ const IntentState& IntentDetector::update(const OperatorSample& s) {
   state_.smoothed.area = state_.metrics.area;  // real area (m²) for display; the detector uses the normalised one
   state_.ready = diff_.ready();
   if (!state_.ready) return state_;
-  widen(state_.smoothed);
+  widen(state_.smoothed, s.t - last_t_);
+  last_t_ = s.t;
 
   for (int k = 0; k < kNumGraspDistances; ++k)
     state_.d_hat[static_cast<size_t>(k)] = std::clamp(norm_d(k, state_.smoothed.d[static_cast<size_t>(k)]), 0.0, 1.0);

@@ -7,9 +7,10 @@
 //  2. Distances d0..d3 (eq. 1, p_c the midpoint of index and middle) through a 100 ms line-fit
 //     low-pass differentiator (LineFitDifferentiator: exact time stamps, so jitter and dropped samples
 //     change the noise, not the answer).
-//  3. Normalisation (eq. 2) with the operator's ranges: from a calibration, or from typical hand
-//     dimensions that adapt online (each range widens to the smoothed values seen; after the first
-//     complete grasp each range becomes the span seen so far if that span is ≥ 30 % of the typical one).
+//  3. Normalisation (eq. 2) with the operator's ranges: from a calibration (as loaded), or from typical
+//     hand dimensions that adapt online (each range follows smoothed values beyond it with a 50 ms time
+//     constant; after the first complete grasp each range becomes the span seen so far if that span is
+//     ≥ 30 % of the typical one).
 //  4. The area A is Heron's formula (eq. 3) on the normalised distances d̂1, d̂2, d̂3 (clamped to [0, 1]),
 //     the reading under which the seed's threshold "0.4" is in normalised units. (On metric distances
 //     the triangle first grows in a Ring gesture, since the index stays out while the middle leaves
@@ -58,7 +59,7 @@ struct IntentOptions {
   double min_gesture_fall = 0.04;  ///< at the deadline, a start whose largest distance fall is below this is noise
   double opening_veto = 0.03;      ///< d0, d2 and d3 all growing by this much (normalised) means the thumb is
                                    ///< moving away from both fingers: the hand is opening, not grasping
-  bool adapt = true;               ///< widen the normalisation ranges to the values observed
+  bool adapt = true;               ///< without a calibration, widen the typical ranges to the values observed
   // Gesture classifier (classify_gesture); tuned on training operators, see tests/intent.
   // Ratios of relative falls (GestureFeatures::relative).
   double scissor_d0_ratio = 0.30;  ///< Scissor when d1 falls and d0 falls less than this × d1's fall
@@ -122,7 +123,8 @@ class IntentDetector {
 
  private:
   void adapt_after_grasp();
-  void widen(const GraspMetrics& smoothed);
+  void widen(const GraspMetrics& smoothed, double dt);
+  double widen_cap(int k) const;
   double norm_d(int k, double x) const;
   double normalised_area(const GraspMetrics& raw) const;
 
@@ -149,6 +151,7 @@ class IntentDetector {
   // Smoothed extremes seen (for adaptation).
   std::array<MetricRange, kNumGraspDistances> seen_d_{};
   bool seen_any_ = false;
+  double last_t_ = 0.0;
   bool adapted_ = false;
 };
 

@@ -23,6 +23,12 @@ double IntentEvaluation::accuracy() const {
   return total > 0 ? static_cast<double>(correct) / total : 0.0;
 }
 
+double IntentEvaluation::accuracy_of_all() const {
+  int correct = 0;
+  for (int i = 0; i < kNumGraspModes; ++i) correct += confusion[static_cast<size_t>(i)][static_cast<size_t>(i)];
+  return real > 0 ? static_cast<double>(correct) / real : 0.0;
+}
+
 double IntentEvaluation::mode_accuracy(ControlMode mode) const {
   const auto& row = confusion[static_cast<size_t>(static_cast<int>(mode) - 1)];
   int total = 0;

@@ -38,6 +38,7 @@ struct IntentEvaluation {
 
   int detected() const { return real - missed; }
   double accuracy() const;                     ///< correct modes / detected
+  double accuracy_of_all() const;              ///< correct modes / labelled (a missed grasp counts as an error)
   double mode_accuracy(ControlMode mode) const;  ///< row of the confusion matrix
 };
 

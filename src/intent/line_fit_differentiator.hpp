@@ -28,6 +28,8 @@ class LineFitDifferentiator {
 
   /// Adds a sample (t strictly greater than the previous one) and refits.
   void push(double t, const std::array<double, kChannels>& x) {
+    // A gap longer than the window: nothing in it is recent, start again (not ready until refilled).
+    if (size_ > 0 && t - times_[index(size_ - 1)] > window_) reset();
     // Drop samples that left the window (keep at least the newest two so a gap still gives a slope).
     while (size_ > 2 && t - times_[index(0)] > window_) pop_front();
     if (size_ == kCapacity) pop_front();

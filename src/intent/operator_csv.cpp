@@ -1,7 +1,7 @@
 #include "intent/operator_csv.hpp"
 
 #include <array>
-#include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -55,8 +55,9 @@ std::string column_name(int f, int axis) {
 std::span<const char* const> glove_joint_names() { return kGlove; }
 
 OperatorRecording read_operator_csv(const std::filesystem::path& path) {
-  std::ifstream in(path);
   const std::string file = path.string();
+  if (std::filesystem::is_directory(path)) throw CsvError(file + ": is a directory, expected a CSV file");
+  std::ifstream in(path);
   if (!in) throw CsvError(file + ": cannot open");
   std::string line;
   int line_no = 0;
@@ -65,7 +66,8 @@ OperatorRecording read_operator_csv(const std::filesystem::path& path) {
   // Header: the first line that is neither blank nor a comment.
   while (std::getline(in, line)) {
     ++line_no;
-    const std::string t = trim(line);
+    std::string t = trim(line);
+    if (line_no == 1 && t.rfind("\xEF\xBB\xBF", 0) == 0) t = trim(t.substr(3));  // UTF-8 byte order mark
     if (t.empty() || t[0] == '#') continue;
     for (const std::string& name : split_fields(t)) {
       int kind = -1;
@@ -102,6 +104,16 @@ OperatorRecording read_operator_csv(const std::filesystem::path& path) {
   for (int j = 0; j < kNumGloveJoints; ++j)
     if (seen.count(kGlove[static_cast<size_t>(j)])) rec.glove_columns.emplace_back(kGlove[static_cast<size_t>(j)]);
   rec.has_glove = rec.glove_columns.size() == kNumGloveJoints;
+  if (!rec.glove_columns.empty() && !rec.has_glove) {
+    std::string missing;
+    for (int j = 0; j < kNumGloveJoints; ++j)
+      if (!seen.count(kGlove[static_cast<size_t>(j)])) {
+        if (!missing.empty()) missing += ',';
+        missing += kGlove[static_cast<size_t>(j)];
+      }
+    throw CsvError(file + ":" + std::to_string(line_no) + ": glove columns must be all 20 human_hand joints (missing: " +
+                   missing + ")");
+  }
   if (!rec.has_positions && !rec.has_glove) {
     std::string missing;
     for (int j = 0; j < kNumGloveJoints; ++j)
@@ -124,13 +136,18 @@ OperatorRecording read_operator_csv(const std::filesystem::path& path) {
       throw CsvError(file + ":" + std::to_string(line_no) + ": expected " + std::to_string(kinds.size()) +
                      " fields as in the header, got " + std::to_string(fields.size()));
     OperatorSample s;
-    s.has_glove = !rec.glove_columns.empty();
+    s.has_glove = rec.has_glove;
     for (size_t c = 0; c < fields.size(); ++c) {
       const std::string& text = fields[c];
-      char* end = nullptr;
-      errno = 0;
-      const double v = std::strtod(text.c_str(), &end);
-      if (text.empty() || end != text.c_str() + text.size()) {
+      // Decimal numbers only (no hex); "nan" marks a dropped value.
+      double v = 0.0;
+      const char* first = text.data();
+      const char* last = text.data() + text.size();
+      if (!text.empty() && *first == '+') ++first;
+      const auto [end, ec] = std::from_chars(first, last, v, std::chars_format::general);
+      const bool is_nan = text == "nan" || text == "NaN" || text == "NAN";
+      if (is_nan) v = NAN;
+      if (!is_nan && (text.empty() || ec != std::errc() || end != last || std::isinf(v))) {
         std::string name;
         for (const auto& [n, k] : seen)
           if (k == kinds[c]) name = n;

@@ -41,8 +41,8 @@ enum class SampleFault : int {
   kNonFinite,        ///< NaN or infinity in a used field
   kTimeNotIncreasing,///< t ≤ the previous accepted t
   kMissingFinger,    ///< thumb, index or middle absent
-  kOutOfRange,       ///< a fingertip farther than max_position_m from D's origin, or a glove joint
-                     ///< outside the human-hand joint range by more than the tolerance
+  kOutOfRange,       ///< a fingertip farther than max_position_m from D's origin (glove joints far
+                     ///< outside the human-hand range are refused earlier, by GloveFk)
   kJump,             ///< a fingertip moved faster than max_speed_m_s since the last accepted sample
 };
 const char* to_string(SampleFault fault);

@@ -41,6 +41,11 @@ double Mapper::travel(int hm) const {
 
 MapResult Mapper::map(const OperatorSample& sample, const IntentState& intent, Eigen::Ref<Eigen::VectorXd> a) {
   MapResult r;
+  if (a.size() != hand_->num_actuators()) {  // a caller bug: never write past the vector
+    r.held = true;
+    r.wrong_size = true;
+    return r;
+  }
   r.fault = guard_.check(sample);
   if (r.fault != SampleFault::kNone) {
     r.held = true;
@@ -93,6 +98,7 @@ class ContactSphereMapper final : public Mapper {
     bool use_hand_ik = false;
     std::vector<IkTarget> targets;
     std::unique_ptr<bool[]> mask;  // free as bool[na], for HandIk
+    std::array<char, kNumOperatorFingers> uses{};  // operator fingers in the contact sphere
   };
 
   void setup(ControlMode cm) {
@@ -130,6 +136,7 @@ class ContactSphereMapper final : public Mapper {
       if (!moved_by_mode[static_cast<size_t>(tip)]) continue;  // e.g. Ring: finger B is parked
       mm.tips.push_back(tip);
       mm.source.push_back(f);
+      mm.uses[static_cast<size_t>(f)] = 1;
     }
     if (mm.tips.empty())
       throw ModelError(h.actuation_path.string() + ": mode '" + mode.name +
@@ -216,8 +223,10 @@ class ContactSphereMapper final : public Mapper {
       add(kThumb, s.p_D[kThumb]);
       add(kIndex, 0.5 * (s.p_D[kIndex] + s.p_D[kMiddle]));
     } else {
+      // The operator fingers this hand maps (thumb, index, middle; ring and pinky on a 5-finger hand
+      // when the device has them).
       for (int f = 0; f < kNumOperatorFingers; ++f)
-        if (s.has(f)) add(f, s.p_D[static_cast<size_t>(f)]);
+        if (s.has(f) && mm.uses[static_cast<size_t>(f)]) add(f, s.p_D[static_cast<size_t>(f)]);
     }
     const Sphere sphere = min_enclosing_sphere(std::span<const Eigen::Vector3d>(pts.data(), static_cast<size_t>(n)));
     auto rho_of = [&](int f) {

@@ -57,6 +57,7 @@ struct MapResult {
   bool unreachable = false;                 ///< IK returned the nearest reachable configuration
   double residual_m = 0.0;                  ///< largest fingertip target error (m)
   bool clamped = false;                     ///< some actuator value was clamped to its limits
+  bool wrong_size = false;                  ///< the command vector does not have one entry per actuator
 };
 
 class Mapper {

@@ -142,6 +142,45 @@ TEST(IntentDetector, AJumpThatStaysIsAcceptedAfterTheRebaseTime) {
   EXPECT_LE(accepted_at, 7);
 }
 
+TEST(IntentDetector, ClassifierRulesFollowTheSeedsGestures) {
+  const IntentOptions o;
+  GestureFeatures f;
+  auto mode = [&](double g0, double g1, double g2, double g3) {
+    f.relative = {g0, g1, g2, g3};
+    return classify_gesture(f, o);
+  };
+  EXPECT_EQ(mode(0.30, 0.00, 0.30, 0.30), ControlMode::kBasic);    // thumb closes, d1 steady
+  EXPECT_EQ(mode(0.30, 0.30, 0.30, 0.30), ControlMode::kPinch);    // d0 and d1 fall
+  EXPECT_EQ(mode(0.00, 0.40, -0.02, 0.02), ControlMode::kScissor); // d1 falls, d0 steady
+  EXPECT_EQ(mode(0.20, -0.30, 0.02, 0.40), ControlMode::kRing);    // d3 falls, d2 steady, middle leaves index
+  // Pinch needs d0 and d1 both to fall: a thumb moving away with the middle closing is not a pinch.
+  EXPECT_NE(mode(-0.05, -0.01, 0.10, 0.30), ControlMode::kPinch);
+  EXPECT_NE(mode(0.0, 0.0, 0.0, 0.0), ControlMode::kPinch);
+}
+
+TEST(IntentDetector, AGlitchThatPassesTheGuardBarelyMovesTheRanges) {
+  const HandModel human = test::bundled("human_hand");
+  OperatorProfile p = clean_profile(12);
+  p.rate_hz = 100.0;
+  p.jitter = 0.0;
+  SimulatedOperator op(human, p, std::vector<ControlMode>{ControlMode::kBasic});
+  std::vector<OperatorSample> s = op.generate();
+  IntentDetector clean, glitched;
+  for (const auto& x : s) clean.update(x);
+  for (size_t i = 0; i < s.size(); ++i) {
+    OperatorSample x = s[i];
+    if (i >= 40 && i < 43) x.p_D[kThumb] += Eigen::Vector3d(0.05, 0, 0);  // 5 cm for 3 samples at 100 Hz
+    glitched.update(x);
+  }
+  EXPECT_LT(std::abs(glitched.ranges().d[0].hi - clean.ranges().d[0].hi), 0.008);
+  // A calibration is authoritative: the detector does not widen it.
+  OperatorCalibration c = typical_calibration();
+  c.measured = true;
+  IntentDetector calibrated({}, c);
+  for (const auto& x : s) calibrated.update(x);
+  EXPECT_EQ(calibrated.ranges().d[0].hi, c.d[0].hi);
+}
+
 TEST(IntentDetector, OptionsAreValidated) {
   IntentOptions o;
   o.window_s = 0.0;
@@ -269,6 +308,21 @@ TEST(OperatorCsv, MalformedInputNamesTheLine) {
   expect_error("t,thumb_x,thumb_y\n", "_x, _y, _z");
   expect_error(header, "no data rows");
   expect_error("", "empty file");
+  expect_error(header + "0x10,0,0,0,0.1,0,0,0.1,0.02,0\n", "'0x10' is not a number");  // decimal only
+  expect_error(header + "0,inf,0,0,0.1,0,0,0.1,0.02,0\n", "'inf' is not a number");
+  expect_error("t,thumb_x,thumb_y,thumb_z,index_x,index_y,index_z,middle_x,middle_y,middle_z,index_mcp\n0,0,0,0,0.1,0,0,0.1,0.02,0,0.1\n",
+               "glove columns must be all 20");
+  {
+    std::ofstream(dir / "bom.csv") << "\xEF\xBB\xBF" << header << "0,0,0,0,0.1,0,0,0.1,0.02,0\n";
+    EXPECT_EQ(read_operator_csv(dir / "bom.csv").samples.size(), 1u);
+    expect_error("", "empty file");
+    try {
+      (void)read_operator_csv(dir);
+      ADD_FAILURE();
+    } catch (const CsvError& e) {
+      EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos);
+    }
+  }
   // NaN is a dropped device value: read, then rejected by the pipeline (not an error here).
   std::ofstream(dir / "nan.csv") << "# comment\n" << header << "0,0,0,0,0.1,0,0,0.1,0.02,0\n\n0.01,nan,0,0,0.1,0,0,0.1,0.02,0\n";
   const OperatorRecording r = read_operator_csv(dir / "nan.csv");

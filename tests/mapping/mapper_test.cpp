@@ -163,6 +163,25 @@ TEST(ContactSphereMapper, ModeSemanticsOnTheRobotiq) {
   EXPECT_EQ(a[S], h.modes[static_cast<size_t>(h.find_mode("pinch"))].ready[S]);
 }
 
+TEST(ContactSphereMapper, RobotiqIgnoresRingAndPinkyAndAWrongSizeVectorIsRefused) {
+  const HandModel h = test::bundled("robotiq_3f");
+  auto m3 = make_mapper("contact_sphere", h), m5 = make_mapper("contact_sphere", h);
+  const OperatorSample s3 = sample3(0.0, {0, 0, 0}, {0.06, 0.012, 0}, {0.06, -0.012, 0});
+  OperatorSample s5 = s3;
+  s5.set(kRingFinger, {0.05, -0.03, 0.0});
+  s5.set(kPinky, {0.04, -0.05, 0.0});
+  Eigen::VectorXd a3 = h.home_actuators(), a5 = a3;
+  ASSERT_FALSE(m3->map(s3, intent(ControlMode::kBasic), a3).held);
+  ASSERT_FALSE(m5->map(s5, intent(ControlMode::kBasic), a5).held);
+  EXPECT_LT((a3 - a5).norm(), 1e-9);  // a 3-finger hand uses thumb, index, middle only
+  Eigen::VectorXd small(2);
+  small.setZero();
+  const MapResult r = m3->map(s3, intent(ControlMode::kBasic), small);
+  EXPECT_TRUE(r.held);
+  EXPECT_TRUE(r.wrong_size);
+  EXPECT_EQ(small, Eigen::VectorXd::Zero(2));
+}
+
 TEST(ContactSphereMapper, ClosingTheOperatorsHandClosesTheGripper) {
   const HandModel h = test::bundled("robotiq_3f");
   auto m = make_mapper("contact_sphere", h);
@@ -249,6 +268,20 @@ TEST(ContactSphereMapper, SvhFromFiveGloveFingersAndFromTheThreeFingerMaster) {
     Eigen::VectorXd b = h.home_actuators();
     auto m3 = make_mapper("contact_sphere", h);
     ASSERT_FALSE(m3->map(s3, intent(ControlMode::kBasic), b).held);
+    {
+      // Ring and pinky follow the middle's distance: their targets sit at the middle's ρ, so closing
+      // the operator's middle closes them too (checked against a wider middle below).
+      OperatorSample wide = s3;
+      wide.t += 10.0;
+      wide.p_D[kMiddle] += 0.03 * (wide.p_D[kMiddle] - wide.p_D[kThumb]).normalized();
+      Eigen::VectorXd w = b;
+      auto mw = make_mapper("contact_sphere", h);
+      ASSERT_FALSE(mw->map(wide, intent(ControlMode::kBasic), w).held);
+      if (k >= 4) {
+        EXPECT_LE(w[h.find_actuator("Ring_Finger")], b[h.find_actuator("Ring_Finger")] + 1e-6) << k;
+        EXPECT_LE(w[h.find_actuator("Pinky")], b[h.find_actuator("Pinky")] + 1e-6) << k;
+      }
+    }
     for (int i = 0; i < h.num_actuators(); ++i) {
       EXPECT_GE(b[i], h.actuators[static_cast<size_t>(i)].min);
       EXPECT_LE(b[i], h.actuators[static_cast<size_t>(i)].max);
