@@ -51,9 +51,11 @@ modes:
     description: fingers B and C parallel, opposing A (power and precision wraps)
     ready: {finger_a: 0, finger_b: 0, finger_c: 0, scissor: 132.3}
     closing: {finger_a: 1, finger_b: 1, finger_c: 1}
+  # Pinch's ready scissor is 215, not the firmware's ~230: at 230 with the fingers open the distal links
+  # of B and C come within 0.9 mm (collision boxes), inside the 1 mm planning margin.
   - name: pinch
     description: B and C turned together to act as one finger against A (palmar pinch, precision sphere)
-    ready: {finger_a: 0, finger_b: 0, finger_c: 0, scissor: 230}
+    ready: {finger_a: 0, finger_b: 0, finger_c: 0, scissor: 215}
     closing: {finger_a: 1, finger_b: 1, finger_c: 1}
   - name: wide
     description: B and C spread to their limits (power sphere, large disks)
