@@ -50,10 +50,19 @@ add_library(telegrasp_collision
 add_library(telegrasp::collision ALIAS telegrasp_collision)
 target_link_libraries(telegrasp_collision PUBLIC telegrasp::kinematics PRIVATE telegrasp::dep_fcl telegrasp::warnings)
 
+# ---- telegrasp::planning: OMPL transition planning, mode roadmap, transition supervisor ----
+add_library(telegrasp_planning
+  planning/transition_planner.cpp
+  planning/mode_roadmap.cpp
+)
+add_library(telegrasp::planning ALIAS telegrasp_planning)
+target_link_libraries(telegrasp_planning PUBLIC telegrasp::collision PRIVATE telegrasp::dep_ompl telegrasp::warnings)
+
 # ---- telegrasp: the command line ----
 add_executable(telegrasp
   cli/main.cpp
   cli/commands.cpp
   cli/teleop_commands.cpp
+  cli/collision_commands.cpp
 )
-target_link_libraries(telegrasp PRIVATE telegrasp::mapping CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
+target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)

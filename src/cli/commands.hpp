@@ -43,6 +43,11 @@ struct SimulateArgs {
   bool glove = true;
 };
 int cmd_simulate_operator(const SimulateArgs& a, bool json);
+int cmd_check(const RobotArgs& robot, const std::optional<std::string>& actuators, const std::optional<std::string>& joints,
+              double margin_m, bool json);
+int cmd_plan(const RobotArgs& robot, const std::optional<std::string>& from_mode, const std::optional<std::string>& from_actuators,
+             const std::optional<std::string>& to_mode, const std::optional<std::string>& to_actuators, double margin_m, bool json);
+int cmd_transitions(const RobotArgs& robot, double margin_m, bool json);
 int cmd_intent_eval(int operators, unsigned long long first_seed, const std::string& ranges, bool json);
 
 }  // namespace telegrasp::cli

@@ -139,6 +139,40 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"evaluation", "training", "stress"}));
   intent_eval->add_flag("--json", json, "Print only a JSON document on stdout");
 
+  // ---- collision and planning ----
+  telegrasp::cli::RobotArgs chk_robot;
+  std::optional<std::string> chk_act, chk_joints;
+  double chk_margin = 0.0;
+  auto* check = app.add_subcommand("check", "Collision check of one configuration: collision, minimum distance, closest and colliding link pairs");
+  add_robot_options(check, chk_robot);
+  check->add_option("--actuators", chk_act, "Actuator values, comma-separated, in the hand's order and units (default: home)");
+  check->add_option("--joints", chk_joints, "(not supported: checks follow the coupling from actuator values)");
+  check->add_option("--margin", chk_margin, "Safety margin in m: pairs closer than this count as colliding (default 0)");
+  check->add_flag("--json", json, "Print only a JSON document on stdout");
+
+  telegrasp::cli::RobotArgs plan_robot;
+  std::optional<std::string> plan_from, plan_from_a, plan_to, plan_to_a;
+  double plan_margin = 0.001;
+  auto* plan = app.add_subcommand("plan", "Collision-free, timed actuator path between two configurations (OMPL RRTConnect, "
+                                          "simplified, re-checked with the conservative step check)");
+  add_robot_options(plan, plan_robot);
+  auto* pf = plan->add_option("--from", plan_from, "Start: a mode's ready configuration");
+  auto* pfa = plan->add_option("--from-actuators", plan_from_a, "Start: actuator values, comma-separated");
+  auto* pt = plan->add_option("--to", plan_to, "Goal: a mode's ready configuration");
+  auto* pta = plan->add_option("--to-actuators", plan_to_a, "Goal: actuator values, comma-separated");
+  pf->excludes(pfa);
+  pt->excludes(pta);
+  plan->add_option("--margin", plan_margin, "Clearance kept along the path in m (default 0.001)");
+  plan->add_flag("--json", json, "Print only a JSON document on stdout");
+
+  telegrasp::cli::RobotArgs tr_robot;
+  double tr_margin = 0.001;
+  auto* transitions = app.add_subcommand("transitions", "Every ordered pair of the hand's modes, from ready and from closed: "
+                                                        "status, duration, clearance, planning time (mode roadmap)");
+  add_robot_options(transitions, tr_robot);
+  transitions->add_option("--margin", tr_margin, "Clearance in m (default 0.001)");
+  transitions->add_flag("--json", json, "Print only a JSON document on stdout");
+
   auto* tour = app.add_subcommand("tour", "Kinematics tour of the bundled hands (the default command)");
   tour->add_flag("--json", json, "Print only a JSON document on stdout");
 
@@ -156,6 +190,13 @@ int main(int argc, char** argv) {
     if (robots->parsed()) return telegrasp::cli::cmd_robots(json);
     if (fk->parsed()) return telegrasp::cli::cmd_fk(fk_robot, fk_actuators, fk_joints, json);
     if (ik->parsed()) return telegrasp::cli::cmd_ik(ik_robot, ik_tips, ik_mode, ik_seed, ik_tol, json);
+    if (check->parsed()) return telegrasp::cli::cmd_check(chk_robot, chk_act, chk_joints, chk_margin, json);
+    if (plan->parsed()) {
+      if (!plan_from && !plan_from_a) throw CLI::RequiredError("--from or --from-actuators");
+      if (!plan_to && !plan_to_a) throw CLI::RequiredError("--to or --to-actuators");
+      return telegrasp::cli::cmd_plan(plan_robot, plan_from, plan_from_a, plan_to, plan_to_a, plan_margin, json);
+    }
+    if (transitions->parsed()) return telegrasp::cli::cmd_transitions(tr_robot, tr_margin, json);
     if (detect->parsed()) return telegrasp::cli::cmd_detect(det_in, json);
     if (calibrate->parsed()) return telegrasp::cli::cmd_calibrate(cal_in, cal_out, cal_name, json);
     if (map->parsed()) return telegrasp::cli::cmd_map(map_in, map_robot, map_mapper, map_grasp, map_out, map_flags, json);

@@ -183,8 +183,12 @@ struct CollisionChecker::Impl {
   std::vector<double> link_r;
   std::vector<double> group_bound;
   Eigen::VectorXd lo, hi, a_cur, a_tmp, da;
-  // Motion bound: disp(link L) ≤ Σ_k link_coeff(L, k)·|Δa_k|.
-  Eigen::MatrixXd link_coeff;  // (links + 1) × na; last row (objects) is zero
+  // Motion bound: disp(link L) ≤ Σ_j reach(L, j)·s_j·|Δa_act(j)|, s_j the largest coupling slope of
+  // joint j over the step's actuator interval (piecewise-linear knots), reach the lever arm bound.
+  Eigen::MatrixXd reach;       // links × nq (prismatic joints: 1)
+  Eigen::VectorXd step_slope;  // nq, per step
+  Eigen::VectorXd link_step;   // links, per step
+  std::vector<int> q_actuator; // nq
   std::vector<double> pair_bound, pair_lb;
   std::vector<int> witness;  // last separating axis per box pair
   std::vector<int> order;
@@ -319,12 +323,28 @@ struct CollisionChecker::Impl {
     return std::isfinite(d) ? std::max(d, 0.0) : 0.0;  // FCL: −1 when overlapping (GJK path) → contact
   }
 
-  double link_bound(int link, const Eigen::VectorXd& step) const {
-    if (link < 0) return 0.0;
-    double b = 0;
-    for (int k = 0; k < step.size(); ++k) b += link_coeff(link, k) * std::abs(step[k]);
-    return b;
+  // Largest |dq/da| of coupling c over [lo, hi] (1 % allowance).
+  static double max_slope(const Coupling& c, double lo, double hi) {
+    double m = 0.0;
+    for (size_t k = 1; k < c.a_knots.size(); ++k) {
+      if (c.a_knots[k] < lo || c.a_knots[k - 1] > hi) continue;
+      m = std::max(m, std::abs((c.q_knots[k] - c.q_knots[k - 1]) / (c.a_knots[k] - c.a_knots[k - 1])));
+    }
+    return 1.01 * m;
   }
+  void prepare_step(const Eigen::VectorXd& a0, const Eigen::VectorXd& step) {
+    for (int qi = 0; qi < step_slope.size(); ++qi) {
+      const int act = q_actuator[static_cast<size_t>(qi)];
+      if (act < 0) {
+        step_slope[qi] = 0.0;
+        continue;
+      }
+      const double x0 = a0[act], x1 = a0[act] + step[act];
+      step_slope[qi] = max_slope(model.couplings[static_cast<size_t>(qi)], std::min(x0, x1), std::max(x0, x1)) * std::abs(step[act]);
+    }
+    link_step.noalias() = reach * step_slope;
+  }
+  double link_bound(int link) const { return link < 0 ? 0.0 : link_step[link]; }
 };
 
 CollisionChecker::CollisionChecker(const HandModel& model, const AllowedCollisions& allowed)
@@ -353,41 +373,25 @@ CollisionChecker::CollisionChecker(const HandModel& model, const AllowedCollisio
     link_radius[static_cast<size_t>(s.link)] =
         std::max(link_radius[static_cast<size_t>(s.link)], s.X_LS.p.norm() + shape_radius(s));
   }
-  // Motion-bound coefficients. Largest coupling slope per joint, sampled densely over the actuator's
-  // range (the couplings are piecewise linear; the 1 % allowance covers the sampling).
+  // Lever-arm bounds: reach(L, j) = the sum of the joint offsets between j and L plus L's geometry
+  // radius (prismatic travel downstream added to the reach; a prismatic joint itself moves points by
+  // |Δq|, reach 1).
   const int nq = model.num_q();
-  std::vector<double> slope(static_cast<size_t>(nq), 0.0);
-  for (int qi = 0; qi < nq; ++qi) {
-    const Coupling& c = model.couplings[static_cast<size_t>(qi)];
-    if (c.actuator < 0) continue;
-    const Actuator& act = model.actuators[static_cast<size_t>(c.actuator)];
-    const Joint& j = model.joints[static_cast<size_t>(model.q_joint[static_cast<size_t>(qi)])];
-    double s_max = 0;
-    for (int k = 0; k <= 4000; ++k) {
-      double d = 0;
-      evaluate_coupling(c, j, act.min + (act.max - act.min) * k / 4000.0, &d);
-      s_max = std::max(s_max, std::abs(d));
-    }
-    for (size_t k = 1; k < c.a_knots.size(); ++k)
-      s_max = std::max(s_max, std::abs((c.q_knots[k] - c.q_knots[k - 1]) / (c.a_knots[k] - c.a_knots[k - 1])));
-    slope[static_cast<size_t>(qi)] = 1.01 * s_max;
-  }
-  I.link_coeff = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(model.links.size()) + 1, na);
+  I.reach = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(model.links.size()), nq);
+  I.step_slope = Eigen::VectorXd::Zero(nq);
+  I.link_step = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.links.size()));
+  I.q_actuator.assign(static_cast<size_t>(nq), -1);
+  for (int qi = 0; qi < nq; ++qi) I.q_actuator[static_cast<size_t>(qi)] = model.couplings[static_cast<size_t>(qi)].actuator;
   for (size_t L = 1; L < model.links.size(); ++L) {
-    // Walk up the chain: reach accumulates the offsets (and prismatic travel) between joint j and L.
-    double reach = link_radius[L];
+    double r = link_radius[L];
     int link = static_cast<int>(L);
     while (link > 0) {
       const Joint& j = model.joints[static_cast<size_t>(model.links[static_cast<size_t>(link)].parent_joint)];
       if (j.movable()) {
-        const Coupling& c = model.couplings[static_cast<size_t>(j.q_index)];
-        if (c.actuator >= 0) {
-          const double per_unit = slope[static_cast<size_t>(j.q_index)] * (j.type == JointType::kPrismatic ? 1.0 : reach);
-          I.link_coeff(static_cast<Eigen::Index>(L), c.actuator) += per_unit;
-        }
-        if (j.type == JointType::kPrismatic) reach += std::max(std::abs(j.lower), std::abs(j.upper));
+        I.reach(static_cast<Eigen::Index>(L), j.q_index) = j.type == JointType::kPrismatic ? 1.0 : r;
+        if (j.type == JointType::kPrismatic) r += std::max(std::abs(j.lower), std::abs(j.upper));
       }
-      reach += j.X_PJ.p.norm();
+      r += j.X_PJ.p.norm();
       link = j.parent_link;
     }
   }
@@ -539,9 +543,11 @@ StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& 
   const Eigen::VectorXd& lo = I.lo;
   const Eigen::VectorXd& hi = I.hi;
   I.da = a1.cwiseMax(lo).cwiseMin(hi) - a0.cwiseMax(lo).cwiseMin(hi);
+  I.a_tmp = a0.cwiseMax(lo).cwiseMin(hi);
+  I.prepare_step(I.a_tmp, I.da);
   // Motion bound per link pair for the whole step (the same for all its shape pairs).
   for (size_t g = 0; g < I.groups.size(); ++g) {
-    I.group_bound[g] = I.link_bound(I.groups[g].la, I.da) + I.link_bound(I.groups[g].lb, I.da);
+    I.group_bound[g] = I.link_bound(I.groups[g].la) + I.link_bound(I.groups[g].lb);
     out.motion_bound_m = std::max(out.motion_bound_m, I.group_bound[g]);
   }
   double s = 0.0;
@@ -551,21 +557,23 @@ StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& 
     I.a_tmp = a0.cwiseMax(lo).cwiseMin(hi) + s * I.da;
     set_configuration(I.a_tmp);
     const double remaining = 1.0 - s;
-    double advance = std::numeric_limits<double>::infinity();
+    // The largest safe advance is the least (d − margin)/b over pairs; anything ≥ remaining is enough,
+    // so each pair's lower bound is refined only while it could still lower the current best.
+    double advance = remaining;
+    bool any_moving = false;
     for (size_t gi = 0; gi < I.groups.size(); ++gi) {
       const Impl::LinkGroup& g = I.groups[gi];
       const double b = I.group_bound[gi];
+      const double need = margin + b * advance;  // a pair farther than this cannot shorten the advance
       const double glb = I.group_lower_bound(g);
-      // A whole link pair that cannot close its gap in the rest of the step needs no shape test.
-      if (glb - margin > b * remaining) {
-        if (it == 0) out.start_clearance_m = std::min(out.start_clearance_m, glb);
-        if (b > 0) advance = std::min(advance, (glb - margin) / b);
-        continue;
-      }
+      if (it == 0) out.start_clearance_m = std::min(out.start_clearance_m, std::max(glb, 0.0));
+      if (glb > need) continue;
+      any_moving |= b > 0;
       for (int k = g.first; k < g.first + g.count; ++k) {
         const Impl::Pair& p = I.pairs[static_cast<size_t>(k)];
-        double d = I.lower_bound(p, margin + b * remaining);
-        if (d - margin <= b * remaining || d <= margin) {
+        double d = I.lower_bound(p, margin + b * advance);
+        if (d <= margin) {
+          // The bound cannot exclude a contact within the margin: FCL's exact distance decides.
           d = I.exact(p);
           if (d <= margin) {
             out.reached = s;
@@ -575,19 +583,17 @@ StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& 
             return out;
           }
         }
-        if (it == 0) out.start_clearance_m = std::min(out.start_clearance_m, d);
-        if (b > 0) {
-          const double a = (d - margin) / b;
-          if (a < advance) {
-            advance = a;
-            out.blocking_a = p.la;
-            out.blocking_b = p.lb;
-          }
+        if (b > 0 && (d - margin) / b < advance) {
+          advance = (d - margin) / b;
+          out.blocking_a = p.la;
+          out.blocking_b = p.lb;
         }
       }
     }
+    (void)any_moving;
     if (advance >= remaining) {
       out.safe = true;
+      out.start_clearance_m = std::isfinite(out.start_clearance_m) ? out.start_clearance_m : 0.0;
       out.reached = 1.0;
       out.blocking_a = out.blocking_b = -1;
       set_configuration(a1);

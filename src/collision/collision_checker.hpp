@@ -73,7 +73,7 @@ struct CollisionQuery {
 struct StepCheck {
   bool safe = false;             ///< the whole step keeps every tested pair farther apart than the margin
   double reached = 0.0;          ///< fraction of the step proven safe (1 when safe)
-  double start_clearance_m = 0.0;  ///< smallest pair distance at a0 minus nothing (m)
+  double start_clearance_m = 0.0;  ///< a lower bound on the smallest pair distance at a0 (m)
   double motion_bound_m = 0.0;   ///< largest pair displacement bound over the whole step (m)
   int advances = 0;
   int blocking_a = -1, blocking_b = -1;  ///< the pair that stopped the step (links, −1 − id for objects)

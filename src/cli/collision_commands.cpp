@@ -1,0 +1,200 @@
+// check, plan and transitions: the collision and planning layer from the command line.
+#include <chrono>
+#include <functional>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "collision/collision_checker.hpp"
+#include "kinematics/kinematics.hpp"
+#include "model/loader.hpp"
+#include "planning/mode_roadmap.hpp"
+#include "planning/transition_planner.hpp"
+
+namespace telegrasp::cli {
+namespace {
+
+using nlohmann::json;
+
+struct BadInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+int guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const BadInput& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  } catch (const ModelError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  }
+  return 2;
+}
+
+HandModel load_hand_for(const RobotArgs& r) {
+  LoadOptions lo;
+  lo.hand_length = r.hand_length;
+  for (const auto& p : r.package_paths) lo.package_paths.emplace_back(p);
+  std::optional<std::filesystem::path> act;
+  if (r.actuation) act = *r.actuation;
+  return load_robot(r.robot, act, lo);
+}
+
+Eigen::VectorXd parse_values(const HandModel& m, const std::string& text, const std::string& flag, bool check_limits) {
+  std::vector<std::string> parts;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) parts.push_back(item);
+  if (static_cast<int>(parts.size()) != m.num_actuators()) {
+    std::string names;
+    for (const auto& a : m.actuators) names += (names.empty() ? "" : ",") + a.name;
+    throw BadInput(flag + ": expected " + std::to_string(m.num_actuators()) + " comma-separated values (" + names + "), got " +
+                   std::to_string(parts.size()));
+  }
+  Eigen::VectorXd a(m.num_actuators());
+  for (int i = 0; i < a.size(); ++i) {
+    size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(parts[static_cast<size_t>(i)], &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != parts[static_cast<size_t>(i)].size() || !std::isfinite(v))
+      throw BadInput(flag + " " + m.actuators[static_cast<size_t>(i)].name + ": '" + parts[static_cast<size_t>(i)] + "' is not a number");
+    const auto& act = m.actuators[static_cast<size_t>(i)];
+    if (check_limits && (v < act.min || v > act.max)) {
+      std::ostringstream s;
+      s << flag << " " << act.name << ": " << v << " is outside [" << act.min << ", " << act.max << "] " << act.unit;
+      throw BadInput(s.str());
+    }
+    a[i] = v;
+  }
+  return a;
+}
+
+int mode_index(const HandModel& m, const std::string& name, const std::string& flag) {
+  const int i = m.find_mode(name);
+  if (i < 0) {
+    std::string names;
+    for (const auto& md : m.modes) names += (names.empty() ? "" : ", ") + md.name;
+    throw BadInput(flag + ": no mode '" + name + "' (this hand has " + names + ")");
+  }
+  return i;
+}
+
+json path_json(const Trajectory& t) {
+  json p = json::array();
+  for (const auto& w : t.waypoints) {
+    json row = json::array();
+    for (int i = 0; i < w.size(); ++i) row.push_back(w[i]);
+    p.push_back(row);
+  }
+  return p;
+}
+
+}  // namespace
+
+int cmd_check(const RobotArgs& r, const std::optional<std::string>& actuators, const std::optional<std::string>& joints,
+              double margin, bool as_json) {
+  return guarded([&] {
+    if (!(margin >= 0.0 && margin <= 0.1)) throw BadInput("--margin: expected 0..0.1 m");
+    const HandModel m = load_hand_for(r);
+    const AllowedCollisions acm = compute_allowed_collisions(m);
+    CollisionChecker cc(m, acm);
+    Eigen::VectorXd a = m.home_actuators();
+    if (actuators) a = parse_values(m, *actuators, "--actuators", true);
+    if (joints) throw BadInput("--joints: check works on actuator values (the coupling decides the joints); use --actuators");
+    cc.set_configuration(a);
+    const CollisionQuery q = cc.query(margin);
+    std::vector<std::pair<int, int>> all;
+    cc.colliding_pairs(all, margin);
+    json pairs = json::array();
+    for (const auto& [x, y] : all) pairs.push_back({cc.body_name(x), cc.body_name(y)});
+    const json j = {{"collision", q.collision},
+                    {"min_distance_m", q.min_distance_m},
+                    {"closest_pair", q.closest_a >= 0 ? json::array({cc.body_name(q.closest_a), cc.body_name(q.closest_b)}) : json::array()},
+                    {"colliding_pairs", pairs},
+                    {"margin_m", margin},
+                    {"tested_pairs", cc.num_tested_pairs()}};
+    if (as_json) std::cout << j.dump() << "\n";
+    else std::cout << (q.collision ? "COLLISION" : "clear") << ": min distance " << q.min_distance_m * 1000 << " mm between "
+                   << j["closest_pair"].dump() << (pairs.empty() ? "" : ", colliding " + pairs.dump()) << "\n";
+    return 0;
+  });
+}
+
+int cmd_plan(const RobotArgs& r, const std::optional<std::string>& from_mode, const std::optional<std::string>& from_act,
+             const std::optional<std::string>& to_mode, const std::optional<std::string>& to_act, double margin, bool as_json) {
+  return guarded([&] {
+    const HandModel m = load_hand_for(r);
+    const AllowedCollisions acm = compute_allowed_collisions(m);
+    PlanOptions po;
+    po.margin_m = margin;
+    TransitionPlanner planner(m, acm, po);
+    auto config = [&](const std::optional<std::string>& mode, const std::optional<std::string>& act, const char* flag) {
+      if (mode) return Eigen::VectorXd(m.modes[static_cast<size_t>(mode_index(m, *mode, flag))].ready);
+      return parse_values(m, *act, std::string(flag) + "-actuators", false);  // limits are the planner's to refuse
+    };
+    const Eigen::VectorXd from = config(from_mode, from_act, "--from"), to = config(to_mode, to_act, "--to");
+    const PlanResult p = planner.plan(from, to);
+    const bool solved = p.status == PlanResult::Status::kSolved;
+    const json j = {{"status", to_string(p.status)},
+                    {"reason", p.reason},
+                    {"path", path_json(p.trajectory)},
+                    {"times_s", p.trajectory.times_s},
+                    {"min_clearance_m", solved ? json(p.trajectory.min_clearance_m) : json(nullptr)},
+                    {"planning_time_s", p.planning_time_s}};
+    if (as_json) std::cout << j.dump() << "\n";
+    else if (solved)
+      std::cout << "solved: " << p.trajectory.waypoints.size() << " waypoints, " << p.trajectory.duration() << " s, clearance "
+                << p.trajectory.min_clearance_m * 1000 << " mm, planned in " << p.planning_time_s * 1000 << " ms\n";
+    else
+      std::cout << "infeasible: " << p.reason << "\n";
+    return 0;
+  });
+}
+
+int cmd_transitions(const RobotArgs& r, double margin, bool as_json) {
+  return guarded([&] {
+    const HandModel m = load_hand_for(r);
+    const AllowedCollisions acm = compute_allowed_collisions(m);
+    PlanOptions po;
+    po.margin_m = margin;
+    TransitionPlanner planner(m, acm, po);
+    ModeRoadmap roadmap(planner);
+    json rows = json::array();
+    std::ostringstream text;
+    text << "roadmap: " << roadmap.nodes().size() << " nodes, " << roadmap.num_edges() << " edges, built in "
+         << std::fixed << std::setprecision(1) << roadmap.build_time_s() * 1000 << " ms\n";
+    text << "from            to              status      duration  clearance  planning\n";
+    for (size_t a = 0; a < m.modes.size(); ++a)
+      for (const char* from_state : {"ready", "closed"})
+        for (size_t b = 0; b < m.modes.size(); ++b) {
+          if (a == b && std::string(from_state) == "ready") continue;
+          const Eigen::VectorXd from = std::string(from_state) == "ready" ? roadmap.ready(static_cast<int>(a)) : roadmap.closed(static_cast<int>(a));
+          const Eigen::VectorXd to = roadmap.ready(static_cast<int>(b));
+          const PlanResult p = roadmap.transition(from, to);
+          const bool solved = p.status == PlanResult::Status::kSolved;
+          rows.push_back({{"from", m.modes[a].name + "." + from_state}, {"to", m.modes[b].name + ".ready"},
+                          {"status", to_string(p.status)}, {"reason", p.reason},
+                          {"duration_s", p.trajectory.duration()},
+                          {"min_clearance_m", solved ? json(p.trajectory.min_clearance_m) : json(nullptr)},
+                          {"planning_time_s", p.planning_time_s}, {"waypoints", p.trajectory.waypoints.size()}});
+          text << std::left << std::setw(16) << (m.modes[a].name + "." + from_state) << std::setw(16) << (m.modes[b].name + ".ready")
+               << std::setw(12) << to_string(p.status) << std::right << std::setprecision(2) << std::setw(7)
+               << p.trajectory.duration() << " s  " << std::setw(6) << std::setprecision(1)
+               << (solved ? p.trajectory.min_clearance_m * 1000 : 0.0) << " mm  " << std::setw(6) << std::setprecision(3)
+               << p.planning_time_s * 1000 << " ms" << (p.reason.empty() ? "" : "  " + p.reason) << "\n";
+        }
+    const json j = {{"robot", m.name}, {"margin_m", margin}, {"roadmap_nodes", roadmap.nodes().size()},
+                    {"roadmap_edges", roadmap.num_edges()}, {"roadmap_build_time_s", roadmap.build_time_s()},
+                    {"transitions", rows}};
+    if (as_json) std::cout << j.dump(2) << "\n";
+    else std::cout << text.str();
+    return 0;
+  });
+}
+
+}  // namespace telegrasp::cli

@@ -1,0 +1,214 @@
+#include "planning/mode_roadmap.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace telegrasp {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kClosedRoom = 0.002;  // m beyond the margin at a mode's closed configuration
+constexpr int kAdvances = 200;         // conservative-advancement steps per segment while building
+constexpr int kQuickAdvances = 60;     // online: a segment that needs more is not worth proving
+}
+
+double ModeRoadmap::cost(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+  double dt = 0.0;
+  for (int i = 0; i < a.size(); ++i) {
+    const double v = model_->actuators[static_cast<size_t>(i)].max_speed;
+    if (v > 0) dt = std::max(dt, std::abs(b[i] - a[i]) / v);
+  }
+  return dt + 1e-6;  // a tiny per-segment cost prefers fewer segments among equals
+}
+
+int ModeRoadmap::add_node(const Eigen::VectorXd& a, int mode, double closure) {
+  nodes_.push_back({a, mode, closure});
+  return static_cast<int>(nodes_.size()) - 1;
+}
+
+ModeRoadmap::ModeRoadmap(TransitionPlanner& planner, const RoadmapOptions& options)
+    : planner_(&planner), model_(&planner.checker().model()), options_(options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const HandModel& m = *model_;
+  CollisionChecker& cc = planner.checker();
+  const double margin = planner.options().margin_m;
+  const size_t nm = m.modes.size();
+  ready_.resize(nm);
+  closed_.resize(nm);
+  usable_.assign(nm, 0);
+  for (size_t mi = 0; mi < nm; ++mi) {
+    const Mode& mode = m.modes[mi];
+    Eigen::VectorXd r = mode.ready;
+    for (int i = 0; i < r.size(); ++i) r[i] = std::clamp(r[i], m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max);
+    ready_[mi] = r;
+    closed_[mi] = r;
+    if (!cc.valid(r, margin)) continue;  // a mode whose ready pose is not collision-free is not offered
+    usable_[mi] = 1;
+    // Travel to the first actuator limit along the closing direction.
+    double travel = kInf;
+    for (int i = 0; i < r.size(); ++i) {
+      const double c = mode.closing[i];
+      if (std::abs(c) < 1e-12) continue;
+      const auto& act = m.actuators[static_cast<size_t>(i)];
+      travel = std::min(travel, c > 0 ? (act.max - r[i]) / c : (act.min - r[i]) / c);
+    }
+    if (!std::isfinite(travel)) travel = 0.0;
+    // Bisection for the farthest closure whose segment from ready is safe with room to spare (the
+    // closed pose keeps margin + kClosedRoom, so the step check can also prove segments leaving it).
+    cc.set_configuration(r);
+    const double ready_clearance = cc.query(margin).min_distance_m;
+    const double room = margin + std::min(kClosedRoom, 0.5 * std::max(0.0, ready_clearance - margin));
+    double lo = 0.0, hi = 1.0;
+    if (cc.check_step(r, r + travel * mode.closing, room, kAdvances).safe) lo = 1.0;
+    else
+      for (int it = 0; it < 12; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (cc.check_step(r, r + mid * travel * mode.closing, room, kAdvances).safe ? lo : hi) = mid;
+      }
+    closed_[mi] = r + lo * travel * mode.closing;
+    add_node(r, static_cast<int>(mi), 0.0);
+    if (lo > 0.0)
+      for (double f : {1.0 / 3.0, 2.0 / 3.0, 1.0}) add_node(r + f * lo * travel * mode.closing, static_cast<int>(mi), f);
+  }
+  connect_all();
+  // Join modes whose ready configurations are not connected, with OMPL paths.
+  for (size_t a = 0; a < nm; ++a)
+    for (size_t b = a + 1; b < nm; ++b) {
+      if (!usable_[a] || !usable_[b]) continue;
+      int ia = -1, ib = -1;
+      for (size_t k = 0; k < nodes_.size(); ++k) {
+        if (nodes_[k].mode == static_cast<int>(a) && nodes_[k].closure == 0.0) ia = static_cast<int>(k);
+        if (nodes_[k].mode == static_cast<int>(b) && nodes_[k].closure == 0.0) ib = static_cast<int>(k);
+      }
+      if (ia < 0 || ib < 0 || std::isfinite(dist_[static_cast<size_t>(ia) * nodes_.size() + static_cast<size_t>(ib)])) continue;
+      const PlanResult p = planner.plan(ready_[a], ready_[b]);
+      if (p.status != PlanResult::Status::kSolved) continue;
+      for (size_t k = 1; k + 1 < p.trajectory.waypoints.size(); ++k) add_node(p.trajectory.waypoints[k], -1, 0.0);
+      connect_all();
+    }
+  build_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void ModeRoadmap::connect_all() {
+  CollisionChecker& cc = planner_->checker();
+  const double margin = planner_->options().margin_m;
+  const size_t n = nodes_.size();
+  std::vector<double> w(n * n, kInf);
+  edges_ = 0;
+  for (size_t i = 0; i < n; ++i) {
+    w[i * n + i] = 0.0;
+    for (size_t j = i + 1; j < n; ++j)
+      if (cc.check_step(nodes_[i].a, nodes_[j].a, margin, kAdvances).safe) {
+        w[i * n + j] = w[j * n + i] = cost(nodes_[i].a, nodes_[j].a);
+        ++edges_;
+      }
+  }
+  dist_ = w;
+  next_.assign(n * n, -1);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j)
+      if (std::isfinite(w[i * n + j])) next_[i * n + j] = static_cast<int>(j);
+  shortest_paths();
+}
+
+void ModeRoadmap::shortest_paths() {
+  const size_t n = nodes_.size();
+  for (size_t k = 0; k < n; ++k)
+    for (size_t i = 0; i < n; ++i) {
+      const double dik = dist_[i * n + k];
+      if (!std::isfinite(dik)) continue;
+      for (size_t j = 0; j < n; ++j) {
+        const double d = dik + dist_[k * n + j];
+        if (d < dist_[i * n + j]) {
+          dist_[i * n + j] = d;
+          next_[i * n + j] = next_[i * n + k];
+        }
+      }
+    }
+}
+
+PlanResult ModeRoadmap::transition(const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanResult r;
+  CollisionChecker& cc = planner_->checker();
+  const double margin = planner_->options().margin_m;
+  auto finish = [&]() {
+    r.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  };
+  if (std::string why = planner_->refuse(from, "start"); !why.empty()) return r.reason = why, finish();
+  if (std::string why = planner_->refuse(to, "goal"); !why.empty()) return r.reason = why, finish();
+  std::vector<Eigen::VectorXd>& path = r.trajectory.waypoints;
+  ++r.segment_checks;
+  if (cc.check_step(from, to, margin, kQuickAdvances).safe) {
+    path = {from, to};
+  } else {
+    const size_t n = nodes_.size();
+    // Nearest-first candidates for the way in and the way out.
+    auto nearest = [&](const Eigen::VectorXd& q, bool into, std::vector<std::pair<int, double>>& out) {
+      order_.resize(n);
+      key_.resize(n);
+      for (size_t k = 0; k < n; ++k) {
+        order_[k] = static_cast<int>(k);
+        key_[k] = cost(q, nodes_[k].a);
+      }
+      std::sort(order_.begin(), order_.end(), [&](int x, int y) { return key_[static_cast<size_t>(x)] < key_[static_cast<size_t>(y)]; });
+      for (size_t k = 0; k < n && static_cast<int>(k) < options_.entry_candidates; ++k) {
+        const int node = order_[k];
+        ++r.segment_checks;
+        const bool ok = into ? cc.check_step(q, nodes_[static_cast<size_t>(node)].a, margin, kQuickAdvances).safe
+                             : cc.check_step(nodes_[static_cast<size_t>(node)].a, q, margin, kQuickAdvances).safe;
+        if (ok) out.push_back({node, key_[static_cast<size_t>(node)]});
+        if (out.size() >= 2) break;  // the two nearest reachable nodes are enough
+      }
+    };
+    std::vector<std::pair<int, double>> ins, outs;
+    nearest(from, true, ins);
+    nearest(to, false, outs);
+    double best = kInf;
+    int bi = -1, bo = -1;
+    for (const auto& [i, ci] : ins)
+      for (const auto& [o, co] : outs) {
+        const double c = ci + dist_[static_cast<size_t>(i) * n + static_cast<size_t>(o)] + co;
+        if (c < best) best = c, bi = i, bo = o;
+      }
+    if (bi < 0) {
+      // Off the roadmap: the full planner.
+      PlanResult p = planner_->plan(from, to);
+      p.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return p;
+    }
+    path.push_back(from);
+    for (int k = bi; k != bo; k = next_[static_cast<size_t>(k) * n + static_cast<size_t>(bo)]) path.push_back(nodes_[static_cast<size_t>(k)].a);
+    path.push_back(nodes_[static_cast<size_t>(bo)].a);
+    path.push_back(to);
+    // Greedy shortcutting: from each waypoint, jump to the farthest later one reachable safely.
+    int budget = options_.shortcut_attempts;
+    std::vector<Eigen::VectorXd> shortcut{path.front()};
+    size_t i = 0;
+    while (i + 1 < path.size()) {
+      size_t j = path.size() - 1;
+      for (; j > i + 1 && budget > 0; --j) {
+        --budget;
+        ++r.segment_checks;
+        if (cc.check_step(path[i], path[j], margin, kQuickAdvances).safe) break;
+      }
+      if (j > i + 1 && budget <= 0 && !cc.check_step(path[i], path[j], margin, kQuickAdvances).safe) j = i + 1;
+      shortcut.push_back(path[j]);
+      i = j;
+    }
+    path = shortcut;
+  }
+  time_parameterize(*model_, r.trajectory);
+  r.trajectory.min_clearance_m = kInf;
+  for (const auto& w : path) {
+    cc.set_configuration(w);
+    r.trajectory.min_clearance_m = std::min(r.trajectory.min_clearance_m, cc.query(margin).min_distance_m);
+  }
+  r.status = PlanResult::Status::kSolved;
+  return finish();
+}
+
+}  // namespace telegrasp
