@@ -5,7 +5,7 @@ include(GoogleTest)
 add_library(telegrasp_test_support STATIC support/mini_xacro.cpp support/test_paths.cpp support/reference_models.cpp
             support/reference_collision.cpp)
 target_include_directories(telegrasp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(telegrasp_test_support PUBLIC telegrasp::mapping telegrasp::collision tinyxml2::tinyxml2
+target_link_libraries(telegrasp_test_support PUBLIC telegrasp::mapping telegrasp::planning tinyxml2::tinyxml2
                                               urdfdom::urdfdom_model PRIVATE telegrasp::dep_fcl telegrasp::warnings)
 target_compile_definitions(telegrasp_test_support PUBLIC
   TELEGRASP_TEST_SHARED_DIR="${TELEGRASP_SHARED_DIR}"
@@ -30,6 +30,9 @@ telegrasp_test(intent_detector_test intent/intent_detector_test.cpp)
 telegrasp_test(mapper_test mapping/mapper_test.cpp)
 telegrasp_test(teleop_no_alloc_test mapping/teleop_no_alloc_test.cpp)
 telegrasp_test(collision_conservative_test collision/conservative_test.cpp)
+telegrasp_test(collision_checker_test collision/collision_checker_test.cpp)
+target_link_libraries(collision_checker_test PRIVATE telegrasp::dep_fcl)
+telegrasp_test(planner_test planning/planner_test.cpp)
 telegrasp_test(telegrasp_cli_test cli/telegrasp_cli_test.cpp)
 add_dependencies(telegrasp_cli_test telegrasp)
 target_link_libraries(telegrasp_cli_test PRIVATE nlohmann_json::nlohmann_json)
