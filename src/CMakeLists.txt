@@ -54,6 +54,7 @@ target_link_libraries(telegrasp_collision PUBLIC telegrasp::kinematics PRIVATE t
 add_library(telegrasp_planning
   planning/transition_planner.cpp
   planning/mode_roadmap.cpp
+  planning/supervisor.cpp
 )
 add_library(telegrasp::planning ALIAS telegrasp_planning)
 target_link_libraries(telegrasp_planning PUBLIC telegrasp::collision PRIVATE telegrasp::dep_ompl telegrasp::warnings)

@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # Test support: a small xacro subset expander (to read the upstream reference descriptions) and paths.
 add_library(telegrasp_test_support STATIC support/mini_xacro.cpp support/test_paths.cpp support/reference_models.cpp
-            support/reference_collision.cpp)
+            support/reference_collision.cpp support/independent_check.cpp)
 target_include_directories(telegrasp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(telegrasp_test_support PUBLIC telegrasp::mapping telegrasp::planning tinyxml2::tinyxml2
                                               urdfdom::urdfdom_model PRIVATE telegrasp::dep_fcl telegrasp::warnings)
@@ -33,6 +33,10 @@ telegrasp_test(collision_conservative_test collision/conservative_test.cpp)
 telegrasp_test(collision_checker_test collision/collision_checker_test.cpp)
 target_link_libraries(collision_checker_test PRIVATE telegrasp::dep_fcl)
 telegrasp_test(planner_test planning/planner_test.cpp)
+telegrasp_test(supervisor_test planning/supervisor_test.cpp)
+# The full 100,000-target property run: ctest -L full (scripts/test.sh runs the 10,000 subset).
+add_test(NAME supervisor_property_full COMMAND supervisor_test --gtest_filter=Hands/SupervisorProperty.*)
+set_tests_properties(supervisor_property_full PROPERTIES LABELS full ENVIRONMENT TELEGRASP_PROPERTY_TARGETS=100000 TIMEOUT 3000)
 telegrasp_test(telegrasp_cli_test cli/telegrasp_cli_test.cpp)
 add_dependencies(telegrasp_cli_test telegrasp)
 target_link_libraries(telegrasp_cli_test PRIVATE nlohmann_json::nlohmann_json)

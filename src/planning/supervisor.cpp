@@ -1,0 +1,173 @@
+#include "planning/supervisor.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace telegrasp {
+
+const char* to_string(SupervisorState s) {
+  switch (s) {
+    case SupervisorState::kTracking: return "tracking";
+    case SupervisorState::kTransition: return "transition";
+    case SupervisorState::kBlending: return "blending";
+  }
+  return "?";
+}
+
+TransitionSupervisor::TransitionSupervisor(ModeRoadmap& roadmap, TransitionPlanner& planner, const SupervisorOptions& options)
+    : roadmap_(&roadmap), planner_(&planner), cc_(&planner.checker()), model_(&planner.checker().model()), options_(options) {
+  const int na = model_->num_actuators();
+  command_ = model_->home_actuators();
+  proposal_ = command_;
+  step_ = Eigen::VectorXd::Zero(na);
+  max_step_ = Eigen::VectorXd::Zero(na);
+}
+
+bool TransitionSupervisor::reset(const Eigen::VectorXd& a, int mode, double t) {
+  if (!planner_->refuse(a, "start").empty()) return false;
+  command_ = a;
+  mode_ = mode;
+  t_last_ = t;
+  started_ = true;
+  out_ = SupervisorOutput{};
+  out_.mode = mode;
+  return true;
+}
+
+void TransitionSupervisor::trajectory_point(double s, Eigen::VectorXd& a) const {
+  const auto& w = trajectory_.waypoints;
+  const auto& ts = trajectory_.times_s;
+  if (s <= 0.0 || w.size() < 2) {
+    a = w.front();
+    return;
+  }
+  if (s >= ts.back()) {
+    a = w.back();
+    return;
+  }
+  size_t k = 1;
+  while (k + 1 < ts.size() && ts[k] < s) ++k;
+  const double span = ts[k] - ts[k - 1];
+  const double f = span > 0 ? (s - ts[k - 1]) / span : 1.0;
+  a = w[k - 1] + f * (w[k] - w[k - 1]);
+}
+
+// One speed-limited, checked step toward target; slides to the farthest safe fraction when blocked.
+void TransitionSupervisor::track(const Eigen::VectorXd& target, double dt) {
+  const HandModel& m = *model_;
+  bool rate_limited = false;
+  for (int i = 0; i < m.num_actuators(); ++i) {
+    const Actuator& act = m.actuators[static_cast<size_t>(i)];
+    const double goal = std::isfinite(target[i]) ? std::clamp(target[i], act.min, act.max) : command_[i];
+    const double lim = act.max_speed > 0 ? act.max_speed * dt : INFINITY;
+    double d = goal - command_[i];
+    if (std::abs(d) > lim) {
+      d = std::copysign(lim, d);
+      rate_limited = true;
+    }
+    step_[i] = d;
+  }
+  if (step_.cwiseAbs().maxCoeff() == 0.0) {
+    out_.clearance_m = 0.0;
+    return;
+  }
+  proposal_ = command_ + step_;
+  StepCheck s = cc_->check_step(command_, proposal_, options_.margin_m, options_.step_advances);
+  if (s.safe) {
+    command_ = proposal_;
+    out_.limited = rate_limited;
+    out_.clearance_m = s.start_clearance_m;
+    return;
+  }
+  // Blocked: the largest safe fraction (bisection on the step, each candidate proven safe).
+  double lo = 0.0, hi = 1.0;
+  for (int k = 0; k < options_.slide_bisections; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    proposal_ = command_ + mid * step_;
+    if (cc_->check_step(command_, proposal_, options_.margin_m, options_.step_advances).safe) lo = mid;
+    else hi = mid;
+  }
+  out_.limited = true;
+  out_.blocking_a = s.blocking_a;
+  out_.blocking_b = s.blocking_b;
+  if (lo > 0.0) {
+    command_ += lo * step_;
+    out_.reason = "sliding: the full step is blocked";
+  } else {
+    out_.held = true;
+    out_.reason = "holding: the step is blocked";
+  }
+}
+
+bool TransitionSupervisor::start_transition(const Eigen::VectorXd& target, int mode, double t) {
+  out_.planned = true;
+  // Goal: the operator's target in the new mode when it is valid, else the mode's ready pose.
+  Eigen::VectorXd goal = target;
+  for (int i = 0; i < goal.size(); ++i)
+    goal[i] = std::isfinite(goal[i]) ? std::clamp(goal[i], model_->actuators[static_cast<size_t>(i)].min,
+                                                  model_->actuators[static_cast<size_t>(i)].max)
+                                     : roadmap_->ready(mode)[i];
+  if (!cc_->valid(goal, options_.margin_m)) goal = roadmap_->ready(mode);
+  const PlanResult p = roadmap_->transition(command_, goal);
+  if (p.status != PlanResult::Status::kSolved) {
+    out_.plan_failed = true;
+    out_.reason = "transition refused by the planner";
+    out_.plan_detail = "to mode " + model_->modes[static_cast<size_t>(mode)].name + ": " + p.reason;
+    return false;
+  }
+  trajectory_ = p.trajectory;
+  t_transition_ = t;
+  mode_ = mode;
+  out_.state = SupervisorState::kTransition;
+  return true;
+}
+
+const SupervisorOutput& TransitionSupervisor::tick(double t, const Eigen::VectorXd& target, int mode) {
+  const SupervisorState state = out_.state;
+  out_.limited = out_.held = out_.planned = out_.plan_failed = false;
+  out_.reason = "";
+  out_.blocking_a = out_.blocking_b = -1;
+  out_.state = state;
+  if (!started_ || target.size() != command_.size() || !std::isfinite(t)) {
+    out_.held = true;
+    out_.reason = !started_ ? "not started" : "bad target (size or time)";
+    return out_;
+  }
+  const double dt = std::clamp(t - t_last_, 0.0, 0.05);
+  t_last_ = t;
+  if (mode != mode_ && mode >= 0 && mode < static_cast<int>(model_->modes.size())) {
+    if (!roadmap_->mode_usable(mode)) {
+      out_.plan_failed = true;
+      out_.reason = "the mode has no collision-free ready pose";
+    } else if (!start_transition(target, mode, t)) {
+      out_.state = SupervisorState::kTracking;  // stay in the old mode, keep tracking it
+    }
+  }
+  out_.mode = mode_;
+  switch (out_.state) {
+    case SupervisorState::kTransition: {
+      trajectory_point(t - t_transition_, proposal_);
+      // The trajectory's segments are proven; the tick step between samples of a straight segment is
+      // a sub-segment of it, but corners are not: check every step anyway.
+      if (cc_->check_step(command_, proposal_, options_.margin_m, options_.step_advances).safe) {
+        command_ = proposal_;
+      } else {
+        out_.held = true;
+        out_.reason = "holding: a trajectory step could not be re-proven";
+      }
+      if (t - t_transition_ >= trajectory_.duration()) {
+        out_.state = SupervisorState::kBlending;
+        t_blend_ = t;
+      }
+      break;
+    }
+    case SupervisorState::kBlending:
+      track(target, dt);
+      if (t - t_blend_ >= options_.blend_s) out_.state = SupervisorState::kTracking;
+      break;
+    case SupervisorState::kTracking: track(target, dt); break;
+  }
+  return out_;
+}
+
+}  // namespace telegrasp

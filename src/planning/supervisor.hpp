@@ -1,0 +1,82 @@
+// The transition supervisor: between the mapping core and the hand, every tick.
+//
+// Within a mode it passes the operator's target only through steps that keep the speed limits and pass
+// the discrete and continuous (conservative-advancement) checks; a step that does not is shortened to
+// the farthest provably safe fraction along it (sliding up to the constraint), or the last safe
+// command is held, and the reason is reported. On a mode change it holds, plans from the current
+// command to the new mode (ModeRoadmap: the operator's target in the new mode when that is valid,
+// else the mode's ready configuration), streams the planned trajectory at the tick rate (each step
+// re-checked), then blends back to the operator's live target at the speed limits. A new mode request
+// during a transition re-plans from the current command.
+//
+// Invariant: every command emitted is within the actuator limits, moves no actuator faster than its
+// max_speed, and every step between consecutive commands has passed the step check with the margin.
+// tick() allocates only when it plans (a mode change); tracking ticks allocate nothing. Planning runs
+// inline here; the service (issue 8) moves it to its own thread.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+#include "planning/mode_roadmap.hpp"
+
+namespace telegrasp {
+
+struct SupervisorOptions {
+  double margin_m = 0.001;  ///< clearance every command and step keeps
+  double blend_s = 0.2;     ///< after a transition, time to hand control back to the operator
+  int slide_bisections = 5; ///< refinements of the safe fraction of a blocked step
+  int step_advances = 24;   ///< conservative-advancement budget per tick step
+};
+
+enum class SupervisorState { kTracking, kTransition, kBlending };
+const char* to_string(SupervisorState s);
+
+struct SupervisorOutput {
+  SupervisorState state = SupervisorState::kTracking;
+  int mode = -1;             ///< hand mode being executed
+  bool limited = false;      ///< the step was shortened (speed limit or a blocked step)
+  bool held = false;         ///< the last command was kept
+  bool planned = false;      ///< a transition was planned this tick
+  bool plan_failed = false;  ///< the new mode could not be reached (holding in the old one)
+  const char* reason = "";   ///< why limited/held/failed ("" when tracking freely); static text, no allocation
+  int blocking_a = -1, blocking_b = -1;  ///< the pair that blocked a step (CollisionChecker::body_name)
+  std::string plan_detail;   ///< planner's reason when a transition was refused (set only when planning)
+  double clearance_m = 0.0;  ///< lower bound on the clearance at the command
+};
+
+class TransitionSupervisor {
+ public:
+  TransitionSupervisor(ModeRoadmap& roadmap, TransitionPlanner& planner, const SupervisorOptions& options = {});
+
+  /// Starts from a valid configuration in a hand mode. Returns false (and stays unstarted) when a is
+  /// not valid.
+  bool reset(const Eigen::VectorXd& a, int mode, double t);
+  /// One tick at time t: the mapping core's target (actuator units) for hand mode `mode`.
+  const SupervisorOutput& tick(double t, const Eigen::VectorXd& target, int mode);
+
+  const Eigen::VectorXd& command() const { return command_; }
+  const SupervisorOutput& output() const { return out_; }
+  bool started() const { return started_; }
+
+ private:
+  void track(const Eigen::VectorXd& target, double dt);
+  bool start_transition(const Eigen::VectorXd& target, int mode, double t);
+  void trajectory_point(double s, Eigen::VectorXd& a) const;
+
+  ModeRoadmap* roadmap_;
+  TransitionPlanner* planner_;
+  CollisionChecker* cc_;
+  const HandModel* model_;
+  SupervisorOptions options_;
+  SupervisorOutput out_;
+  Eigen::VectorXd command_, proposal_, step_, max_step_;
+  bool started_ = false;
+  double t_last_ = 0.0;
+  int mode_ = -1;
+  // Transition in progress.
+  Trajectory trajectory_;
+  double t_transition_ = 0.0, t_blend_ = 0.0;
+};
+
+}  // namespace telegrasp

@@ -1,0 +1,131 @@
+// The supervisor's invariant, as a seeded property test: random operator targets (reachable, colliding
+// and out of range) in streams of varied length with mode changes; every emitted command and every
+// step between commands re-checked with an independent dense check (FCL with its own culling): zero
+// collisions, limits and speed limits always kept. TELEGRASP_PROPERTY_TARGETS sets the count (CI:
+// 10,000; the "full" ctest label runs 100,000).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <random>
+
+#include "planning/supervisor.hpp"
+#include "support/independent_check.hpp"
+#include "support/test_paths.hpp"
+
+namespace telegrasp {
+namespace {
+
+int target_count() {
+  const char* env = std::getenv("TELEGRASP_PROPERTY_TARGETS");
+  return env ? std::max(1, std::atoi(env)) : 10000;
+}
+
+class SupervisorProperty : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SupervisorProperty, NeverEmitsACollidingCommandOrStep) {
+  const HandModel m = test::bundled(GetParam());
+  const AllowedCollisions acm = compute_allowed_collisions(m);
+  TransitionPlanner planner(m, acm);
+  ModeRoadmap roadmap(planner);
+  TransitionSupervisor sup(roadmap, planner);
+  test::IndependentCheck independent(m, acm);
+  std::mt19937_64 rng(std::hash<std::string>{}(GetParam()) ^ 0x5eed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int nm = static_cast<int>(m.modes.size());
+  int mode = m.find_mode("basic");
+  ASSERT_TRUE(sup.reset(roadmap.ready(mode), mode, 0.0));
+  const double dt = 0.001;
+  double t = 0.0;
+  long ticks = 0, held = 0, limited = 0, transitions = 0, refused = 0, collisions = 0, limit_violations = 0;
+  const int targets = target_count();
+  int done = 0;
+  Eigen::VectorXd target(m.num_actuators()), prev = sup.command();
+  while (done < targets) {
+    const int stream = 20 + static_cast<int>(u(rng) * 180);
+    for (int k = 0; k < stream && done < targets; ++k, ++done) {
+      if (u(rng) < 0.05) mode = static_cast<int>(u(rng) * nm) % nm;  // the operator switches mode
+      const Mode& md = m.modes[static_cast<size_t>(mode)];
+      const double kind = u(rng);
+      for (int i = 0; i < target.size(); ++i) {
+        const Actuator& act = m.actuators[static_cast<size_t>(i)];
+        if (kind < 0.5) target[i] = md.ready[i] + u(rng) * (act.max - act.min) * md.closing[i];  // along the mode
+        else if (kind < 0.9) target[i] = act.min + u(rng) * (act.max - act.min);                  // anywhere
+        else target[i] = act.min - 0.5 * (act.max - act.min) + 2.0 * u(rng) * (act.max - act.min);  // out of range
+      }
+      if (kind > 0.97) target[0] = NAN;
+      const int hold = 1 + static_cast<int>(u(rng) * 8);
+      for (int h = 0; h < hold; ++h) {
+        t += dt;
+        const SupervisorOutput& out = sup.tick(t, target, mode);
+        ++ticks;
+        held += out.held;
+        limited += out.limited;
+        transitions += out.planned && !out.plan_failed;
+        refused += out.plan_failed;
+        const Eigen::VectorXd& c = sup.command();
+        for (int i = 0; i < c.size(); ++i) {
+          const Actuator& act = m.actuators[static_cast<size_t>(i)];
+          const bool bad = !std::isfinite(c[i]) || c[i] < act.min - 1e-9 || c[i] > act.max + 1e-9 ||
+                           std::abs(c[i] - prev[i]) > act.max_speed * 0.05 + 1e-9;
+          limit_violations += bad;
+        }
+        // Dense re-check of the step from the previous command.
+        if ((c - prev).squaredNorm() > 0) {
+          for (int s = 1; s <= 4; ++s)
+            if (independent.collides(prev + (s / 4.0) * (c - prev))) {
+              ++collisions;
+              break;
+            }
+        }
+        prev = c;
+      }
+    }
+  }
+  std::printf("%s: %d targets, %ld ticks, %ld transitions (%ld refused), %ld held, %ld limited, %ld collisions, %ld limit violations\n",
+              GetParam().c_str(), targets, ticks, transitions, refused, held, limited, collisions, limit_violations);
+  EXPECT_EQ(collisions, 0);
+  EXPECT_EQ(limit_violations, 0);
+  EXPECT_GT(transitions, targets / 100);  // mode changes were exercised
+  EXPECT_GT(limited, 0);                  // and blocked steps
+}
+
+INSTANTIATE_TEST_SUITE_P(Hands, SupervisorProperty, ::testing::Values("robotiq_3f", "schunk_svh"));
+
+TEST(Supervisor, AModeChangeWithTheHandClosedAvoidsTheStraightCollision) {
+  const HandModel m = test::bundled("robotiq_3f");
+  const AllowedCollisions acm = compute_allowed_collisions(m);
+  TransitionPlanner planner(m, acm);
+  ModeRoadmap roadmap(planner);
+  TransitionSupervisor sup(roadmap, planner);
+  test::IndependentCheck independent(m, acm);
+  const int basic = m.find_mode("basic"), pinch = m.find_mode("pinch");
+  ASSERT_TRUE(sup.reset(roadmap.closed(basic), basic, 0.0));
+  // The operator switches to pinch with the hand still closed: the target is pinch closed.
+  const Eigen::VectorXd target = roadmap.closed(pinch);
+  double t = 0.0;
+  Eigen::Vector3d most_open(255, 255, 255);
+  bool saw_transition = false, saw_blend = false;
+  Eigen::VectorXd prev = sup.command();
+  for (int k = 0; k < 4000; ++k) {
+    t += 0.001;
+    const SupervisorOutput& out = sup.tick(t, target, pinch);
+    saw_transition |= out.state == SupervisorState::kTransition;
+    saw_blend |= out.state == SupervisorState::kBlending;
+    for (int f = 0; f < 3; ++f) most_open[f] = std::min(most_open[f], sup.command()[f]);
+    EXPECT_FALSE(independent.collides(0.5 * (prev + sup.command())));
+    prev = sup.command();
+  }
+  EXPECT_TRUE(saw_transition);
+  EXPECT_TRUE(saw_blend);
+  EXPECT_EQ(sup.output().state, SupervisorState::kTracking);
+  // The straight change would have collided; the emitted commands did not (checked above).
+  bool straight_collides = false;
+  for (int k = 0; k <= 200; ++k)
+    straight_collides |= independent.collides(roadmap.closed(basic) + (k / 200.0) * (target - roadmap.closed(basic)));
+  EXPECT_TRUE(straight_collides);
+  (void)most_open;
+  EXPECT_LT((sup.command() - target).norm(), 1.0);                            // and reached the operator
+}
+
+}  // namespace
+}  // namespace telegrasp
