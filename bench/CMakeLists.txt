@@ -10,3 +10,7 @@ target_compile_definitions(teleop_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TE
 add_executable(collision_bench collision_bench.cpp)
 target_link_libraries(collision_bench PRIVATE telegrasp::collision benchmark::benchmark telegrasp::warnings)
 target_compile_definitions(collision_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
+
+add_executable(planning_bench planning_bench.cpp)
+target_link_libraries(planning_bench PRIVATE telegrasp::planning benchmark::benchmark telegrasp::warnings)
+target_compile_definitions(planning_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")

@@ -97,7 +97,7 @@ json path_json(const Trajectory& t) {
 }  // namespace
 
 int cmd_check(const RobotArgs& r, const std::optional<std::string>& actuators, const std::optional<std::string>& joints,
-              double margin, bool as_json) {
+              double margin, bool list_allowed, bool as_json) {
   return guarded([&] {
     if (!(margin >= 0.0 && margin <= 0.1)) throw BadInput("--margin: expected 0..0.1 m");
     const HandModel m = load_hand_for(r);
@@ -106,6 +106,19 @@ int cmd_check(const RobotArgs& r, const std::optional<std::string>& actuators, c
     Eigen::VectorXd a = m.home_actuators();
     if (actuators) a = parse_values(m, *actuators, "--actuators", true);
     if (joints) throw BadInput("--joints: check works on actuator values (the coupling decides the joints); use --actuators");
+    if (list_allowed) {
+      json entries = json::array();
+      for (const auto& e : acm.entries)
+        entries.push_back({{"a", m.links[static_cast<size_t>(e.link_a)].name}, {"b", m.links[static_cast<size_t>(e.link_b)].name},
+                           {"reason", AllowedCollisions::to_string(e.reason)}});
+      if (as_json) {
+        std::cout << json{{"robot", m.name}, {"allowed_collisions", entries}, {"tested_pairs", cc.num_tested_pairs()}}.dump(2) << "\n";
+      } else {
+        for (const auto& e : entries)
+          std::cout << e["a"].get<std::string>() << " - " << e["b"].get<std::string>() << " (" << e["reason"].get<std::string>() << ")\n";
+      }
+      return 0;
+    }
     cc.set_configuration(a);
     const CollisionQuery q = cc.query(margin);
     std::vector<std::pair<int, int>> all;

@@ -44,7 +44,7 @@ struct SimulateArgs {
 };
 int cmd_simulate_operator(const SimulateArgs& a, bool json);
 int cmd_check(const RobotArgs& robot, const std::optional<std::string>& actuators, const std::optional<std::string>& joints,
-              double margin_m, bool json);
+              double margin_m, bool list_allowed, bool json);
 int cmd_plan(const RobotArgs& robot, const std::optional<std::string>& from_mode, const std::optional<std::string>& from_actuators,
              const std::optional<std::string>& to_mode, const std::optional<std::string>& to_actuators, double margin_m, bool json);
 int cmd_transitions(const RobotArgs& robot, double margin_m, bool json);

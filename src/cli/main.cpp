@@ -148,6 +148,9 @@ int main(int argc, char** argv) {
   check->add_option("--actuators", chk_act, "Actuator values, comma-separated, in the hand's order and units (default: home)");
   check->add_option("--joints", chk_joints, "(not supported: checks follow the coupling from actuator values)");
   check->add_option("--margin", chk_margin, "Safety margin in m: pairs closer than this count as colliding (default 0)");
+  bool chk_list = false;
+  check->add_flag("--list-allowed", chk_list, "List the allowed-collision matrix (link pairs never checked, with the reason: "
+                                              "adjacent, default = within 1 mm at home, always = in contact in >= 95 % of samples)");
   check->add_flag("--json", json, "Print only a JSON document on stdout");
 
   telegrasp::cli::RobotArgs plan_robot;
@@ -190,7 +193,7 @@ int main(int argc, char** argv) {
     if (robots->parsed()) return telegrasp::cli::cmd_robots(json);
     if (fk->parsed()) return telegrasp::cli::cmd_fk(fk_robot, fk_actuators, fk_joints, json);
     if (ik->parsed()) return telegrasp::cli::cmd_ik(ik_robot, ik_tips, ik_mode, ik_seed, ik_tol, json);
-    if (check->parsed()) return telegrasp::cli::cmd_check(chk_robot, chk_act, chk_joints, chk_margin, json);
+    if (check->parsed()) return telegrasp::cli::cmd_check(chk_robot, chk_act, chk_joints, chk_margin, chk_list, json);
     if (plan->parsed()) {
       if (!plan_from && !plan_from_a) throw CLI::RequiredError("--from or --from-actuators");
       if (!plan_to && !plan_to_a) throw CLI::RequiredError("--to or --to-actuators");

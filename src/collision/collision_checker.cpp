@@ -485,28 +485,27 @@ CollisionQuery CollisionChecker::query(double margin) {
   Impl& I = *impl_;
   CollisionQuery q;
   q.min_distance_m = std::numeric_limits<double>::infinity();
-  const size_t n = I.pairs.size();
-  for (size_t k = 0; k < n; ++k) {
-    I.pair_lb[k] = I.lower_bound(I.pairs[k]);
-    I.order[k] = static_cast<int>(k);
-  }
-  // Exact distances in order of increasing lower bound, until no remaining pair can be closer or collide.
-  std::sort(I.order.begin(), I.order.end(), [&](int x, int y) { return I.pair_lb[static_cast<size_t>(x)] < I.pair_lb[static_cast<size_t>(y)]; });
-  for (size_t r = 0; r < n; ++r) {
-    const size_t k = static_cast<size_t>(I.order[r]);
-    const double lb = I.pair_lb[k];
-    if (lb > margin && lb >= q.min_distance_m) break;
-    const Impl::Pair& p = I.pairs[k];
-    const double d = I.exact(p);
-    if (d < q.min_distance_m) {
-      q.min_distance_m = d;
-      q.closest_a = p.la;
-      q.closest_b = p.lb;
-    }
-    if (d <= margin) {
-      q.collision = true;
-      if (q.num_colliding < CollisionQuery::kMaxReported) q.colliding[static_cast<size_t>(q.num_colliding)] = {p.la, p.lb};
-      ++q.num_colliding;
+  // Exact distances only for pairs whose lower bound could beat the current minimum or lies within
+  // the margin (link-pair spheres first, then each shape pair's sphere/SAT/segment bound).
+  for (const Impl::LinkGroup& g : I.groups) {
+    const double glb = I.group_lower_bound(g);
+    if (glb > margin && glb >= q.min_distance_m) continue;
+    for (int k = g.first; k < g.first + g.count; ++k) {
+      const Impl::Pair& p = I.pairs[static_cast<size_t>(k)];
+      const double enough = std::max(margin, std::min(q.min_distance_m, 1e9));
+      const double lb = I.lower_bound(p, enough);
+      if (lb > margin && lb >= q.min_distance_m) continue;
+      const double d = I.exact(p);
+      if (d < q.min_distance_m) {
+        q.min_distance_m = d;
+        q.closest_a = p.la;
+        q.closest_b = p.lb;
+      }
+      if (d <= margin) {
+        q.collision = true;
+        if (q.num_colliding < CollisionQuery::kMaxReported) q.colliding[static_cast<size_t>(q.num_colliding)] = {p.la, p.lb};
+        ++q.num_colliding;
+      }
     }
   }
   if (!std::isfinite(q.min_distance_m)) q.min_distance_m = 0.0;  // nothing to test
