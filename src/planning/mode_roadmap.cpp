@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <random>
 
 namespace telegrasp {
 
@@ -12,6 +13,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kClosedRoom = 0.002;  // m beyond the margin at a mode's closed configuration
 constexpr int kAdvances = 200;         // conservative-advancement steps per segment while building
 constexpr int kQuickAdvances = 60;     // online: a segment that needs more is not worth proving
+constexpr double kSampleRoom = 0.0005; // m beyond the margin around a corridor sample
 }
 
 double ModeRoadmap::cost(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
@@ -72,6 +74,15 @@ ModeRoadmap::ModeRoadmap(TransitionPlanner& planner, const RoadmapOptions& optio
     if (lo > 0.0)
       for (double f : {1.0 / 3.0, 2.0 / 3.0, 1.0}) add_node(r + f * lo * travel * mode.closing, static_cast<int>(mi), f);
   }
+  mode_nodes_ = static_cast<int>(nodes_.size());
+  // Corridor samples with room around them.
+  std::mt19937_64 rng(options.seed);
+  Eigen::VectorXd sample(m.num_actuators());
+  for (int tries = 0; tries < 40 * options.samples && static_cast<int>(nodes_.size()) - mode_nodes_ < options.samples; ++tries) {
+    for (int i = 0; i < sample.size(); ++i)
+      sample[i] = std::uniform_real_distribution<double>(m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max)(rng);
+    if (cc.valid(sample, margin + kSampleRoom)) add_node(sample, -1, 0.0);
+  }
   connect_all();
   // Join modes whose ready configurations are not connected, with OMPL paths.
   for (size_t a = 0; a < nm; ++a)
@@ -97,13 +108,26 @@ void ModeRoadmap::connect_all() {
   const size_t n = nodes_.size();
   std::vector<double> w(n * n, kInf);
   edges_ = 0;
-  for (size_t i = 0; i < n; ++i) {
-    w[i * n + i] = 0.0;
-    for (size_t j = i + 1; j < n; ++j)
-      if (cc.check_step(nodes_[i].a, nodes_[j].a, margin, kAdvances).safe) {
-        w[i * n + j] = w[j * n + i] = cost(nodes_[i].a, nodes_[j].a);
-        ++edges_;
-      }
+  auto try_edge = [&](size_t i, size_t j) {
+    if (i == j || std::isfinite(w[i * n + j])) return;
+    if (cc.check_step(nodes_[i].a, nodes_[j].a, margin, kAdvances).safe) {
+      w[i * n + j] = w[j * n + i] = cost(nodes_[i].a, nodes_[j].a);
+      ++edges_;
+    }
+  };
+  for (size_t i = 0; i < n; ++i) w[i * n + i] = 0.0;
+  const size_t modes = static_cast<size_t>(mode_nodes_);
+  for (size_t i = 0; i < std::min(modes, n); ++i)
+    for (size_t j = i + 1; j < std::min(modes, n); ++j) try_edge(i, j);
+  // Samples (and OMPL corridor waypoints): their nearest nodes only.
+  std::vector<std::pair<double, size_t>> near;
+  for (size_t i = modes; i < n; ++i) {
+    near.clear();
+    for (size_t j = 0; j < n; ++j)
+      if (j != i) near.push_back({cost(nodes_[i].a, nodes_[j].a), j});
+    const size_t k = std::min(near.size(), static_cast<size_t>(std::max(1, options_.neighbours)));
+    std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(k), near.end());
+    for (size_t q = 0; q < k; ++q) try_edge(i, near[q].second);
   }
   dist_ = w;
   next_.assign(n * n, -1);

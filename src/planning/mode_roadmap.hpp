@@ -2,8 +2,10 @@
 // Robotiq, ≤ 5 ms on the SVH, smoothing and timing included).
 //
 // Nodes: each mode's ready configuration and closed configurations along its closing direction (at
-// 1/3, 2/3 and all of the farthest closure whose straight segment from ready is provably safe).
-// Edges: every pair of nodes whose straight segment passes the conservative step check; modes whose
+// 1/3, 2/3 and all of the farthest closure whose straight segment from ready is provably safe), and
+// seeded random valid configurations with room around them (so that a start anywhere finds a node
+// nearby). Edges: every pair of mode nodes, and each sample to its nearest nodes, whose straight
+// segment passes the conservative step check; modes whose
 // ready configurations end up in different components are joined by OMPL paths, whose waypoints
 // become nodes. All-pairs shortest times (Floyd–Warshall) are precomputed. Built at start-up
 // (tens of ms; measured in bench/planning_bench), so nothing is cached on disk.
@@ -16,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -26,6 +29,9 @@ namespace telegrasp {
 struct RoadmapOptions {
   int entry_candidates = 6;   ///< nearest nodes tried for the way in and the way out
   int shortcut_attempts = 6;  ///< step checks spent on shortcutting
+  int samples = 30;           ///< seeded random valid configurations added as corridor nodes (clearance ≥ margin + 0.5 mm)
+  int neighbours = 6;         ///< each sample node is connected to this many nearest nodes
+  std::uint64_t seed = 7;
 };
 
 class ModeRoadmap {
@@ -66,6 +72,7 @@ class ModeRoadmap {
   std::vector<double> dist_;  // n × n shortest times
   std::vector<int> next_;     // n × n next hop
   int edges_ = 0;
+  int mode_nodes_ = 0;  // nodes_[0, mode_nodes_) are mode nodes; the rest samples and corridor waypoints
   double build_time_s_ = 0.0;
   std::vector<int> order_;
   std::vector<double> key_;
