@@ -20,9 +20,16 @@ add_library(telegrasp_kinematics
 add_library(telegrasp::kinematics ALIAS telegrasp_kinematics)
 target_link_libraries(telegrasp_kinematics PUBLIC telegrasp::model PRIVATE telegrasp::warnings)
 
+# ---- telegrasp::geometry: minimal enclosing sphere ----
+add_library(telegrasp_geometry
+  geometry/min_sphere.cpp
+)
+add_library(telegrasp::geometry ALIAS telegrasp_geometry)
+target_include_directories(telegrasp_geometry PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_link_libraries(telegrasp_geometry PUBLIC Eigen3::Eigen PRIVATE telegrasp::warnings)
+
 # ---- telegrasp::intent: grasp intent detection (seed 001), operator streams, simulated operator ----
 add_library(telegrasp_intent
-  geometry/min_sphere.cpp
   intent/grasp_taxonomy.cpp
   intent/operator_sample.cpp
   intent/grasp_metrics.cpp
@@ -34,7 +41,7 @@ add_library(telegrasp_intent
   intent/intent_evaluation.cpp
 )
 add_library(telegrasp::intent ALIAS telegrasp_intent)
-target_link_libraries(telegrasp_intent PUBLIC telegrasp::kinematics PRIVATE telegrasp::warnings yaml-cpp)
+target_link_libraries(telegrasp_intent PUBLIC telegrasp::kinematics telegrasp::geometry PRIVATE telegrasp::warnings yaml-cpp)
 
 # ---- telegrasp::mapping: operator → hand commands (seed 000): contact sphere, joint, pose mappers ----
 add_library(telegrasp_mapping

@@ -122,9 +122,55 @@ bool TransitionSupervisor::start_transition(const Eigen::VectorXd& target, int m
   return true;
 }
 
+bool TransitionSupervisor::hold_object(const CollisionShape& shape, const Pose& X_BO, double allowance) {
+  CollisionShape inner = shape;
+  using K = CollisionShape::Kind;
+  switch (shape.kind) {
+    case K::kBox: inner.box_size = (shape.box_size.array() - 2 * allowance).max(1e-4).matrix(); break;
+    case K::kSphere:
+    case K::kCapsule:
+    case K::kCylinder: inner.radius = std::max(1e-4, shape.radius - allowance); break;
+    case K::kMesh: break;  // meshes are used as given
+  }
+  cc_->remove_objects();
+  cc_->add_object("held object", inner, X_BO);
+  cc_->set_configuration(command_);
+  if (cc_->in_collision(0.0)) {
+    cc_->remove_objects();
+    return false;
+  }
+  holding_ = true;
+  return true;
+}
+
+bool TransitionSupervisor::hold_contacts(const std::vector<Eigen::Vector3d>& contacts, double allowance) {
+  if (contacts.empty()) return false;
+  for (const auto& c : contacts)
+    if (!c.allFinite()) return false;
+  // The sphere about the contacts' centroid that reaches the nearest contact: every contact point is
+  // on or outside it, so the fingers holding the object are not inside it, and none may pass into it.
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const auto& c : contacts) centre += c;
+  centre /= static_cast<double>(contacts.size());
+  double r = INFINITY;
+  for (const auto& c : contacts) r = std::min(r, (c - centre).norm());
+  if (contacts.size() < 2 || !(r > allowance)) return false;
+  CollisionShape sphere;
+  sphere.kind = CollisionShape::Kind::kSphere;
+  sphere.radius = r;
+  Pose X;
+  X.p = centre;
+  return hold_object(sphere, X, allowance);
+}
+
+void TransitionSupervisor::release_object() {
+  cc_->remove_objects();
+  holding_ = false;
+}
+
 const SupervisorOutput& TransitionSupervisor::tick(double t, const Eigen::VectorXd& target, int mode) {
   const SupervisorState state = out_.state;
-  out_.limited = out_.held = out_.planned = out_.plan_failed = false;
+  out_.limited = out_.held = out_.planned = out_.plan_failed = out_.refused_holding = false;
   out_.reason = "";
   out_.blocking_a = out_.blocking_b = -1;
   out_.state = state;
@@ -136,7 +182,10 @@ const SupervisorOutput& TransitionSupervisor::tick(double t, const Eigen::Vector
   const double dt = std::clamp(t - t_last_, 0.0, 0.05);
   t_last_ = t;
   if (mode != mode_ && mode >= 0 && mode < static_cast<int>(model_->modes.size())) {
-    if (!roadmap_->mode_usable(mode)) {
+    if (holding_) {
+      out_.refused_holding = true;
+      out_.reason = "holding an object: release it before changing mode";
+    } else if (!roadmap_->mode_usable(mode)) {
       out_.plan_failed = true;
       out_.reason = "the mode has no collision-free ready pose";
     } else if (!start_transition(target, mode, t)) {

@@ -39,6 +39,7 @@ struct SupervisorOutput {
   bool held = false;         ///< the last command was kept
   bool planned = false;      ///< a transition was planned this tick
   bool plan_failed = false;  ///< the new mode could not be reached (holding in the old one)
+  bool refused_holding = false;  ///< a mode change was refused because an object is held
   const char* reason = "";   ///< why limited/held/failed ("" when tracking freely); static text, no allocation
   int blocking_a = -1, blocking_b = -1;  ///< the pair that blocked a step (CollisionChecker::body_name)
   std::string plan_detail;   ///< planner's reason when a transition was refused (set only when planning)
@@ -54,6 +55,19 @@ class TransitionSupervisor {
   bool reset(const Eigen::VectorXd& a, int mode, double t);
   /// One tick at time t: the mapping core's target (actuator units) for hand mode `mode`.
   const SupervisorOutput& tick(double t, const Eigen::VectorXd& target, int mode);
+
+  /// A held object (shape posed in B, from the grasp that was planned or configured): its interior,
+  /// shrunk by contact_allowance_m, becomes an obstacle for every link, so fingers may touch and press
+  /// the object that far but not pass into it (no crushing); mode changes are refused while holding
+  /// (a transition would have to open the grasp: no dropping). Returns false when the current
+  /// command already penetrates the shrunk object.
+  bool hold_object(const CollisionShape& shape, const Pose& X_BO, double contact_allowance_m = 0.002);
+  /// Nothing known but the contact points (tactile, B frame; at least two): the fingers may not pass
+  /// through the envelope they bound — the sphere about their centroid reaching the nearest contact,
+  /// shrunk by the allowance.
+  bool hold_contacts(const std::vector<Eigen::Vector3d>& contacts_B, double contact_allowance_m = 0.002);
+  void release_object();
+  bool holding() const { return holding_; }
 
   const Eigen::VectorXd& command() const { return command_; }
   const SupervisorOutput& output() const { return out_; }
@@ -74,6 +88,7 @@ class TransitionSupervisor {
   bool started_ = false;
   double t_last_ = 0.0;
   int mode_ = -1;
+  bool holding_ = false;
   // Transition in progress.
   Trajectory trajectory_;
   double t_transition_ = 0.0, t_blend_ = 0.0;

@@ -129,3 +129,64 @@ TEST(Supervisor, AModeChangeWithTheHandClosedAvoidsTheStraightCollision) {
 
 }  // namespace
 }  // namespace telegrasp
+
+namespace telegrasp {
+namespace {
+
+TEST(Supervisor, AHeldObjectIsTouchedButNotCrushedAndBlocksModeChanges) {
+  const HandModel m = test::bundled("robotiq_3f");
+  const AllowedCollisions acm = compute_allowed_collisions(m);
+  TransitionPlanner planner(m, acm);
+  ModeRoadmap roadmap(planner);
+  TransitionSupervisor sup(roadmap, planner);
+  const int basic = m.find_mode("basic");
+  KinematicsData d(m);
+  // Close on nothing until the fingertips are near the grasp centre, then put a ball there.
+  Eigen::VectorXd a = roadmap.ready(basic);
+  ASSERT_TRUE(sup.reset(a, basic, 0.0));
+  Eigen::VectorXd half = a;
+  half.head<3>().setConstant(60.0);
+  update_kinematics(m, half, d);
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (int f = 0; f < 3; ++f) centre += d.p_BF[static_cast<size_t>(f)] / 3.0;
+  double r = 1e9;
+  for (int f = 0; f < 3; ++f) r = std::min(r, (d.p_BF[static_cast<size_t>(f)] - centre).norm());
+  CollisionShape ball;
+  ball.kind = CollisionShape::Kind::kSphere;
+  ball.radius = 0.8 * r;
+  Pose X;
+  X.p = centre;
+  ASSERT_TRUE(sup.hold_object(ball, X, 0.002));
+  // The operator squeezes hard: target fully closed.
+  Eigen::VectorXd squeeze = a;
+  squeeze.head<3>().setConstant(255.0);
+  double t = 0.0;
+  for (int k = 0; k < 3000; ++k) sup.tick(t += 0.001, squeeze, basic);
+  // The fingers stopped at the object: none passed through its shrunk interior, and they did close.
+  CollisionChecker probe(m, acm);
+  CollisionShape inner = ball;
+  inner.radius = ball.radius - 0.002;
+  probe.add_object("inner", inner, X);
+  probe.set_configuration(sup.command());
+  EXPECT_FALSE(probe.in_collision(0.0));
+  EXPECT_GT(sup.command().head<3>().maxCoeff(), 20.0);
+  EXPECT_LT(sup.command().head<3>().maxCoeff(), 250.0);
+  // A mode change while holding is refused (it would have to open the grasp).
+  const SupervisorOutput& out = sup.tick(t += 0.001, roadmap.ready(m.find_mode("pinch")), m.find_mode("pinch"));
+  EXPECT_TRUE(out.refused_holding);
+  EXPECT_EQ(out.mode, basic);
+  sup.release_object();
+  EXPECT_FALSE(sup.holding());
+  // Contacts only (where the pads meet the ball's surface): the envelope they bound.
+  std::vector<Eigen::Vector3d> contacts;
+  update_kinematics(m, sup.command(), d);
+  for (int f = 0; f < 3; ++f) contacts.push_back(centre + ball.radius * (d.p_BF[static_cast<size_t>(f)] - centre).normalized());
+  EXPECT_TRUE(sup.hold_contacts(contacts, 0.004));
+  sup.tick(t += 0.001, squeeze, basic);
+  probe.set_configuration(sup.command());
+  EXPECT_FALSE(probe.in_collision(0.0));
+  EXPECT_FALSE(sup.hold_contacts({Eigen::Vector3d(NAN, 0, 0)}));
+}
+
+}  // namespace
+}  // namespace telegrasp
