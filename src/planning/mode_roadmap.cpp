@@ -14,6 +14,7 @@ constexpr double kClosedRoom = 0.002;  // m beyond the margin at a mode's closed
 constexpr int kAdvances = 200;         // conservative-advancement steps per segment while building
 constexpr int kQuickAdvances = 60;     // online: a segment that needs more is not worth proving
 constexpr double kSampleRoom = 0.0005; // m beyond the margin around a corridor sample
+constexpr double kEscapeRoom = 0.002;  // m beyond the margin an end point is moved out to
 }
 
 double ModeRoadmap::cost(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
@@ -99,6 +100,16 @@ ModeRoadmap::ModeRoadmap(TransitionPlanner& planner, const RoadmapOptions& optio
       for (size_t k = 1; k + 1 < p.trajectory.waypoints.size(); ++k) add_node(p.trajectory.waypoints[k], -1, 0.0);
       connect_all();
     }
+  // Ends closer than this get room before planning: 1 mm beyond the margin, or half the roadmap's
+  // median room when the hand's fingers sit closer than that anyway (the SVH's do side by side).
+  std::vector<double> room;
+  for (const Node& node : nodes_) {
+    cc.set_configuration(node.a);
+    room.push_back(cc.query(margin).min_distance_m - margin);
+  }
+  std::sort(room.begin(), room.end());
+  const double median = room.empty() ? 0.0 : room[room.size() / 2];
+  escape_below_ = margin + std::min(0.001, 0.5 * std::max(0.0, median));
   build_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -153,7 +164,50 @@ void ModeRoadmap::shortest_paths() {
     }
 }
 
-PlanResult ModeRoadmap::transition(const Eigen::VectorXd& from, const Eigen::VectorXd& to) {
+// From a configuration within kEscapeRoom of the margin, a few short proven steps up the gradient of
+// the clearance (forward differences in normalised actuator space), so that the long segments that
+// follow start with room: conservative advancement from near contact needs many tiny advances.
+void ModeRoadmap::escape(const Eigen::VectorXd& start, std::vector<Eigen::VectorXd>& out, int& checks) {
+  CollisionChecker& cc = planner_->checker();
+  const HandModel& m = *model_;
+  const double margin = planner_->options().margin_m;
+  out.clear();
+  out.push_back(start);
+  Eigen::VectorXd q = start, g(q.size()), trial(q.size());
+  for (int it = 0; it < 4; ++it) {
+    cc.set_configuration(q);
+    const double d0 = cc.query(margin).min_distance_m;
+    if (d0 >= margin + kEscapeRoom) return;
+    for (int i = 0; i < q.size(); ++i) {
+      const auto& act = m.actuators[static_cast<size_t>(i)];
+      const double h = 0.002 * (act.max - act.min);
+      trial = q;
+      trial[i] = q[i] + h <= act.max ? q[i] + h : q[i] - h;
+      cc.set_configuration(trial);
+      g[i] = (cc.query(margin).min_distance_m - d0) / (trial[i] - q[i]) * (act.max - act.min);  // per normalised unit
+    }
+    if (!(g.norm() > 1e-9)) return;
+    g.normalize();
+    bool moved = false;
+    for (double len : {0.04, 0.02, 0.01}) {
+      for (int i = 0; i < q.size(); ++i) {
+        const auto& act = m.actuators[static_cast<size_t>(i)];
+        trial[i] = std::clamp(q[i] + len * g[i] * (act.max - act.min), act.min, act.max);
+      }
+      ++checks;
+      if (!cc.check_step(q, trial, margin, kQuickAdvances).safe) continue;
+      cc.set_configuration(trial);
+      if (cc.query(margin).min_distance_m <= d0) continue;
+      q = trial;
+      out.push_back(q);
+      moved = true;
+      break;
+    }
+    if (!moved) return;
+  }
+}
+
+PlanResult ModeRoadmap::transition(const Eigen::VectorXd& from_in, const Eigen::VectorXd& to_in) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
   CollisionChecker& cc = planner_->checker();
@@ -162,13 +216,23 @@ PlanResult ModeRoadmap::transition(const Eigen::VectorXd& from, const Eigen::Vec
     r.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
   };
-  if (std::string why = planner_->refuse(from, "start"); !why.empty()) return r.reason = why, finish();
-  if (std::string why = planner_->refuse(to, "goal"); !why.empty()) return r.reason = why, finish();
+  if (std::string why = planner_->refuse(from_in, "start"); !why.empty()) return r.reason = why, finish();
+  if (std::string why = planner_->refuse(to_in, "goal"); !why.empty()) return r.reason = why, finish();
   std::vector<Eigen::VectorXd>& path = r.trajectory.waypoints;
   ++r.segment_checks;
-  if (cc.check_step(from, to, margin, kQuickAdvances).safe) {
-    path = {from, to};
+  if (cc.check_step(from_in, to_in, margin, kQuickAdvances).safe) {
+    path = {from_in, to_in};
   } else {
+    head_.assign(1, from_in);
+    tail_.assign(1, to_in);
+    // Ends within 1 mm of the margin get room first: every long segment from there is hard to prove.
+    auto near_contact = [&](const Eigen::VectorXd& q) {
+      cc.set_configuration(q);
+      return cc.query(margin).min_distance_m < escape_below_;
+    };
+    if (near_contact(from_in)) escape(from_in, head_, r.segment_checks);
+    if (near_contact(to_in)) escape(to_in, tail_, r.segment_checks);
+    Eigen::VectorXd from = head_.back(), to = tail_.back();
     const size_t n = nodes_.size();
     // Nearest-first candidates for the way in and the way out.
     auto nearest = [&](const Eigen::VectorXd& q, bool into, std::vector<std::pair<int, double>>& out) {
@@ -191,6 +255,18 @@ PlanResult ModeRoadmap::transition(const Eigen::VectorXd& from, const Eigen::Vec
     std::vector<std::pair<int, double>> ins, outs;
     nearest(from, true, ins);
     nearest(to, false, outs);
+    // An end with no way in or out is usually near contact: give it some room (a few short proven
+    // steps up the clearance gradient; the goal's are walked backwards at the end) and try again.
+    if (ins.empty() && head_.size() == 1) {
+      escape(from_in, head_, r.segment_checks);
+      from = head_.back();
+      nearest(from, true, ins);
+    }
+    if (outs.empty() && tail_.size() == 1) {
+      escape(to_in, tail_, r.segment_checks);
+      to = tail_.back();
+      nearest(to, false, outs);
+    }
     double best = kInf;
     int bi = -1, bo = -1;
     for (const auto& [i, ci] : ins)
@@ -199,15 +275,22 @@ PlanResult ModeRoadmap::transition(const Eigen::VectorXd& from, const Eigen::Vec
         if (c < best) best = c, bi = i, bo = o;
       }
     if (bi < 0) {
-      // Off the roadmap: the full planner.
+      // Off the roadmap: the full planner between the escaped ends.
       PlanResult p = planner_->plan(from, to);
+      if (p.status == PlanResult::Status::kSolved) {
+        std::vector<Eigen::VectorXd> w(head_.begin(), head_.end() - 1);
+        w.insert(w.end(), p.trajectory.waypoints.begin(), p.trajectory.waypoints.end() - 1);
+        for (auto it = tail_.rbegin(); it != tail_.rend(); ++it) w.push_back(*it);
+        p.trajectory.waypoints = w;
+        time_parameterize(*model_, p.trajectory);
+      }
       p.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return p;
     }
-    path.push_back(from);
+    path.assign(head_.begin(), head_.end());
     for (int k = bi; k != bo; k = next_[static_cast<size_t>(k) * n + static_cast<size_t>(bo)]) path.push_back(nodes_[static_cast<size_t>(k)].a);
     path.push_back(nodes_[static_cast<size_t>(bo)].a);
-    path.push_back(to);
+    for (auto it = tail_.rbegin(); it != tail_.rend(); ++it) path.push_back(*it);
     // Greedy shortcutting: from each waypoint, jump to the farthest later one reachable safely.
     int budget = options_.shortcut_attempts;
     std::vector<Eigen::VectorXd> shortcut{path.front()};

@@ -62,6 +62,7 @@ class ModeRoadmap {
   int add_node(const Eigen::VectorXd& a, int mode, double closure);
   void connect_all();
   void shortest_paths();
+  void escape(const Eigen::VectorXd& start, std::vector<Eigen::VectorXd>& out, int& checks);
 
   TransitionPlanner* planner_;
   const HandModel* model_;
@@ -75,6 +76,8 @@ class ModeRoadmap {
   int mode_nodes_ = 0;  // nodes_[0, mode_nodes_) are mode nodes; the rest samples and corridor waypoints
   double build_time_s_ = 0.0;
   std::vector<int> order_;
+  std::vector<Eigen::VectorXd> head_, tail_;
+  double escape_below_ = 0.0;
   std::vector<double> key_;
 };
 
