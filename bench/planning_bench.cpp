@@ -57,6 +57,24 @@ void BM_OnlineTransition(benchmark::State& state, const std::string& name) {
   state.counters["failed"] = failed;
 }
 
+// Every ordered pair of modes, from the ready and from the closed configuration, to the other's ready.
+void BM_ModePairTransition(benchmark::State& state, const std::string& name) {
+  Setup& s = setup(name);
+  std::vector<std::pair<Eigen::VectorXd, Eigen::VectorXd>> pairs;
+  const int nm = static_cast<int>(s.model.modes.size());
+  for (int a = 0; a < nm; ++a)
+    for (int b = 0; b < nm; ++b) {
+      if (a != b) pairs.push_back({s.roadmap->ready(a), s.roadmap->ready(b)});
+      pairs.push_back({s.roadmap->closed(a), s.roadmap->ready(b)});
+    }
+  size_t k = 0;
+  Latency lat;
+  timed(state, lat, [&] {
+    const auto& p = pairs[k++ % pairs.size()];
+    benchmark::DoNotOptimize(s.roadmap->transition(p.first, p.second).status);
+  });
+}
+
 void BM_RoadmapBuild(benchmark::State& state, const std::string& name) {
   Setup& s = setup(name);
   Latency lat;
@@ -75,6 +93,8 @@ void BM_OmplMediumWrapToPalmarPinch(benchmark::State& state) {
 
 BENCHMARK_CAPTURE(BM_OnlineTransition, robotiq, std::string("robotiq_3f"));
 BENCHMARK_CAPTURE(BM_OnlineTransition, svh, std::string("schunk_svh"));
+BENCHMARK_CAPTURE(BM_ModePairTransition, robotiq, std::string("robotiq_3f"));
+BENCHMARK_CAPTURE(BM_ModePairTransition, svh, std::string("schunk_svh"));
 BENCHMARK_CAPTURE(BM_RoadmapBuild, robotiq, std::string("robotiq_3f"))->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK_CAPTURE(BM_RoadmapBuild, svh, std::string("schunk_svh"))->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_OmplMediumWrapToPalmarPinch)->Unit(benchmark::kMillisecond)->Iterations(20);
