@@ -21,6 +21,7 @@ TransitionSupervisor::TransitionSupervisor(ModeRoadmap& roadmap, TransitionPlann
   proposal_ = command_;
   step_ = Eigen::VectorXd::Zero(na);
   max_step_ = Eigen::VectorXd::Zero(na);
+  target_ = command_;
 }
 
 bool TransitionSupervisor::reset(const Eigen::VectorXd& a, int mode, double t) {
@@ -195,18 +196,20 @@ const SupervisorOutput& TransitionSupervisor::tick(double t, const Eigen::Vector
   out_.mode = mode_;
   switch (out_.state) {
     case SupervisorState::kTransition: {
-      trajectory_point(t - t_transition_, proposal_);
-      // The trajectory's segments are proven; the tick step between samples of a straight segment is
-      // a sub-segment of it, but corners are not: check every step anyway.
-      if (cc_->check_step(command_, proposal_, options_.margin_m, options_.step_advances).safe) {
-        command_ = proposal_;
-      } else {
-        out_.held = true;
-        out_.reason = "holding: a trajectory step could not be re-proven";
-      }
-      if (t - t_transition_ >= trajectory_.duration()) {
+      // Follow the timed trajectory through the same speed-limited, checked step as tracking: the
+      // trajectory keeps the speed limits itself, but a held tick (a step that could not be re-proven)
+      // must not turn into a jump on the next one.
+      trajectory_point(t - t_transition_, target_);
+      track(target_, dt);
+      if (t - t_transition_ >= trajectory_.duration() &&
+          (command_ - trajectory_.waypoints.back()).cwiseAbs().maxCoeff() <= 1e-6 * (1.0 + command_.cwiseAbs().maxCoeff())) {
         out_.state = SupervisorState::kBlending;
         t_blend_ = t;
+      } else if (t - t_transition_ > 2.0 * trajectory_.duration() + 1.0) {
+        // Stuck behind a step the checks keep refusing: give control back (tracking keeps every check).
+        out_.state = SupervisorState::kBlending;
+        t_blend_ = t;
+        out_.reason = "transition abandoned: the trajectory could not be followed";
       }
       break;
     }

@@ -66,7 +66,7 @@ TEST_P(SupervisorProperty, NeverEmitsACollidingCommandOrStep) {
         for (int i = 0; i < c.size(); ++i) {
           const Actuator& act = m.actuators[static_cast<size_t>(i)];
           const bool bad = !std::isfinite(c[i]) || c[i] < act.min - 1e-9 || c[i] > act.max + 1e-9 ||
-                           std::abs(c[i] - prev[i]) > act.max_speed * 0.05 + 1e-9;
+                           std::abs(c[i] - prev[i]) > act.max_speed * dt * (1 + 1e-9) + 1e-12;
           limit_violations += bad;
         }
         // Dense re-check of the step from the previous command.
