@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
       "telegrasp: dexterous teleoperation of robot hands.\n"
       "Lengths in m, angles in rad, forces in N; actuator values in the unit each hand's actuation file declares\n"
       "(Robotiq 3F: position counts 0-255; Schunk SVH: channel rad). Poses are in the hand's base link frame.\n"
-      "With no command, runs the kinematics tour of the bundled hands.\n"
+      "With no command, runs the tour: the bundled hands, and a simulated operator detected and mapped onto them.\n"
       "Exit status: 0 the command ran, 1 a runtime/device fault stopped it, 2 bad input (one 'error:' line on stderr).",
       "telegrasp"};
   app.require_subcommand(0, 1);
@@ -176,7 +176,7 @@ int main(int argc, char** argv) {
   transitions->add_option("--margin", tr_margin, "Clearance in m (default 0.001)");
   transitions->add_flag("--json", json, "Print only a JSON document on stdout");
 
-  auto* tour = app.add_subcommand("tour", "Kinematics tour of the bundled hands (the default command)");
+  auto* tour = app.add_subcommand("tour", "Tour of the bundled hands and of the intent and mapping core (the default command)");
   tour->add_flag("--json", json, "Print only a JSON document on stdout");
 
   try {
