@@ -110,6 +110,60 @@ double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& u, cons
   return ((p1 + s * d1) - (q1 + t * d2)).norm();
 }
 
+// Distance from point p to an oriented box (centre c, axes R columns, half extents h); 0 inside.
+double point_box_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Matrix3d& R, const Eigen::Vector3d& h) {
+  const Eigen::Vector3d q = R.transpose() * (p - c);
+  return (q.cwiseAbs() - h).cwiseMax(0.0).norm();
+}
+
+// Exact distance between two separated oriented boxes: the closest points of two disjoint convex
+// polyhedra lie on a vertex–face, edge–edge (or lower-dimensional) pair, so the minimum over the 16
+// vertex-to-box distances and the 144 edge–edge segment distances is the distance.
+double box_box_distance(const Eigen::Vector3d& ca, const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha,
+                        const Eigen::Vector3d& cb, const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb) {
+  std::array<Eigen::Vector3d, 8> va, vb;
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d s((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0, (k & 4) ? 1.0 : -1.0);
+    va[static_cast<size_t>(k)] = ca + Ra * s.cwiseProduct(ha);
+    vb[static_cast<size_t>(k)] = cb + Rb * s.cwiseProduct(hb);
+  }
+  double d = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 8; ++k) {
+    d = std::min(d, point_box_distance(va[static_cast<size_t>(k)], cb, Rb, hb));
+    d = std::min(d, point_box_distance(vb[static_cast<size_t>(k)], ca, Ra, ha));
+  }
+  // Edges: vertex pairs differing in one bit; as (midpoint, half vector) for segment_distance.
+  auto edges = [](const std::array<Eigen::Vector3d, 8>& v, std::array<std::pair<Eigen::Vector3d, Eigen::Vector3d>, 12>& e) {
+    int n = 0;
+    for (int k = 0; k < 8; ++k)
+      for (int bit : {1, 2, 4})
+        if (!(k & bit)) {
+          const Eigen::Vector3d& a = v[static_cast<size_t>(k)];
+          const Eigen::Vector3d& b = v[static_cast<size_t>(k | bit)];
+          e[static_cast<size_t>(n++)] = {0.5 * (a + b), 0.5 * (b - a)};
+        }
+  };
+  std::array<std::pair<Eigen::Vector3d, Eigen::Vector3d>, 12> ea, eb;
+  edges(va, ea);
+  edges(vb, eb);
+  for (const auto& x : ea)
+    for (const auto& y : eb) d = std::min(d, segment_distance(x.first, x.second, y.first, y.second));
+  return d;
+}
+
+// Distance from the segment c ± u to an oriented box: the point–box distance is convex along the
+// segment, so a ternary search converges to its minimum (to ~1e-12 of the segment length).
+double segment_box_distance(const Eigen::Vector3d& c, const Eigen::Vector3d& u, const Eigen::Vector3d& cb,
+                            const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb) {
+  double lo = -1.0, hi = 1.0;
+  for (int it = 0; it < 80; ++it) {
+    const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
+    if (point_box_distance(c + m1 * u, cb, Rb, hb) < point_box_distance(c + m2 * u, cb, Rb, hb)) hi = m2;
+    else lo = m1;
+  }
+  return point_box_distance(c + 0.5 * (lo + hi) * u, cb, Rb, hb);
+}
+
 fcl::Transform3d to_fcl(const Pose& X) {
   fcl::Transform3d T = fcl::Transform3d::Identity();
   T.linear() = X.R;
@@ -124,9 +178,15 @@ template <class B>
 void set_obb(B& b, const CollisionShape& s) {
   using K = CollisionShape::Kind;
   b.is_box = s.kind != K::kMesh;
+  b.is_true_box = s.kind == K::kBox;
   switch (s.kind) {
     case K::kBox: b.half = 0.5 * s.box_size; break;
-    case K::kSphere: b.half = Eigen::Vector3d::Constant(s.radius); break;
+    case K::kSphere:
+      b.half = Eigen::Vector3d::Constant(s.radius);
+      b.is_sphere = true;
+      b.cap_r = s.radius;
+      b.cap_half = 0.0;
+      break;
     case K::kCylinder: b.half = Eigen::Vector3d(s.radius, s.radius, 0.5 * s.length); break;
     case K::kCapsule:
       b.half = Eigen::Vector3d(s.radius, s.radius, 0.5 * s.length + s.radius);
@@ -150,7 +210,9 @@ struct CollisionChecker::Impl {
     Eigen::Matrix3d R_BS = Eigen::Matrix3d::Identity();
     bool is_box = false;   // has an oriented bounding box (every primitive; not meshes)
     bool is_capsule = false;
-    double cap_r = 0.0, cap_half = 0.0;              // capsule radius, half segment length (along S's z)
+    bool is_sphere = false;
+    bool is_true_box = false;
+    double cap_r = 0.0, cap_half = 0.0;              // capsule/sphere radius, half segment length (along S's z)
     Eigen::Vector3d half = Eigen::Vector3d::Zero();  // OBB half extents in S
     bool active = true;
   };
@@ -316,10 +378,34 @@ struct CollisionChecker::Impl {
   }
 
   long exact_calls = 0;
+  // The narrow phase. Boxes, capsules and spheres are decided exactly here: FCL 0.7's default
+  // (libccd GJK) box–box distance can come out millimetres too large near contact (upstream
+  // fcl#508; seen on the Robotiq's boxes), which would let a step check pass a pair that is within
+  // the margin. Box–box: SAT decides overlap exactly, otherwise vertex–face and edge–edge distances;
+  // capsule/sphere–box: a convex 1-D minimisation of the point–box distance; capsule–capsule and
+  // spheres: segment distances. Cylinders and meshes go to FCL.
   double exact(const Pair& p) {
     ++exact_calls;
+    const Body& A = bodies[static_cast<size_t>(p.i)];
+    const Body& B = bodies[static_cast<size_t>(p.j)];
+    const bool a_seg = A.is_capsule || A.is_sphere, b_seg = B.is_capsule || B.is_sphere;
+    const bool a_box = A.is_true_box, b_box = B.is_true_box;
+    if (a_seg && b_seg)
+      return std::max(0.0, segment_distance(A.c_B, A.cap_half * A.R_BS.col(2), B.c_B, B.cap_half * B.R_BS.col(2)) - A.cap_r - B.cap_r);
+    if (a_box && b_box) {
+      const Eigen::Vector3d t = B.c_B - A.c_B;
+      double gap = -1e9;
+      for (int axis = 0; axis < 15; ++axis) gap = std::max(gap, box_gap(A, B, t, axis));
+      if (gap <= 0.0) return 0.0;  // no separating axis: the boxes intersect
+      return box_box_distance(A.c_B, A.R_BS, A.half, B.c_B, B.R_BS, B.half);
+    }
+    if ((a_seg && b_box) || (a_box && b_seg)) {
+      const Body& S = a_seg ? A : B;
+      const Body& X = a_seg ? B : A;
+      return std::max(0.0, segment_box_distance(S.c_B, S.cap_half * S.R_BS.col(2), X.c_B, X.R_BS, X.half) - S.cap_r);
+    }
     dres.clear();
-    const double d = fcl::distance(bodies[static_cast<size_t>(p.i)].obj.get(), bodies[static_cast<size_t>(p.j)].obj.get(), dreq, dres);
+    const double d = fcl::distance(A.obj.get(), B.obj.get(), dreq, dres);
     return std::isfinite(d) ? std::max(d, 0.0) : 0.0;  // FCL: −1 when overlapping (GJK path) → contact
   }
 
@@ -603,6 +689,26 @@ StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& 
   }
   out.reached = s;
   return out;
+}
+
+double box_distance(const Pose& X_A, const Eigen::Vector3d& size_A, const Pose& X_B, const Eigen::Vector3d& size_B) {
+  const Eigen::Vector3d ha = 0.5 * size_A, hb = 0.5 * size_B;
+  // Separating-axis test for overlap (exact for boxes).
+  const Eigen::Vector3d t = X_B.p - X_A.p;
+  double gap = -1e9;
+  auto test = [&](Eigen::Vector3d L) {
+    const double n = L.norm();
+    if (n < 1e-9) return;
+    L /= n;
+    const double ra = ha.x() * std::abs(L.dot(X_A.R.col(0))) + ha.y() * std::abs(L.dot(X_A.R.col(1))) + ha.z() * std::abs(L.dot(X_A.R.col(2)));
+    const double rb = hb.x() * std::abs(L.dot(X_B.R.col(0))) + hb.y() * std::abs(L.dot(X_B.R.col(1))) + hb.z() * std::abs(L.dot(X_B.R.col(2)));
+    gap = std::max(gap, std::abs(L.dot(t)) - ra - rb);
+  };
+  for (int i = 0; i < 3; ++i) test(X_A.R.col(i)), test(X_B.R.col(i));
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) test(X_A.R.col(i).cross(X_B.R.col(j)));
+  if (gap <= 0.0) return 0.0;
+  return box_box_distance(X_A.p, X_A.R, ha, X_B.p, X_B.R, hb);
 }
 
 // ------------------------------------------------------------------------------ the ACM by sampling

@@ -79,6 +79,11 @@ struct StepCheck {
   int blocking_a = -1, blocking_b = -1;  ///< the pair that stopped the step (links, −1 − id for objects)
 };
 
+/// Exact distance between two boxes (full edge lengths size_A, size_B, posed in a common frame); 0 when
+/// they intersect. The checker's own box narrow phase (FCL 0.7's GJK box distance is not accurate
+/// enough near contact: upstream fcl#508).
+double box_distance(const Pose& X_A, const Eigen::Vector3d& size_A, const Pose& X_B, const Eigen::Vector3d& size_B);
+
 class CollisionChecker {
  public:
   CollisionChecker(const HandModel& model, const AllowedCollisions& allowed);

@@ -7,12 +7,14 @@
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <random>
 
 #include "collision/collision_checker.hpp"
+#include "support/independent_check.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {
@@ -49,10 +51,32 @@ struct BruteForce {
       for (size_t j = i + 1; j < objects.size(); ++j) {
         const int la = model.collision[i].link, lb = model.collision[j].link;
         if (la == lb || allowed.allowed(la, lb)) continue;
-        fcl::DistanceRequestd req;
-        fcl::DistanceResultd res;
-        const double d = fcl::distance(objects[i].get(), objects[j].get(), req, res);
-        best = std::min(best, std::max(d, 0.0));
+        const auto& si = model.collision[i];
+        const auto& sj = model.collision[j];
+        double d;
+        if (si.kind == CollisionShape::Kind::kBox && sj.kind == CollisionShape::Kind::kBox) {
+          d = box_distance(data.X_BL[static_cast<size_t>(si.link)] * si.X_LS, si.box_size,
+                           data.X_BL[static_cast<size_t>(sj.link)] * sj.X_LS, sj.box_size);
+        } else if ((si.kind == CollisionShape::Kind::kCapsule && sj.kind == CollisionShape::Kind::kBox) ||
+                   (si.kind == CollisionShape::Kind::kBox && sj.kind == CollisionShape::Kind::kCapsule)) {
+          // Dense sampling of the capsule's axis against the box (FCL's GJK is tens of µm off here).
+          const auto& cap = si.kind == CollisionShape::Kind::kCapsule ? si : sj;
+          const auto& box = si.kind == CollisionShape::Kind::kCapsule ? sj : si;
+          const Pose Xc = data.X_BL[static_cast<size_t>(cap.link)] * cap.X_LS;
+          const Pose Xb = data.X_BL[static_cast<size_t>(box.link)] * box.X_LS;
+          d = 1e9;
+          for (int k = 0; k <= 2000; ++k) {
+            const Eigen::Vector3d p = Xc.p + (k / 2000.0 - 0.5) * cap.length * Xc.R.col(2);
+            const Eigen::Vector3d r = Xb.R.transpose() * (p - Xb.p);
+            d = std::min(d, (r.cwiseAbs() - 0.5 * box.box_size).cwiseMax(0.0).norm());
+          }
+          d = std::max(0.0, d - cap.radius);
+        } else {
+          fcl::DistanceRequestd req;
+          fcl::DistanceResultd res;
+          d = std::max(fcl::distance(objects[i].get(), objects[j].get(), req, res), 0.0);  // capsules, spheres: exact
+        }
+        best = std::min(best, d);
       }
     return best;
   }
@@ -72,26 +96,85 @@ Eigen::VectorXd random_config(const HandModel& m, std::mt19937_64& rng) {
 class CheckerTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(CheckerTest, CullingNeverChangesTheAnswer) {
+  // Contact against FCL's own collide (exact box–box intersection, ODE's dBoxBox), every pair, no
+  // culling; distances against an independent brute force over every pair with the same exact
+  // primitive distances (so culling, ordering and early exits are what is checked).
   const HandModel m = test::bundled(GetParam());
   const AllowedCollisions acm = compute_allowed_collisions(m);
   CollisionChecker cc(m, acm);
+  test::IndependentCheck collide(m, acm);
   BruteForce bf(m, acm);
   std::mt19937_64 rng(3);
   int collisions = 0;
   for (int n = 0; n < 600; ++n) {
     const Eigen::VectorXd a = random_config(m, rng);
+    const bool touching = collide.collides(a);
+    cc.set_configuration(a);
+    EXPECT_EQ(cc.in_collision(0.0), touching) << n;
+    // The brute force samples capsule axes every 1/2000 of their length, so it may only be higher,
+    // by at most that spacing.
     const double d = bf.min_distance(a);
+    cc.set_configuration(a);
+    const double ours = cc.query(0.0).min_distance_m;
+    EXPECT_LE(ours, d + 1e-9) << n;
+    EXPECT_GE(ours, d - 2e-5) << n;
     for (double margin : {0.0, 0.002}) {
       cc.set_configuration(a);
-      EXPECT_EQ(cc.in_collision(margin), d <= margin) << n << " margin " << margin << " brute " << d;
+      if (std::abs(d - margin) > 1e-5) {
+        EXPECT_EQ(cc.in_collision(margin), d <= margin) << n << " margin " << margin << " brute " << d;
+      }
     }
-    cc.set_configuration(a);
-    const CollisionQuery q = cc.query(0.0);
-    EXPECT_NEAR(q.min_distance_m, d, 1e-6) << n;
-    collisions += d <= 0.0;
+    collisions += touching;
   }
   EXPECT_GT(collisions, 20);  // the sample has both outcomes
   EXPECT_LT(collisions, 580);
+}
+
+TEST(BoxDistance, ExactAgainstDenseSurfaceSamplingAndFclIntersection) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1), size(0.005, 0.05);
+  int separated = 0;
+  for (int n = 0; n < 300; ++n) {
+    Pose A, B;
+    A.R = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    B.R = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
+    A.p.setZero();
+    B.p = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.05;
+    const Eigen::Vector3d sa(size(rng), size(rng), size(rng)), sb(size(rng), size(rng), size(rng));
+    const double d = box_distance(A, sa, B, sb);
+    // FCL's collide decides intersection exactly for boxes.
+    fcl::CollisionObjectd oa(std::make_shared<fcl::Boxd>(sa)), ob(std::make_shared<fcl::Boxd>(sb));
+    fcl::Transform3d Ta = fcl::Transform3d::Identity(), Tb = fcl::Transform3d::Identity();
+    Ta.linear() = A.R;
+    Tb.linear() = B.R;
+    Tb.translation() = B.p;
+    oa.setTransform(Ta);
+    ob.setTransform(Tb);
+    fcl::CollisionRequestd req;
+    fcl::CollisionResultd res;
+    const bool hit = fcl::collide(&oa, &ob, req, res) > 0;
+    EXPECT_EQ(hit, d == 0.0) << n << " d " << d;
+    if (d == 0.0) continue;
+    ++separated;
+    // Dense sampling of A's surface: min point-to-box distance is an upper bound within the grid.
+    double sampled = 1e9;
+    const int g = 40;
+    for (int face = 0; face < 6; ++face)
+      for (int i = 0; i <= g; ++i)
+        for (int j = 0; j <= g; ++j) {
+          Eigen::Vector3d q;
+          const int ax = face / 2;
+          q[ax] = (face % 2 ? 0.5 : -0.5) * sa[ax];
+          q[(ax + 1) % 3] = (i / double(g) - 0.5) * sa[(ax + 1) % 3];
+          q[(ax + 2) % 3] = (j / double(g) - 0.5) * sa[(ax + 2) % 3];
+          const Eigen::Vector3d p = A.R * q;
+          const Eigen::Vector3d r = B.R.transpose() * (p - B.p);
+          sampled = std::min(sampled, (r.cwiseAbs() - 0.5 * sb).cwiseMax(0.0).norm());
+        }
+    EXPECT_LE(d, sampled + 1e-12) << n;
+    EXPECT_GE(d, sampled - 0.05 * 0.5 / g * 1.5) << n;  // within the sampling grid's spacing
+  }
+  EXPECT_GT(separated, 100);
 }
 
 TEST_P(CheckerTest, ASafeStepIsCollisionFreeAtEveryDenseSample) {
