@@ -29,6 +29,8 @@ int guarded(const std::function<int()>& body) {
     std::cerr << "error: " << e.what() << "\n";
   } catch (const ModelError& e) {
     std::cerr << "error: " << e.what() << "\n";
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
   }
   return 2;
 }
@@ -104,8 +106,8 @@ int cmd_check(const RobotArgs& r, const std::optional<std::string>& actuators, c
     const AllowedCollisions acm = compute_allowed_collisions(m);
     CollisionChecker cc(m, acm);
     Eigen::VectorXd a = m.home_actuators();
+    if (actuators && joints) throw BadInput("--actuators and --joints: give one of them");
     if (actuators) a = parse_values(m, *actuators, "--actuators", true);
-    if (joints) throw BadInput("--joints: check works on actuator values (the coupling decides the joints); use --actuators");
     if (list_allowed) {
       json entries = json::array();
       for (const auto& e : acm.entries)
@@ -119,7 +121,36 @@ int cmd_check(const RobotArgs& r, const std::optional<std::string>& actuators, c
       }
       return 0;
     }
-    cc.set_configuration(a);
+    if (joints) {
+      // name=value,... in rad or m, inside the joint limits; unnamed joints 0 (or their nearest limit).
+      Eigen::VectorXd q = m.default_joints();
+      std::stringstream ss(*joints);
+      for (std::string item; std::getline(ss, item, ',');) {
+        const auto eq = item.find('=');
+        if (eq == std::string::npos) throw BadInput("--joints: '" + item + "' is not name=value");
+        const std::string name = item.substr(0, eq);
+        const int qi = m.find_q(name);
+        if (qi < 0) throw BadInput("--joints: no movable joint named '" + name + "'");
+        size_t used = 0;
+        double v = 0;
+        try {
+          v = std::stod(item.substr(eq + 1), &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != item.size() - eq - 1 || !std::isfinite(v)) throw BadInput("--joints " + name + ": not a number");
+        const Joint& j = m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])];
+        if (v < j.lower || v > j.upper) {
+          std::ostringstream e;
+          e << "--joints " << name << ": " << v << " is outside [" << j.lower << ", " << j.upper << "]";
+          throw BadInput(e.str());
+        }
+        q[qi] = v;
+      }
+      cc.set_joints(q);
+    } else {
+      cc.set_configuration(a);
+    }
     const CollisionQuery q = cc.query(margin);
     std::vector<std::pair<int, int>> all;
     cc.colliding_pairs(all, margin);
@@ -141,6 +172,7 @@ int cmd_check(const RobotArgs& r, const std::optional<std::string>& actuators, c
 int cmd_plan(const RobotArgs& r, const std::optional<std::string>& from_mode, const std::optional<std::string>& from_act,
              const std::optional<std::string>& to_mode, const std::optional<std::string>& to_act, double margin, bool as_json) {
   return guarded([&] {
+    if (!(margin >= 0.0 && margin <= 0.1)) throw BadInput("--margin: expected 0..0.1 m");
     const HandModel m = load_hand_for(r);
     const AllowedCollisions acm = compute_allowed_collisions(m);
     PlanOptions po;
@@ -171,6 +203,7 @@ int cmd_plan(const RobotArgs& r, const std::optional<std::string>& from_mode, co
 
 int cmd_transitions(const RobotArgs& r, double margin, bool as_json) {
   return guarded([&] {
+    if (!(margin >= 0.0 && margin <= 0.1)) throw BadInput("--margin: expected 0..0.1 m");
     const HandModel m = load_hand_for(r);
     const AllowedCollisions acm = compute_allowed_collisions(m);
     PlanOptions po;

@@ -146,7 +146,8 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "Collision check of one configuration: collision, minimum distance, closest and colliding link pairs");
   add_robot_options(check, chk_robot);
   check->add_option("--actuators", chk_act, "Actuator values, comma-separated, in the hand's order and units (default: home)");
-  check->add_option("--joints", chk_joints, "(not supported: checks follow the coupling from actuator values)");
+  check->add_option("--joints", chk_joints, "Joint values name=v,... (rad or m) inside the joint limits, ignoring the coupling; "
+                                            "unnamed joints are 0, or their nearest limit when 0 is outside");
   check->add_option("--margin", chk_margin, "Safety margin in m: pairs closer than this count as colliding (default 0)");
   bool chk_list = false;
   check->add_flag("--list-allowed", chk_list, "List the allowed-collision matrix (link pairs never checked, with the reason: "

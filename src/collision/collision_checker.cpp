@@ -528,6 +528,14 @@ void CollisionChecker::set_object_pose(int id, const Pose& X_BO) {
     }
 }
 
+void CollisionChecker::remove_object(int id) {
+  Impl& I = *impl_;
+  I.bodies.erase(std::remove_if(I.bodies.begin(), I.bodies.end(), [id](const Impl::Body& b) { return b.link < 0 && b.object == id; }),
+                 I.bodies.end());
+  if (id >= 0 && id < static_cast<int>(I.objects.size())) I.objects[static_cast<size_t>(id)].name += " (removed)";
+  I.rebuild_pairs();
+}
+
 void CollisionChecker::remove_objects() {
   Impl& I = *impl_;
   I.bodies.erase(std::remove_if(I.bodies.begin(), I.bodies.end(), [](const Impl::Body& b) { return b.link < 0; }),
@@ -554,8 +562,16 @@ void CollisionChecker::set_configuration(const Eigen::Ref<const Eigen::VectorXd>
   I.pose_bodies();
 }
 
+void CollisionChecker::set_joints(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  Impl& I = *impl_;
+  I.data.q = q;
+  forward_kinematics(*model_, I.data);
+  I.pose_bodies();
+}
+
 bool CollisionChecker::in_collision(double margin) {
   Impl& I = *impl_;
+  if (!(margin >= 0.0)) return true;  // NaN or negative margin: nothing is provably clear
   for (const Impl::LinkGroup& g : I.groups) {
     if (I.group_lower_bound(g) > margin) continue;
     for (int k = g.first; k < g.first + g.count; ++k) {
@@ -570,6 +586,7 @@ bool CollisionChecker::in_collision(double margin) {
 CollisionQuery CollisionChecker::query(double margin) {
   Impl& I = *impl_;
   CollisionQuery q;
+  if (!(margin >= 0.0)) margin = 0.0;  // a NaN/negative margin reports plain contact
   q.min_distance_m = std::numeric_limits<double>::infinity();
   // Exact distances only for pairs whose lower bound could beat the current minimum or lies within
   // the margin (link-pair spheres first, then each shape pair's sphere/SAT/segment bound).
@@ -624,7 +641,7 @@ StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& 
                                        double margin, int max_advances) {
   Impl& I = *impl_;
   StepCheck out;
-  if (!a0.allFinite() || !a1.allFinite()) return out;
+  if (!a0.allFinite() || !a1.allFinite() || !(margin >= 0.0)) return out;  // refused, never "safe" by NaN
   const Eigen::VectorXd& lo = I.lo;
   const Eigen::VectorXd& hi = I.hi;
   I.da = a1.cwiseMax(lo).cwiseMin(hi) - a0.cwiseMax(lo).cwiseMin(hi);

@@ -96,12 +96,15 @@ class CollisionChecker {
   int add_object(const std::string& name, const CollisionShape& shape, const Pose& X_BO,
                  const std::vector<int>& touch_allowed = {});
   void set_object_pose(int id, const Pose& X_BO);
+  void remove_object(int id);  ///< ids of the other objects stay valid
   void remove_objects();
   int num_objects() const;
   const std::string& object_name(int id) const;
 
   /// Poses every link shape for actuator values a (clamped to the actuator limits).
   void set_configuration(const Eigen::Ref<const Eigen::VectorXd>& a);
+  /// Poses every link shape for joint values q directly (bypassing the coupling; for analysis).
+  void set_joints(const Eigen::Ref<const Eigen::VectorXd>& q);
   /// Any tested pair closer than margin_m at the current configuration (early exit).
   bool in_collision(double margin_m = 0.0);
   /// Minimum distance, closest pair and colliding pairs at the current configuration.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace telegrasp {
 
@@ -16,6 +17,12 @@ const char* to_string(SupervisorState s) {
 
 TransitionSupervisor::TransitionSupervisor(ModeRoadmap& roadmap, TransitionPlanner& planner, const SupervisorOptions& options)
     : roadmap_(&roadmap), planner_(&planner), cc_(&planner.checker()), model_(&planner.checker().model()), options_(options) {
+  if (!(options.margin_m >= 0.0 && options.margin_m <= 0.1))
+    throw std::invalid_argument("supervisor margin: expected 0..0.1 m, got " + std::to_string(options.margin_m));
+  if (!(options.blend_s >= 0.0 && options.blend_s <= 10.0))
+    throw std::invalid_argument("supervisor blend_s: expected 0..10 s, got " + std::to_string(options.blend_s));
+  if (options.slide_bisections < 0 || options.slide_bisections > 30 || options.step_advances < 1 || options.step_advances > 1000)
+    throw std::invalid_argument("supervisor slide_bisections 0..30 and step_advances 1..1000 expected");
   const int na = model_->num_actuators();
   command_ = model_->home_actuators();
   proposal_ = command_;
@@ -133,14 +140,19 @@ bool TransitionSupervisor::hold_object(const CollisionShape& shape, const Pose& 
     case K::kCylinder: inner.radius = std::max(1e-4, shape.radius - allowance); break;
     case K::kMesh: break;  // meshes are used as given
   }
-  cc_->remove_objects();
-  cc_->add_object("held object", inner, X_BO);
+  // Replace only the previous held object (environment obstacles stay); a refused object leaves the
+  // previous one in place.
+  const int id = cc_->add_object("held object", inner, X_BO);
   cc_->set_configuration(command_);
-  if (cc_->in_collision(0.0)) {
-    cc_->remove_objects();
+  if (cc_->in_collision(options_.margin_m)) {  // within the margin already: every step would be refused
+    cc_->remove_object(id);
     return false;
   }
+  if (held_id_ >= 0) cc_->remove_object(held_id_);
+  held_id_ = id;
   holding_ = true;
+  // A transition in progress stops here: the grasp is not to be opened by it.
+  if (out_.state == SupervisorState::kTransition) out_.state = SupervisorState::kTracking;
   return true;
 }
 
@@ -165,7 +177,8 @@ bool TransitionSupervisor::hold_contacts(const std::vector<Eigen::Vector3d>& con
 }
 
 void TransitionSupervisor::release_object() {
-  cc_->remove_objects();
+  if (held_id_ >= 0) cc_->remove_object(held_id_);
+  held_id_ = -1;
   holding_ = false;
 }
 
@@ -183,14 +196,30 @@ const SupervisorOutput& TransitionSupervisor::tick(double t, const Eigen::Vector
   const double dt = std::clamp(t - t_last_, 0.0, 0.05);
   t_last_ = t;
   if (mode != mode_ && mode >= 0 && mode < static_cast<int>(model_->modes.size())) {
+    bool refused = false;
     if (holding_) {
       out_.refused_holding = true;
       out_.reason = "holding an object: release it before changing mode";
+      refused = true;
     } else if (!roadmap_->mode_usable(mode)) {
       out_.plan_failed = true;
       out_.reason = "the mode has no collision-free ready pose";
+      refused = true;
+    } else if (mode == failed_mode_ && t - failed_t_ < kRetryAfter_s) {
+      out_.plan_failed = true;
+      out_.reason = "transition to this mode was refused recently; retrying shortly";
+      refused = true;
     } else if (!start_transition(target, mode, t)) {
-      out_.state = SupervisorState::kTracking;  // stay in the old mode, keep tracking it
+      failed_mode_ = mode;
+      failed_t_ = t;
+      refused = true;
+    }
+    if (refused) {
+      // The target belongs to a mode the hand is not in: do not follow it; keep the last command.
+      out_.state = state == SupervisorState::kTransition ? state : SupervisorState::kTracking;
+      out_.mode = mode_;
+      out_.held = true;
+      return out_;
     }
   }
   out_.mode = mode_;

@@ -89,6 +89,10 @@ class TransitionSupervisor {
   double t_last_ = 0.0;
   int mode_ = -1;
   bool holding_ = false;
+  int held_id_ = -1;            // object id of the held object in the checker
+  int failed_mode_ = -1;        // last mode whose transition was refused …
+  double failed_t_ = -1e9;      // … and when (re-planned only after kRetryAfter_s)
+  static constexpr double kRetryAfter_s = 0.25;
   // Transition in progress.
   Trajectory trajectory_;
   double t_transition_ = 0.0, t_blend_ = 0.0;

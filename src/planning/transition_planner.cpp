@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -40,6 +41,12 @@ struct TransitionPlanner::Ompl {
 
 TransitionPlanner::TransitionPlanner(const HandModel& model, const AllowedCollisions& allowed, const PlanOptions& options)
     : model_(&model), checker_(model, allowed), options_(options), ompl_(std::make_unique<Ompl>()) {
+  if (!(options.margin_m >= 0.0 && options.margin_m <= 0.1))
+    throw std::invalid_argument("planning margin: expected 0..0.1 m, got " + std::to_string(options.margin_m));
+  if (!(options.time_limit_s > 0.0 && options.time_limit_s <= 60.0))
+    throw std::invalid_argument("planning time limit: expected (0, 60] s, got " + std::to_string(options.time_limit_s));
+  if (!(options.resolution > 0.0 && options.resolution < 0.5))
+    throw std::invalid_argument("planning resolution: expected (0, 0.5), got " + std::to_string(options.resolution));
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(options.seed));
   const int na = model.num_actuators();

@@ -14,6 +14,7 @@
 #include <random>
 
 #include "collision/collision_checker.hpp"
+#include "planning/transition_planner.hpp"
 #include "support/independent_check.hpp"
 #include "support/test_paths.hpp"
 
@@ -235,6 +236,22 @@ TEST(StepCheck, RefusesToStepThroughATwoMillimetrePlate) {
   // Without the plate the same step is safe.
   cc.remove_objects();
   EXPECT_TRUE(cc.check_step(a0, a1, 0.0, 200).safe);
+}
+
+TEST(CollisionChecker, ANanOrNegativeMarginIsNeverSafe) {
+  const HandModel m = test::bundled("robotiq_3f");
+  const AllowedCollisions acm = compute_allowed_collisions(m);
+  CollisionChecker cc(m, acm);
+  const Eigen::VectorXd a = m.modes[0].ready;
+  cc.set_configuration(a);
+  EXPECT_TRUE(cc.in_collision(NAN));
+  EXPECT_TRUE(cc.in_collision(-0.01));
+  EXPECT_FALSE(cc.check_step(a, a, NAN).safe);
+  EXPECT_FALSE(cc.check_step(a, a, -0.01).safe);
+  EXPECT_TRUE(cc.check_step(a, a, 0.001).safe);
+  PlanOptions bad;
+  bad.margin_m = NAN;
+  EXPECT_THROW(TransitionPlanner(m, acm, bad), std::invalid_argument);
 }
 
 TEST(CollisionChecker, ObjectsAndAllowedTouch) {

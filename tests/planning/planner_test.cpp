@@ -8,20 +8,19 @@
 #include "collision/collision_checker.hpp"
 #include "planning/mode_roadmap.hpp"
 #include "planning/transition_planner.hpp"
+#include "support/independent_check.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
 
-// Dense re-check: 400 samples per segment with a second checker (its own FCL objects), margin 0.
-int dense_collisions(const HandModel& m, const AllowedCollisions& acm, const std::vector<Eigen::VectorXd>& path, double margin) {
-  CollisionChecker cc(m, acm);
+// Dense re-check on an independent code path (FCL objects, FCL's AABBs and fcl::collide): 400
+// samples per segment. The margin argument is kept for the call sites; contact is what is checked.
+int dense_collisions(const HandModel& m, const AllowedCollisions& acm, const std::vector<Eigen::VectorXd>& path, double) {
+  test::IndependentCheck check(m, acm);
   int bad = 0;
   for (size_t k = 1; k < path.size(); ++k)
-    for (int s = 0; s <= 400; ++s) {
-      cc.set_configuration(path[k - 1] + (s / 400.0) * (path[k] - path[k - 1]));
-      bad += cc.in_collision(margin) ? 1 : 0;
-    }
+    for (int s = 0; s <= 400; ++s) bad += check.collides(path[k - 1] + (s / 400.0) * (path[k] - path[k - 1])) ? 1 : 0;
   return bad;
 }
 

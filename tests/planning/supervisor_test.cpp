@@ -103,7 +103,6 @@ TEST(Supervisor, AModeChangeWithTheHandClosedAvoidsTheStraightCollision) {
   // The operator switches to pinch with the hand still closed: the target is pinch closed.
   const Eigen::VectorXd target = roadmap.closed(pinch);
   double t = 0.0;
-  Eigen::Vector3d most_open(255, 255, 255);
   bool saw_transition = false, saw_blend = false;
   Eigen::VectorXd prev = sup.command();
   for (int k = 0; k < 4000; ++k) {
@@ -111,8 +110,7 @@ TEST(Supervisor, AModeChangeWithTheHandClosedAvoidsTheStraightCollision) {
     const SupervisorOutput& out = sup.tick(t, target, pinch);
     saw_transition |= out.state == SupervisorState::kTransition;
     saw_blend |= out.state == SupervisorState::kBlending;
-    for (int f = 0; f < 3; ++f) most_open[f] = std::min(most_open[f], sup.command()[f]);
-    EXPECT_FALSE(independent.collides(0.5 * (prev + sup.command())));
+    for (int q = 1; q <= 4; ++q) EXPECT_FALSE(independent.collides(prev + (q / 4.0) * (sup.command() - prev)));
     prev = sup.command();
   }
   EXPECT_TRUE(saw_transition);
@@ -123,7 +121,6 @@ TEST(Supervisor, AModeChangeWithTheHandClosedAvoidsTheStraightCollision) {
   for (int k = 0; k <= 200; ++k)
     straight_collides |= independent.collides(roadmap.closed(basic) + (k / 200.0) * (target - roadmap.closed(basic)));
   EXPECT_TRUE(straight_collides);
-  (void)most_open;
   EXPECT_LT((sup.command() - target).norm(), 1.0);                            // and reached the operator
 }
 
@@ -171,17 +168,30 @@ TEST(Supervisor, AHeldObjectIsTouchedButNotCrushedAndBlocksModeChanges) {
   EXPECT_FALSE(probe.in_collision(0.0));
   EXPECT_GT(sup.command().head<3>().maxCoeff(), 20.0);
   EXPECT_LT(sup.command().head<3>().maxCoeff(), 250.0);
-  // A mode change while holding is refused (it would have to open the grasp).
-  const SupervisorOutput& out = sup.tick(t += 0.001, roadmap.ready(m.find_mode("pinch")), m.find_mode("pinch"));
-  EXPECT_TRUE(out.refused_holding);
-  EXPECT_EQ(out.mode, basic);
+  // A mode change while holding is refused (it would have to open the grasp), and the new mode's
+  // target is not followed: the hand holds.
+  const Eigen::VectorXd before = sup.command();
+  for (int k = 0; k < 500; ++k) {
+    const SupervisorOutput& out = sup.tick(t += 0.001, roadmap.ready(m.find_mode("pinch")), m.find_mode("pinch"));
+    EXPECT_TRUE(out.refused_holding);
+    EXPECT_EQ(out.mode, basic);
+  }
+  EXPECT_EQ(sup.command(), before);
+  // An environment obstacle survives holding and releasing.
+  const int wall = planner.checker().add_object("wall", ball, Pose{});  // engulfs nothing relevant? it is checked
+  (void)wall;
+  const int objects_before = planner.checker().num_objects();
   sup.release_object();
+  EXPECT_EQ(planner.checker().num_objects(), objects_before);  // ids stay; the held one is marked removed
+  EXPECT_EQ(planner.checker().object_name(wall), "wall");
   EXPECT_FALSE(sup.holding());
+  planner.checker().remove_object(wall);
   // Contacts only (where the pads meet the ball's surface): the envelope they bound.
   std::vector<Eigen::Vector3d> contacts;
   update_kinematics(m, sup.command(), d);
   for (int f = 0; f < 3; ++f) contacts.push_back(centre + ball.radius * (d.p_BF[static_cast<size_t>(f)] - centre).normalized());
   EXPECT_TRUE(sup.hold_contacts(contacts, 0.004));
+  EXPECT_TRUE(sup.holding());
   sup.tick(t += 0.001, squeeze, basic);
   probe.set_configuration(sup.command());
   EXPECT_FALSE(probe.in_collision(0.0));
