@@ -10,6 +10,7 @@
 
 #include "planning/supervisor.hpp"
 #include "support/independent_check.hpp"
+#include "support/reference_collision.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {
@@ -29,12 +30,17 @@ TEST_P(SupervisorProperty, NeverEmitsACollidingCommandOrStep) {
   ModeRoadmap roadmap(planner);
   TransitionSupervisor sup(roadmap, planner);
   test::IndependentCheck independent(m, acm);
+  // Where ../shared is present, every 20th command is also checked against the upstream meshes.
+  std::unique_ptr<test::ReferenceCollision> meshes;
+  if (!test::shared_dir().empty()) meshes = std::make_unique<test::ReferenceCollision>(GetParam(), test::shared_dir(), m);
+  KinematicsData kd(m);
+  long mesh_checks = 0, mesh_collisions = 0;
   std::mt19937_64 rng(std::hash<std::string>{}(GetParam()) ^ 0x5eed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const int nm = static_cast<int>(m.modes.size());
   int mode = m.find_mode("basic");
   ASSERT_TRUE(sup.reset(roadmap.ready(mode), mode, 0.0));
-  const double dt = 0.001;
+  const double dt = 0.001;  // nominal tick
   double t = 0.0;
   long ticks = 0, held = 0, limited = 0, transitions = 0, refused = 0, collisions = 0, limit_violations = 0;
   const int targets = target_count();
@@ -55,7 +61,9 @@ TEST_P(SupervisorProperty, NeverEmitsACollidingCommandOrStep) {
       if (kind > 0.97) target[0] = NAN;
       const int hold = 1 + static_cast<int>(u(rng) * 8);
       for (int h = 0; h < hold; ++h) {
-        t += dt;
+        // Irregular ticks: 0.5–2 ms, and now and then a 20 ms stall.
+        const double step_dt = u(rng) < 0.01 ? 0.02 : dt * (0.5 + 1.5 * u(rng));
+        t += step_dt;
         const SupervisorOutput& out = sup.tick(t, target, mode);
         ++ticks;
         held += out.held;
@@ -66,7 +74,7 @@ TEST_P(SupervisorProperty, NeverEmitsACollidingCommandOrStep) {
         for (int i = 0; i < c.size(); ++i) {
           const Actuator& act = m.actuators[static_cast<size_t>(i)];
           const bool bad = !std::isfinite(c[i]) || c[i] < act.min - 1e-9 || c[i] > act.max + 1e-9 ||
-                           std::abs(c[i] - prev[i]) > act.max_speed * dt * (1 + 1e-9) + 1e-12;
+                           std::abs(c[i] - prev[i]) > act.max_speed * step_dt * (1 + 1e-9) + 1e-12;
           limit_violations += bad;
         }
         // Dense re-check of the step from the previous command.
@@ -77,12 +85,24 @@ TEST_P(SupervisorProperty, NeverEmitsACollidingCommandOrStep) {
               break;
             }
         }
+        if (meshes && ticks % 20 == 0) {
+          actuators_to_joints(m, c, kd);
+          meshes->set_joints(kd.q);
+          bool hit = false;
+          for (int la = 0; la < static_cast<int>(m.links.size()) && !hit; ++la)
+            for (int lb = la + 1; lb < static_cast<int>(m.links.size()) && !hit; ++lb)
+              if (!acm.allowed(la, lb) && meshes->collide(la, lb)) hit = true;
+          ++mesh_checks;
+          mesh_collisions += hit;
+        }
         prev = c;
       }
     }
   }
-  std::printf("%s: %d targets, %ld ticks, %ld transitions (%ld refused), %ld held, %ld limited, %ld collisions, %ld limit violations\n",
-              GetParam().c_str(), targets, ticks, transitions, refused, held, limited, collisions, limit_violations);
+  EXPECT_EQ(mesh_collisions, 0) << "of " << mesh_checks << " commands checked against the upstream meshes";
+  std::printf("%s: %d targets, %ld ticks, %ld transitions (%ld refused), %ld held, %ld limited, %ld collisions, %ld limit violations, "
+              "%ld mesh checks\n",
+              GetParam().c_str(), targets, ticks, transitions, refused, held, limited, collisions, limit_violations, mesh_checks);
   EXPECT_EQ(collisions, 0);
   EXPECT_EQ(limit_violations, 0);
   EXPECT_GT(transitions, targets / 100);  // mode changes were exercised
