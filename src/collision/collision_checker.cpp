@@ -302,7 +302,7 @@ struct CollisionChecker::Impl {
       const Pose X_BS = data.X_BL[static_cast<size_t>(b.link)] * b.X_LS;
       b.c_B = X_BS.p;
       b.R_BS = X_BS.R;
-      b.obj->setTransform(to_fcl(X_BS));
+      // FCL's transform is needed only for the shapes FCL decides (cylinders, meshes): set lazily.
     }
     for (size_t l = 0; l < link_c_L.size(); ++l) link_c_B[l] = data.X_BL[l] * link_c_L[l];
   }
@@ -403,6 +403,12 @@ struct CollisionChecker::Impl {
       const Body& S = a_seg ? A : B;
       const Body& X = a_seg ? B : A;
       return std::max(0.0, segment_box_distance(S.c_B, S.cap_half * S.R_BS.col(2), X.c_B, X.R_BS, X.half) - S.cap_r);
+    }
+    for (const Body* b : {&A, &B}) {
+      fcl::Transform3d T = fcl::Transform3d::Identity();
+      T.linear() = b->R_BS;
+      T.translation() = b->c_B;
+      b->obj->setTransform(T);
     }
     dres.clear();
     const double d = fcl::distance(A.obj.get(), B.obj.get(), dreq, dres);
