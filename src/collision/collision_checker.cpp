@@ -251,9 +251,7 @@ struct CollisionChecker::Impl {
   Eigen::VectorXd step_slope;  // nq, per step
   Eigen::VectorXd link_step;   // links, per step
   std::vector<int> q_actuator; // nq
-  std::vector<double> pair_bound, pair_lb;
   std::vector<int> witness;  // last separating axis per box pair
-  std::vector<int> order;
   fcl::DistanceRequestd dreq;
   fcl::DistanceResultd dres;
 
@@ -291,9 +289,6 @@ struct CollisionChecker::Impl {
     }
     group_bound.assign(groups.size(), 0.0);
     witness.assign(pairs.size(), 0);
-    pair_bound.assign(pairs.size(), 0.0);
-    pair_lb.assign(pairs.size(), 0.0);
-    order.assign(pairs.size(), 0);
   }
 
   void pose_bodies() {
@@ -377,7 +372,6 @@ struct CollisionChecker::Impl {
     return std::max(lb, gap);
   }
 
-  long exact_calls = 0;
   // The narrow phase. Boxes, capsules and spheres are decided exactly here: FCL 0.7's default
   // (libccd GJK) box–box distance can come out millimetres too large near contact (upstream
   // fcl#508; seen on the Robotiq's boxes), which would let a step check pass a pair that is within
@@ -385,7 +379,6 @@ struct CollisionChecker::Impl {
   // capsule/sphere–box: a convex 1-D minimisation of the point–box distance; capsule–capsule and
   // spheres: segment distances. Cylinders and meshes go to FCL.
   double exact(const Pair& p) {
-    ++exact_calls;
     const Body& A = bodies[static_cast<size_t>(p.i)];
     const Body& B = bodies[static_cast<size_t>(p.j)];
     const bool a_seg = A.is_capsule || A.is_sphere, b_seg = B.is_capsule || B.is_sphere;
@@ -553,7 +546,6 @@ void CollisionChecker::remove_objects() {
 int CollisionChecker::num_objects() const { return static_cast<int>(impl_->objects.size()); }
 const std::string& CollisionChecker::object_name(int id) const { return impl_->objects.at(static_cast<size_t>(id)).name; }
 int CollisionChecker::num_tested_pairs() const { return static_cast<int>(impl_->pairs.size()); }
-long CollisionChecker::exact_calls() const { return impl_->exact_calls; }
 
 std::string CollisionChecker::body_name(int index) const {
   if (index >= 0) return model_->links.at(static_cast<size_t>(index)).name;
@@ -668,7 +660,6 @@ StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& 
     // The largest safe advance is the least (d − margin)/b over pairs; anything ≥ remaining is enough,
     // so each pair's lower bound is refined only while it could still lower the current best.
     double advance = remaining;
-    bool any_moving = false;
     for (size_t gi = 0; gi < I.groups.size(); ++gi) {
       const Impl::LinkGroup& g = I.groups[gi];
       const double b = I.group_bound[gi];
@@ -676,7 +667,6 @@ StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& 
       const double glb = I.group_lower_bound(g);
       if (it == 0) out.start_clearance_m = std::min(out.start_clearance_m, std::max(glb, 0.0));
       if (glb > need) continue;
-      any_moving |= b > 0;
       for (int k = g.first; k < g.first + g.count; ++k) {
         const Impl::Pair& p = I.pairs[static_cast<size_t>(k)];
         double d = I.lower_bound(p, margin + b * advance);
@@ -698,7 +688,6 @@ StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& 
         }
       }
     }
-    (void)any_moving;
     if (advance >= remaining) {
       out.safe = true;
       out.start_clearance_m = std::isfinite(out.start_clearance_m) ? out.start_clearance_m : 0.0;

@@ -122,7 +122,6 @@ class CollisionChecker {
   /// Link or object name for a pair index as reported above.
   std::string body_name(int index) const;
   int num_tested_pairs() const;
-  long exact_calls() const;
 
  private:
   struct Impl;

@@ -179,7 +179,7 @@ struct SimulatedOperator::Trial {
 
 SimulatedOperator::SimulatedOperator(const HandModel& human_hand, const OperatorProfile& profile,
                                      std::span<const ControlMode> script)
-    : nominal_(&human_hand), profile_(profile) {
+    : profile_(profile) {
   if (human_hand.num_actuators() != kNumGloveJoints || human_hand.find_fingertip("thumb") < 0)
     throw std::invalid_argument("simulated operator: expects the bundled human_hand model");
   LoadOptions lo;

@@ -123,7 +123,6 @@ class SimulatedOperator {
 
  private:
   struct Trial;
-  const HandModel* nominal_;
   std::unique_ptr<HandModel> hand_;
   std::unique_ptr<KinematicsData> data_;
   OperatorProfile profile_;

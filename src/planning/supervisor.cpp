@@ -27,7 +27,6 @@ TransitionSupervisor::TransitionSupervisor(ModeRoadmap& roadmap, TransitionPlann
   command_ = model_->home_actuators();
   proposal_ = command_;
   step_ = Eigen::VectorXd::Zero(na);
-  max_step_ = Eigen::VectorXd::Zero(na);
   target_ = command_;
 }
 

@@ -84,7 +84,7 @@ class TransitionSupervisor {
   const HandModel* model_;
   SupervisorOptions options_;
   SupervisorOutput out_;
-  Eigen::VectorXd command_, proposal_, step_, max_step_, target_;
+  Eigen::VectorXd command_, proposal_, step_, target_;
   bool started_ = false;
   double t_last_ = 0.0;
   int mode_ = -1;

@@ -198,7 +198,7 @@ TEST(Supervisor, AHeldObjectIsTouchedButNotCrushedAndBlocksModeChanges) {
   }
   EXPECT_EQ(sup.command(), before);
   // An environment obstacle survives holding and releasing.
-  const int wall = planner.checker().add_object("wall", ball, Pose{});  // engulfs nothing relevant? it is checked
+  const int wall = planner.checker().add_object("wall", ball, Pose{});  // an environment obstacle
   (void)wall;
   const int objects_before = planner.checker().num_objects();
   sup.release_object();
