@@ -69,6 +69,7 @@ target_link_libraries(telegrasp_planning PUBLIC telegrasp::collision PRIVATE tel
 # ---- telegrasp: the command line ----
 add_executable(telegrasp
   cli/main.cpp
+  cli/cli_support.cpp
   cli/commands.cpp
   cli/teleop_commands.cpp
   cli/collision_commands.cpp

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/cli_support.hpp"
 #include "cli/commands.hpp"
 #include "collision/collision_checker.hpp"
 #include "kinematics/kinematics.hpp"
@@ -18,70 +19,12 @@ namespace {
 
 using nlohmann::json;
 
-struct BadInput : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-int guarded(const std::function<int()>& body) {
-  try {
-    return body();
-  } catch (const BadInput& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  } catch (const ModelError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  }
-  return 2;
-}
-
-HandModel load_hand_for(const RobotArgs& r) {
-  LoadOptions lo;
-  lo.hand_length = r.hand_length;
-  for (const auto& p : r.package_paths) lo.package_paths.emplace_back(p);
-  std::optional<std::filesystem::path> act;
-  if (r.actuation) act = *r.actuation;
-  return load_robot(r.robot, act, lo);
-}
-
-Eigen::VectorXd parse_values(const HandModel& m, const std::string& text, const std::string& flag, bool check_limits) {
-  std::vector<std::string> parts;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) parts.push_back(item);
-  if (static_cast<int>(parts.size()) != m.num_actuators()) {
-    std::string names;
-    for (const auto& a : m.actuators) names += (names.empty() ? "" : ",") + a.name;
-    throw BadInput(flag + ": expected " + std::to_string(m.num_actuators()) + " comma-separated values (" + names + "), got " +
-                   std::to_string(parts.size()));
-  }
-  Eigen::VectorXd a(m.num_actuators());
-  for (int i = 0; i < a.size(); ++i) {
-    size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(parts[static_cast<size_t>(i)], &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != parts[static_cast<size_t>(i)].size() || !std::isfinite(v))
-      throw BadInput(flag + " " + m.actuators[static_cast<size_t>(i)].name + ": '" + parts[static_cast<size_t>(i)] + "' is not a number");
-    const auto& act = m.actuators[static_cast<size_t>(i)];
-    if (check_limits && (v < act.min || v > act.max)) {
-      std::ostringstream s;
-      s << flag << " " << act.name << ": " << v << " is outside [" << act.min << ", " << act.max << "] " << act.unit;
-      throw BadInput(s.str());
-    }
-    a[i] = v;
-  }
-  return a;
-}
-
 int mode_index(const HandModel& m, const std::string& name, const std::string& flag) {
   const int i = m.find_mode(name);
   if (i < 0) {
     std::string names;
     for (const auto& md : m.modes) names += (names.empty() ? "" : ", ") + md.name;
-    throw BadInput(flag + ": no mode '" + name + "' (this hand has " + names + ")");
+    throw InputError(flag + ": no mode '" + name + "' (this hand has " + names + ")");
   }
   return i;
 }
@@ -100,14 +43,14 @@ json path_json(const Trajectory& t) {
 
 int cmd_check(const RobotArgs& r, const std::optional<std::string>& actuators, const std::optional<std::string>& joints,
               double margin, bool list_allowed, bool as_json) {
-  return guarded([&] {
-    if (!(margin >= 0.0 && margin <= 0.1)) throw BadInput("--margin: expected 0..0.1 m");
-    const HandModel m = load_hand_for(r);
+  return run_guarded([&] {
+    if (!(margin >= 0.0 && margin <= 0.1)) throw InputError("--margin: expected 0..0.1 m");
+    const HandModel m = load_hand(r);
     const AllowedCollisions acm = compute_allowed_collisions(m);
     CollisionChecker cc(m, acm);
     Eigen::VectorXd a = m.home_actuators();
-    if (actuators && joints) throw BadInput("--actuators and --joints: give one of them");
-    if (actuators) a = parse_values(m, *actuators, "--actuators", true);
+    if (actuators && joints) throw InputError("--actuators and --joints: give one of them");
+    if (actuators) a = parse_actuators(m, *actuators, "--actuators", true);
     if (list_allowed) {
       json entries = json::array();
       for (const auto& e : acm.entries)
@@ -122,31 +65,7 @@ int cmd_check(const RobotArgs& r, const std::optional<std::string>& actuators, c
       return 0;
     }
     if (joints) {
-      // name=value,... in rad or m, inside the joint limits; unnamed joints 0 (or their nearest limit).
-      Eigen::VectorXd q = m.default_joints();
-      std::stringstream ss(*joints);
-      for (std::string item; std::getline(ss, item, ',');) {
-        const auto eq = item.find('=');
-        if (eq == std::string::npos) throw BadInput("--joints: '" + item + "' is not name=value");
-        const std::string name = item.substr(0, eq);
-        const int qi = m.find_q(name);
-        if (qi < 0) throw BadInput("--joints: no movable joint named '" + name + "'");
-        size_t used = 0;
-        double v = 0;
-        try {
-          v = std::stod(item.substr(eq + 1), &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used == 0 || used != item.size() - eq - 1 || !std::isfinite(v)) throw BadInput("--joints " + name + ": not a number");
-        const Joint& j = m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])];
-        if (v < j.lower || v > j.upper) {
-          std::ostringstream e;
-          e << "--joints " << name << ": " << v << " is outside [" << j.lower << ", " << j.upper << "]";
-          throw BadInput(e.str());
-        }
-        q[qi] = v;
-      }
+      const Eigen::VectorXd q = parse_joints(m, *joints, "--joints");
       cc.set_joints(q);
     } else {
       cc.set_configuration(a);
@@ -171,16 +90,16 @@ int cmd_check(const RobotArgs& r, const std::optional<std::string>& actuators, c
 
 int cmd_plan(const RobotArgs& r, const std::optional<std::string>& from_mode, const std::optional<std::string>& from_act,
              const std::optional<std::string>& to_mode, const std::optional<std::string>& to_act, double margin, bool as_json) {
-  return guarded([&] {
-    if (!(margin >= 0.0 && margin <= 0.1)) throw BadInput("--margin: expected 0..0.1 m");
-    const HandModel m = load_hand_for(r);
+  return run_guarded([&] {
+    if (!(margin >= 0.0 && margin <= 0.1)) throw InputError("--margin: expected 0..0.1 m");
+    const HandModel m = load_hand(r);
     const AllowedCollisions acm = compute_allowed_collisions(m);
     PlanOptions po;
     po.margin_m = margin;
     TransitionPlanner planner(m, acm, po);
     auto config = [&](const std::optional<std::string>& mode, const std::optional<std::string>& act, const char* flag) {
       if (mode) return Eigen::VectorXd(m.modes[static_cast<size_t>(mode_index(m, *mode, flag))].ready);
-      return parse_values(m, *act, std::string(flag) + "-actuators", false);  // limits are the planner's to refuse
+      return parse_actuators(m, *act, std::string(flag) + "-actuators", false);  // limits are the planner's to refuse
     };
     const Eigen::VectorXd from = config(from_mode, from_act, "--from"), to = config(to_mode, to_act, "--to");
     const PlanResult p = planner.plan(from, to);
@@ -202,9 +121,9 @@ int cmd_plan(const RobotArgs& r, const std::optional<std::string>& from_mode, co
 }
 
 int cmd_transitions(const RobotArgs& r, double margin, bool as_json) {
-  return guarded([&] {
-    if (!(margin >= 0.0 && margin <= 0.1)) throw BadInput("--margin: expected 0..0.1 m");
-    const HandModel m = load_hand_for(r);
+  return run_guarded([&] {
+    if (!(margin >= 0.0 && margin <= 0.1)) throw InputError("--margin: expected 0..0.1 m");
+    const HandModel m = load_hand(r);
     const AllowedCollisions acm = compute_allowed_collisions(m);
     PlanOptions po;
     po.margin_m = margin;

@@ -1,5 +1,7 @@
 #include "cli/commands.hpp"
 
+#include "cli/cli_support.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -15,62 +17,6 @@ namespace telegrasp::cli {
 namespace {
 
 using nlohmann::json;
-
-/// Bad input: the message goes to stderr as one "error:" line and the command exits 2.
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-HandModel load(const RobotArgs& r) {
-  LoadOptions opt;
-  opt.hand_length = r.hand_length;
-  for (const auto& p : r.package_paths) opt.package_paths.emplace_back(p);
-  std::optional<std::filesystem::path> act;
-  if (r.actuation) act = *r.actuation;
-  return load_robot(r.robot, act, opt);
-}
-
-double parse_number(const std::string& text, const std::string& what) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw InputError(what + ": '" + text + "' is not a number");
-  }
-  if (used != text.size()) throw InputError(what + ": '" + text + "' is not a number");
-  if (!std::isfinite(v)) throw InputError(what + ": '" + text + "' is not finite");
-  return v;
-}
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, sep);) out.push_back(item);
-  if (!s.empty() && s.back() == sep) out.emplace_back();
-  return out;
-}
-
-Eigen::VectorXd parse_actuators(const HandModel& m, const std::string& text, const std::string& flag) {
-  const auto parts = split(text, ',');
-  if (static_cast<int>(parts.size()) != m.num_actuators()) {
-    std::string names;
-    for (const auto& a : m.actuators) names += (names.empty() ? "" : ",") + a.name;
-    throw InputError(flag + ": expected " + std::to_string(m.num_actuators()) + " comma-separated values (" + names +
-                     "), got " + std::to_string(parts.size()));
-  }
-  Eigen::VectorXd a(m.num_actuators());
-  for (int i = 0; i < m.num_actuators(); ++i) {
-    const Actuator& act = m.actuators[i];
-    a[i] = parse_number(parts[i], flag + " " + act.name);
-    if (a[i] < act.min || a[i] > act.max) {
-      std::ostringstream s;
-      s << flag << " " << act.name << ": " << a[i] << " is outside [" << act.min << ", " << act.max << "] " << act.unit;
-      throw InputError(s.str());
-    }
-  }
-  return a;
-}
 
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
@@ -111,18 +57,6 @@ json robot_summary(const HandModel& m) {
           {"fingertips", names(m.fingertips)}, {"modes", names(m.modes)}, {"links", m.links.size()}};
 }
 
-int run_guarded(const std::function<int()>& body) {
-  try {
-    return body();
-  } catch (const InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const ModelError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  }
-}
-
 }  // namespace
 
 int cmd_robots(bool as_json) {
@@ -147,27 +81,11 @@ int cmd_robots(bool as_json) {
 int cmd_fk(const RobotArgs& r, const std::optional<std::string>& actuators, const std::optional<std::string>& joints,
            bool as_json) {
   return run_guarded([&] {
-    const HandModel m = load(r);
+    const HandModel m = load_hand(r);
     KinematicsData d(m);
     json out;
     if (joints) {
-      d.q = m.default_joints();
-      for (const auto& item : split(*joints, ',')) {
-        const auto eq = item.find('=');
-        if (eq == std::string::npos) throw InputError("--joints: '" + item + "': expected name=value");
-        const std::string name = item.substr(0, eq);
-        const int ji = m.find_joint(name);
-        if (ji < 0) throw InputError("--joints: no joint '" + name + "' in " + m.urdf_path.string());
-        const Joint& j = m.joints[ji];
-        if (!j.movable()) throw InputError("--joints: '" + name + "' is a fixed joint");
-        const double v = parse_number(item.substr(eq + 1), "--joints " + name);
-        if (v < j.lower || v > j.upper) {
-          std::ostringstream s;
-          s << "--joints " << name << ": " << v << " is outside its limits [" << j.lower << ", " << j.upper << "]";
-          throw InputError(s.str());
-        }
-        d.q[j.q_index] = v;
-      }
+      d.q = parse_joints(m, *joints, "--joints");
     } else {
       const Eigen::VectorXd a = actuators ? parse_actuators(m, *actuators, "--actuators") : m.home_actuators();
       actuators_to_joints(m, a, d);
@@ -196,7 +114,7 @@ int cmd_fk(const RobotArgs& r, const std::optional<std::string>& actuators, cons
 int cmd_ik(const RobotArgs& r, const std::vector<std::string>& fingertips, const std::optional<std::string>& mode,
            const std::optional<std::string>& seed, double tolerance_m, bool as_json) {
   return run_guarded([&] {
-    const HandModel m = load(r);
+    const HandModel m = load_hand(r);
     std::vector<IkTarget> targets;
     for (const auto& item : fingertips) {
       const auto eq = item.find('=');

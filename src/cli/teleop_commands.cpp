@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli/cli_support.hpp"
 #include "cli/commands.hpp"
 #include "intent/glove_fk.hpp"
 #include "intent/intent_detector.hpp"
@@ -51,21 +52,6 @@ OperatorRanges ranges_named(const std::string& name) {
   if (name == "training") return training_ranges();
   if (name == "stress") return stress_ranges();
   throw std::invalid_argument("--ranges: '" + name + "' is not one of evaluation, training, stress");
-}
-
-int guarded(const std::function<int()>& body) {
-  try {
-    return body();
-  } catch (const CsvError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  } catch (const CalibrationError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  } catch (const ModelError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
-  }
-  return 2;
 }
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
@@ -127,7 +113,7 @@ std::string teleop_tour(bool as_json) {
 }
 
 int cmd_detect(const StreamArgs& a, bool as_json) {
-  return guarded([&] {
+  return run_guarded([&] {
     const Loaded l = load_stream(a);
     IntentDetector det({}, l.calibration);
     struct Grasp {
@@ -160,7 +146,7 @@ int cmd_detect(const StreamArgs& a, bool as_json) {
 }
 
 int cmd_calibrate(const StreamArgs& a, const std::string& output, const std::string& name, bool as_json) {
-  return guarded([&] {
+  return run_guarded([&] {
     if (a.calibration) throw std::invalid_argument("calibrate: --calibration is an input of detect/map, not of calibrate");
     const Loaded l = load_stream(a);
     const OperatorCalibration c = calibration_from_samples(l.rec.samples, name);
@@ -176,15 +162,9 @@ int cmd_calibrate(const StreamArgs& a, const std::string& output, const std::str
 
 int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_name, const std::optional<std::string>& grasp,
             const std::string& output, bool with_flags, bool as_json) {
-  return guarded([&] {
+  return run_guarded([&] {
     const Loaded l = load_stream(a);
-    LoadOptions lo;
-    lo.hand_length = r.hand_length;
-    lo.load_meshes = false;
-    for (const auto& p : r.package_paths) lo.package_paths.emplace_back(p);
-    std::optional<std::filesystem::path> act;
-    if (r.actuation) act = *r.actuation;
-    const HandModel hand = load_robot(r.robot, act, lo);
+    const HandModel hand = load_hand(r, false);
     MapperOptions mo;
     if (l.calibration) mo.calibration = *l.calibration;
     if (grasp) mo.grasp = *grasp;
@@ -220,7 +200,7 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
 }
 
 int cmd_simulate_operator(const SimulateArgs& a, bool as_json) {
-  return guarded([&] {
+  return run_guarded([&] {
     const OperatorRanges ranges = ranges_named(a.ranges);
     if (a.gestures < 1 || a.gestures > 10000) throw std::invalid_argument("--gestures: expected 1..10000");
     const HandModel human = load_robot("human_hand", std::nullopt, {});
@@ -249,7 +229,7 @@ int cmd_simulate_operator(const SimulateArgs& a, bool as_json) {
 }
 
 int cmd_intent_eval(int operators, unsigned long long first_seed, const std::string& ranges, bool as_json) {
-  return guarded([&] {
+  return run_guarded([&] {
     if (operators < 1 || operators > 10000) throw std::invalid_argument("--operators: expected 1..10000");
     const HandModel human = load_robot("human_hand", std::nullopt, {});
     IntentEvaluationOptions o;

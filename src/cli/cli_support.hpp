@@ -1,0 +1,35 @@
+// What every telegrasp command shares: the bad-input exception, loading --robot, parsing actuator and
+// joint values, and the guard that turns bad input into one "error:" line and exit status 2.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "model/hand_model.hpp"
+
+namespace telegrasp::cli {
+
+/// Bad input: the message goes to stderr as one "error:" line and the command exits 2.
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The hand named by --robot / --actuation / --hand-length / --package-path.
+HandModel load_hand(const RobotArgs& robot, bool load_meshes = true);
+/// A finite decimal number, or InputError naming `what`.
+double parse_number(const std::string& text, const std::string& what);
+std::vector<std::string> split(const std::string& s, char sep);
+/// One value per actuator, comma-separated, in the hand's order; inside the limits when check_limits.
+Eigen::VectorXd parse_actuators(const HandModel& m, const std::string& text, const std::string& flag, bool check_limits = true);
+/// Joint vector from name=value,... (rad or m) inside the joint limits; unnamed joints take
+/// HandModel::default_joints().
+Eigen::VectorXd parse_joints(const HandModel& m, const std::string& text, const std::string& flag);
+/// Runs body; bad input of any kind (InputError, ModelError, CSV, calibration, invalid_argument) → one
+/// "error:" line, exit 2.
+int run_guarded(const std::function<int()>& body);
+
+}  // namespace telegrasp::cli
