@@ -12,6 +12,11 @@ target_compile_definitions(telegrasp_test_support PUBLIC
   TELEGRASP_TEST_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}"
   TELEGRASP_TEST_BINARY="$<TARGET_FILE:telegrasp>")
 
+# Replaces operator new to count allocations: linked only into the no-allocation tests.
+add_library(telegrasp_alloc_counter STATIC support/alloc_counter.cpp)
+target_include_directories(telegrasp_alloc_counter PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(telegrasp_alloc_counter PRIVATE telegrasp::warnings)
+
 function(telegrasp_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE telegrasp_test_support GTest::gtest GTest::gtest_main telegrasp::warnings)
@@ -24,11 +29,13 @@ telegrasp_test(forward_kinematics_test kinematics/forward_kinematics_test.cpp)
 telegrasp_test(jacobian_test kinematics/jacobian_test.cpp)
 telegrasp_test(ik_test kinematics/ik_test.cpp)
 telegrasp_test(kinematics_no_alloc_test kinematics/no_alloc_test.cpp)
+target_link_libraries(kinematics_no_alloc_test PRIVATE telegrasp_alloc_counter)
 telegrasp_test(robotiq_linear_map_test kinematics/robotiq_linear_map_test.cpp)
 telegrasp_test(grasp_metrics_test intent/grasp_metrics_test.cpp)
 telegrasp_test(intent_detector_test intent/intent_detector_test.cpp)
 telegrasp_test(mapper_test mapping/mapper_test.cpp)
 telegrasp_test(teleop_no_alloc_test mapping/teleop_no_alloc_test.cpp)
+target_link_libraries(teleop_no_alloc_test PRIVATE telegrasp_alloc_counter)
 telegrasp_test(collision_conservative_test collision/conservative_test.cpp)
 telegrasp_test(collision_checker_test collision/collision_checker_test.cpp)
 target_link_libraries(collision_checker_test PRIVATE telegrasp::dep_fcl)

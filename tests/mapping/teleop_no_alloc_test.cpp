@@ -10,37 +10,13 @@
 #include "intent/intent_detector.hpp"
 #include "intent/simulated_operator.hpp"
 #include "mapping/mapper.hpp"
+#include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
-
-// The replacement new/delete pair is malloc/free throughout; GCC 12 cannot see that across the pair.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace telegrasp {
 namespace {
 
-struct CountAllocations {
-  CountAllocations() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~CountAllocations() { g_counting = false; }
-};
+using test::CountAllocations;
 
 TEST(TeleopNoAlloc, DetectorAndMappersPerSample) {
   const HandModel human = test::bundled("human_hand");
@@ -64,7 +40,7 @@ TEST(TeleopNoAlloc, DetectorAndMappersPerSample) {
           grasps += st.event.kind == IntentEvent::Kind::kGraspStart ? 1 : 0;
           (void)mapper->map(s, st, a);
         }
-        allocations = g_allocations.load();
+        allocations = count.count();
       }
       EXPECT_EQ(allocations, 0) << robot << " " << name;
       EXPECT_GE(grasps, 6) << robot << " " << name;  // the loop really ran through grasps and modes
