@@ -21,13 +21,24 @@ HandModel load(const std::string& name) {
   return load_hand(std::filesystem::path(TELEGRASP_BENCH_ROBOTS_DIR) / name / "actuation.yaml", lo);
 }
 
+// The operator's own rate (seed 7: 118 Hz), or a forced rate (the intent refit is O(samples in its
+// 100 ms window), so its cost grows with the rate).
+std::vector<OperatorSample> make_recording(double rate_hz) {
+  const HandModel human = load("human_hand");
+  Rng rng(7);
+  OperatorProfile p = OperatorProfile::draw(7);
+  if (rate_hz > 0) p.rate_hz = rate_hz;
+  SimulatedOperator op(human, p, SimulatedOperator::balanced_script(12, rng));
+  return op.generate();
+}
+
 const std::vector<OperatorSample>& recording() {
-  static const std::vector<OperatorSample> samples = [] {
-    const HandModel human = load("human_hand");
-    Rng rng(7);
-    SimulatedOperator op(human, OperatorProfile::draw(7), SimulatedOperator::balanced_script(12, rng));
-    return op.generate();
-  }();
+  static const std::vector<OperatorSample> samples = make_recording(0.0);
+  return samples;
+}
+
+const std::vector<OperatorSample>& recording_1khz() {
+  static const std::vector<OperatorSample> samples = make_recording(1000.0);
   return samples;
 }
 
@@ -53,8 +64,8 @@ void BM_IntentMapIk(benchmark::State& state, const std::string& robot, const std
   });
 }
 
-void BM_IntentOnly(benchmark::State& state) {
-  const auto& samples = recording();
+void BM_IntentOnly(benchmark::State& state, bool at_1khz) {
+  const auto& samples = at_1khz ? recording_1khz() : recording();
   IntentDetector det;
   size_t k = 0;
   double t_offset = 0.0;
@@ -70,7 +81,8 @@ void BM_IntentOnly(benchmark::State& state) {
   });
 }
 
-BENCHMARK(BM_IntentOnly);
+BENCHMARK_CAPTURE(BM_IntentOnly, operator_rate, false);
+BENCHMARK_CAPTURE(BM_IntentOnly, at_1khz, true);
 BENCHMARK_CAPTURE(BM_IntentMapIk, robotiq_contact_sphere, std::string("robotiq_3f"), std::string("contact_sphere"));
 BENCHMARK_CAPTURE(BM_IntentMapIk, svh_contact_sphere, std::string("schunk_svh"), std::string("contact_sphere"));
 BENCHMARK_CAPTURE(BM_IntentMapIk, robotiq_joint, std::string("robotiq_3f"), std::string("joint"));
