@@ -319,6 +319,23 @@ void load_urdf(const fs::path& urdf_path, const LoadOptions& options, double sca
 // ---------------------------------------------------------------------------------------------
 // Actuation file
 
+// A mapping actuator: value under parent[key] (field f) into out; within the limits when check_range.
+void read_actuator_map(const Yaml& y, const HandModel& model, const YAML::Node& parent, const char* key,
+                       const std::string& f, Eigen::VectorXd& out, bool check_range) {
+  const YAML::Node mp = y.require(parent, key, f);
+  if (!mp.IsMap()) fail(where(y.file, mp) + ": " + f + "." + key + ": expected a mapping actuator: value");
+  for (const auto& kv : mp) {
+    const std::string an = kv.first.Scalar();
+    const int ai = model.find_actuator(an);
+    if (ai < 0) fail(where(y.file, kv.first) + ": " + f + "." + key + ": no actuator named '" + an + "'");
+    out[ai] = y.number(kv.second, f + "." + key + "." + an);
+    const Actuator& a = model.actuators[static_cast<size_t>(ai)];
+    if (check_range && (out[ai] < a.min || out[ai] > a.max))
+      fail(where(y.file, kv.second) + ": " + f + "." + key + "." + an + ": expected within [" + std::to_string(a.min) +
+           ", " + std::to_string(a.max) + "] " + a.unit);
+  }
+}
+
 void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandModel& model) {
   // Actuators.
   const YAML::Node acts = y.require(root, "actuators", "(top level)");
@@ -460,22 +477,8 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
       if (n["description"]) m.description = y.string(n["description"], f + ".description");
       m.ready = model.home_actuators();
       m.closing = Eigen::VectorXd::Zero(model.num_actuators());
-      auto read_map = [&](const char* key, Eigen::VectorXd& out, bool check_range) {
-        const YAML::Node mp = y.require(n, key, f);
-        if (!mp.IsMap()) fail(where(y.file, mp) + ": " + f + "." + key + ": expected a mapping actuator: value");
-        for (const auto& kv : mp) {
-          const std::string an = kv.first.Scalar();
-          const int ai = model.find_actuator(an);
-          if (ai < 0) fail(where(y.file, kv.first) + ": " + f + "." + key + ": no actuator named '" + an + "'");
-          out[ai] = y.number(kv.second, f + "." + key + "." + an);
-          const Actuator& a = model.actuators[ai];
-          if (check_range && (out[ai] < a.min || out[ai] > a.max))
-            fail(where(y.file, kv.second) + ": " + f + "." + key + "." + an + ": expected within [" +
-                 std::to_string(a.min) + ", " + std::to_string(a.max) + "] " + a.unit);
-        }
-      };
-      read_map("ready", m.ready, true);
-      read_map("closing", m.closing, false);
+      read_actuator_map(y, model, n, "ready", f, m.ready, true);
+      read_actuator_map(y, model, n, "closing", f, m.closing, false);
       if (!(m.closing.norm() > 0)) fail(where(y.file, n) + ": " + f + ".closing: expected a non-zero direction");
       m.closing.normalize();
       model.modes.push_back(std::move(m));
@@ -542,23 +545,9 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
         if (mi < 0) fail(where(y.file, mn) + ": " + f + ".mode: no mode named '" + mode + "'");
         pose.open = model.modes[static_cast<size_t>(mi)].ready;
       }
-      auto read = [&](const char* key, Eigen::VectorXd& out) {
-        const YAML::Node mp = y.require(n, key, f);
-        if (!mp.IsMap()) fail(where(y.file, mp) + ": " + f + "." + key + ": expected a mapping actuator: value");
-        for (const auto& kv : mp) {
-          const std::string an = kv.first.Scalar();
-          const int ai = model.find_actuator(an);
-          if (ai < 0) fail(where(y.file, kv.first) + ": " + f + "." + key + ": no actuator named '" + an + "'");
-          out[ai] = y.number(kv.second, f + "." + key + "." + an);
-          const Actuator& a = model.actuators[static_cast<size_t>(ai)];
-          if (out[ai] < a.min || out[ai] > a.max)
-            fail(where(y.file, kv.second) + ": " + f + "." + key + "." + an + ": expected within [" +
-                 std::to_string(a.min) + ", " + std::to_string(a.max) + "] " + a.unit);
-        }
-      };
-      read("open", pose.open);
+      read_actuator_map(y, model, n, "open", f, pose.open, true);
       pose.closed = pose.open;
-      read("closed", pose.closed);
+      read_actuator_map(y, model, n, "closed", f, pose.closed, true);
       model.grasp_poses.push_back(std::move(pose));
     }
   }
