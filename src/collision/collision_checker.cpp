@@ -244,12 +244,13 @@ struct CollisionChecker::Impl {
   std::vector<Eigen::Vector3d> link_c_L, link_c_B;
   std::vector<double> link_r;
   std::vector<double> group_bound;
-  Eigen::VectorXd lo, hi, a_cur, a_tmp, da;
+  Eigen::VectorXd lo, hi, a_cur, a_tmp, da, a_step0;
   // Motion bound: disp(link L) ≤ Σ_j reach(L, j)·s_j·|Δa_act(j)|, s_j the largest coupling slope of
   // joint j over the step's actuator interval (piecewise-linear knots), reach the lever arm bound.
   Eigen::MatrixXd reach;       // links × nq (prismatic joints: 1)
-  Eigen::VectorXd step_slope;  // nq, per step
-  Eigen::VectorXd link_step;   // links, per step
+  Eigen::VectorXd step_slope, piece_slope;  // nq, per step (rest of the step, current piece)
+  Eigen::VectorXd link_step, link_piece;    // links, per step
+  std::vector<double> group_piece;
   std::vector<int> q_actuator; // nq
   std::vector<int> witness;  // last separating axis per box pair
   fcl::DistanceRequestd dreq;
@@ -288,6 +289,7 @@ struct CollisionChecker::Impl {
       ++groups.back().count;
     }
     group_bound.assign(groups.size(), 0.0);
+    group_piece.assign(groups.size(), 0.0);
     witness.assign(pairs.size(), 0);
   }
 
@@ -408,28 +410,48 @@ struct CollisionChecker::Impl {
     return std::isfinite(d) ? std::max(d, 0.0) : 0.0;  // FCL: −1 when overlapping (GJK path) → contact
   }
 
-  // Largest |dq/da| of coupling c over [lo, hi] (1 % allowance).
-  static double max_slope(const Coupling& c, double lo, double hi) {
+  // Slope bound of coupling c over [lo, hi]: the pieces overlapping the open interval (a piece that only
+  // touches an end does not count), or those containing lo when the interval is a point.
+  static double piece_slope_bound(const Coupling& c, double lo, double hi) {
     double m = 0.0;
     for (size_t k = 1; k < c.a_knots.size(); ++k) {
-      if (c.a_knots[k] < lo || c.a_knots[k - 1] > hi) continue;
-      m = std::max(m, std::abs((c.q_knots[k] - c.q_knots[k - 1]) / (c.a_knots[k] - c.a_knots[k - 1])));
+      const bool overlaps = lo < hi ? (c.a_knots[k] > lo && c.a_knots[k - 1] < hi) : (c.a_knots[k] >= lo && c.a_knots[k - 1] <= lo);
+      if (overlaps) m = std::max(m, std::abs((c.q_knots[k] - c.q_knots[k - 1]) / (c.a_knots[k] - c.a_knots[k - 1])));
     }
     return 1.01 * m;
   }
-  void prepare_step(const Eigen::VectorXd& a0, const Eigen::VectorXd& step) {
+  // Motion bounds per unit of step fraction from fraction s of the step a0 → a0 + step: link_step over
+  // the rest of the step [s, 1], link_piece up to the next coupling knot any moving joint reaches
+  // (returned; within it every joint moves at a constant rate, so the bound there is tight).
+  double prepare_at(const Eigen::VectorXd& a0, const Eigen::VectorXd& step, double s) {
+    double s_knot = 1.0;
     for (int qi = 0; qi < step_slope.size(); ++qi) {
       const int act = q_actuator[static_cast<size_t>(qi)];
-      if (act < 0) {
-        step_slope[qi] = 0.0;
+      if (act < 0 || step[act] == 0.0) continue;
+      const Coupling& c = model.couplings[static_cast<size_t>(qi)];
+      const double x = a0[act] + s * step[act];
+      for (double k : c.a_knots) {
+        const double sk = s + (k - x) / step[act];
+        if (sk > s + 1e-12 && sk < s_knot) s_knot = sk;
+      }
+    }
+    for (int qi = 0; qi < step_slope.size(); ++qi) {
+      const int act = q_actuator[static_cast<size_t>(qi)];
+      if (act < 0 || step[act] == 0.0) {
+        step_slope[qi] = piece_slope[qi] = 0.0;
         continue;
       }
-      const double x0 = a0[act], x1 = a0[act] + step[act];
-      step_slope[qi] = max_slope(model.couplings[static_cast<size_t>(qi)], std::min(x0, x1), std::max(x0, x1)) * std::abs(step[act]);
+      const Coupling& c = model.couplings[static_cast<size_t>(qi)];
+      const double x = a0[act] + s * step[act], x1 = a0[act] + step[act], xk = a0[act] + s_knot * step[act];
+      step_slope[qi] = piece_slope_bound(c, std::min(x, x1), std::max(x, x1)) * std::abs(step[act]);
+      piece_slope[qi] = piece_slope_bound(c, std::min(x, xk), std::max(x, xk)) * std::abs(step[act]);
     }
     link_step.noalias() = reach * step_slope;
+    link_piece.noalias() = reach * piece_slope;
+    return s_knot;
   }
   double link_bound(int link) const { return link < 0 ? 0.0 : link_step[link]; }
+  double link_piece_bound(int link) const { return link < 0 ? 0.0 : link_piece[link]; }
 };
 
 CollisionChecker::CollisionChecker(const HandModel& model, const AllowedCollisions& allowed)
@@ -444,7 +466,7 @@ CollisionChecker::CollisionChecker(const HandModel& model, const AllowedCollisio
     I.hi[i] = model.actuators[static_cast<size_t>(i)].max;
   }
   I.a_cur = model.home_actuators();
-  I.a_tmp = I.a_cur;
+  I.a_tmp = I.a_step0 = I.a_cur;
   I.da = Eigen::VectorXd::Zero(na);
   std::vector<double> link_radius(model.links.size(), 0.0);
   for (const CollisionShape& s : model.collision) {
@@ -463,8 +485,8 @@ CollisionChecker::CollisionChecker(const HandModel& model, const AllowedCollisio
   // |Δq|, reach 1).
   const int nq = model.num_q();
   I.reach = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(model.links.size()), nq);
-  I.step_slope = Eigen::VectorXd::Zero(nq);
-  I.link_step = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.links.size()));
+  I.step_slope = I.piece_slope = Eigen::VectorXd::Zero(nq);
+  I.link_step = I.link_piece = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.links.size()));
   I.q_actuator.assign(static_cast<size_t>(nq), -1);
   for (int qi = 0; qi < nq; ++qi) I.q_actuator[static_cast<size_t>(qi)] = model.couplings[static_cast<size_t>(qi)].actuator;
   for (size_t L = 1; L < model.links.size(); ++L) {
@@ -643,35 +665,48 @@ StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& 
   const Eigen::VectorXd& lo = I.lo;
   const Eigen::VectorXd& hi = I.hi;
   I.da = a1.cwiseMax(lo).cwiseMin(hi) - a0.cwiseMax(lo).cwiseMin(hi);
-  I.a_tmp = a0.cwiseMax(lo).cwiseMin(hi);
-  I.prepare_step(I.a_tmp, I.da);
+  I.a_step0 = a0.cwiseMax(lo).cwiseMin(hi);
+  I.prepare_at(I.a_step0, I.da, 0.0);
   // Motion bound per link pair for the whole step (the same for all its shape pairs).
-  for (size_t g = 0; g < I.groups.size(); ++g) {
-    I.group_bound[g] = I.link_bound(I.groups[g].la) + I.link_bound(I.groups[g].lb);
-    out.motion_bound_m = std::max(out.motion_bound_m, I.group_bound[g]);
-  }
+  for (size_t g = 0; g < I.groups.size(); ++g)
+    out.motion_bound_m = std::max(out.motion_bound_m, I.link_bound(I.groups[g].la) + I.link_bound(I.groups[g].lb));
   double s = 0.0;
   out.start_clearance_m = std::numeric_limits<double>::infinity();
   for (int it = 0; it < max_advances; ++it) {
     out.advances = it + 1;
-    I.a_tmp = a0.cwiseMax(lo).cwiseMin(hi) + s * I.da;
+    // Bounds from here: over the rest of the step (b), and up to the next coupling knot (bp, tighter,
+    // valid for an advance of at most `piece`). A pair at distance d allows the advance
+    // max((d − margin)/b, min((d − margin)/bp, piece)).
+    const double piece = I.prepare_at(I.a_step0, I.da, s) - s;
+    for (size_t g = 0; g < I.groups.size(); ++g) {
+      I.group_bound[g] = I.link_bound(I.groups[g].la) + I.link_bound(I.groups[g].lb);
+      I.group_piece[g] = I.link_piece_bound(I.groups[g].la) + I.link_piece_bound(I.groups[g].lb);
+    }
+    I.a_tmp = I.a_step0 + s * I.da;
     set_configuration(I.a_tmp);
     const double remaining = 1.0 - s;
-    // The largest safe advance is the least (d − margin)/b over pairs; anything ≥ remaining is enough,
-    // so each pair's lower bound is refined only while it could still lower the current best.
+    auto allowed = [&](double d, double b, double bp) {
+      const double room = d - margin;
+      const double far = b > 0 ? room / b : remaining;
+      const double near = bp > 0 ? std::min(room / bp, piece) : piece;
+      return std::max(far, near);
+    };
+    // The largest safe advance is the least allowed advance over pairs; anything ≥ remaining is
+    // enough, so each pair's lower bound is refined only while it could still lower the current best.
     double advance = remaining;
     for (size_t gi = 0; gi < I.groups.size(); ++gi) {
       const Impl::LinkGroup& g = I.groups[gi];
-      const double b = I.group_bound[gi];
-      const double need = margin + b * advance;  // a pair farther than this cannot shorten the advance
+      const double b = I.group_bound[gi], bp = I.group_piece[gi];
+      // A pair farther than this cannot shorten the advance.
+      const double need = margin + (advance <= piece ? bp : b) * advance;
       const double glb = I.group_lower_bound(g);
       if (it == 0) out.start_clearance_m = std::min(out.start_clearance_m, std::max(glb, 0.0));
       if (glb > need) continue;
       for (int k = g.first; k < g.first + g.count; ++k) {
         const Impl::Pair& p = I.pairs[static_cast<size_t>(k)];
-        double d = I.lower_bound(p, margin + b * advance);
+        double d = I.lower_bound(p, margin + (advance <= piece ? bp : b) * advance);
         if (d <= margin) {
-          // The bound cannot exclude a contact within the margin: FCL's exact distance decides.
+          // The bound cannot exclude a contact within the margin: the exact distance decides.
           d = I.exact(p);
           if (d <= margin) {
             out.reached = s;
@@ -681,8 +716,9 @@ StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& 
             return out;
           }
         }
-        if (b > 0 && (d - margin) / b < advance) {
-          advance = (d - margin) / b;
+        const double adv = allowed(d, b, bp);
+        if (adv < advance) {
+          advance = adv;
           out.blocking_a = p.la;
           out.blocking_b = p.lb;
         }

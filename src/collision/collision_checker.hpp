@@ -12,11 +12,15 @@
 // computes the exact distance (capsules, spheres, boxes, cylinders, meshes) for the survivors.
 //
 // Continuous check (check_step): along the straight actuator-space step a0 → a1, the displacement of
-// any point of link L is at most  Σ_j |Δa_act(j)|·s_j·R_jL  (s_j the largest coupling slope of joint j,
-// R_jL a bound on the distance from joint j's axis to any point of L over all configurations: the sum
-// of the joint offsets between j and L plus L's geometry radius; prismatic joints move points by |Δq|).
+// any point of link L is at most  Σ_j |Δa_act(j)|·s_j·R_jL  (s_j the largest coupling slope of joint j
+// over the actuator interval considered, R_jL a bound on the distance from joint j's axis to any point
+// of L over all configurations: the sum of the joint offsets between j and L plus L's geometry radius;
+// prismatic joints move points by |Δq|). Two such bounds are kept from the current point s: one over
+// the rest of the step, and a tighter one up to the next coupling knot any moving joint reaches
+// (the couplings are piecewise linear, so within a piece each joint turns at a constant rate).
 // A pair's distance can shrink by at most the sum of its two links' bounds. Starting at s = 0, the
-// step advances by (d_pair − margin)/bound_pair for the tightest pair (conservative advancement) and is
+// step advances by (d_pair − margin)/bound_pair for the tightest pair (conservative advancement; the
+// piece bound's advance is capped at the knot) and is
 // accepted only if it reaches s = 1 within max_advances; so no point of any link can have crossed
 // into another link or object along the step — whatever the sampling, a 2 mm plate cannot be jumped.
 //

@@ -238,6 +238,48 @@ TEST(StepCheck, RefusesToStepThroughATwoMillimetrePlate) {
   EXPECT_TRUE(cc.check_step(a0, a1, 0.0, 200).safe);
 }
 
+// The step check bounds motion up to the next coupling knot with that piece's own (tighter) slopes.
+// Here finger A's joint_1 creeps over its first piece (0.1 rad over 140 counts) and then turns fast
+// (1.1 rad over 10 counts); a plate where the fast piece takes the fingertip must stop a step that
+// starts on the slow piece: a bound that carried the slow piece's slope past the knot would let it through.
+TEST(StepCheck, RefusesAPlateJustBeyondACouplingKnot) {
+  HandModel m = test::bundled("robotiq_3f");
+  Coupling& c = m.couplings[static_cast<size_t>(m.find_q("finger_middle_joint_1"))];
+  c.a_knots = {0.0, 140.0, 150.0};
+  c.q_knots = {0.0, 0.1, 1.2};
+  const AllowedCollisions acm = compute_allowed_collisions(m);
+  CollisionChecker cc(m, acm);
+  KinematicsData d(m);
+  const int A = m.find_actuator("finger_a");
+  const int tip = m.find_fingertip("finger_a");
+  Eigen::VectorXd a0 = m.modes[static_cast<size_t>(m.find_mode("basic"))].ready, a1 = a0, ak = a0, ak2 = a0;
+  a0[A] = 100;
+  a1[A] = 150;
+  ak[A] = 145;
+  ak2[A] = 145.5;
+  update_kinematics(m, ak, d);
+  const Eigen::Vector3d pk = d.p_BF[static_cast<size_t>(tip)];
+  update_kinematics(m, ak2, d);
+  const Eigen::Vector3d dir = (d.p_BF[static_cast<size_t>(tip)] - pk).normalized();
+  CollisionShape plate;
+  plate.kind = CollisionShape::Kind::kBox;
+  plate.box_size = Eigen::Vector3d(0.012, 0.012, 0.002);
+  Pose X;
+  X.R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), dir).toRotationMatrix();
+  X.p = pk;
+  cc.add_object("plate", plate, X);
+  EXPECT_FALSE((cc.set_configuration(a0), cc.in_collision(0.0)));
+  EXPECT_FALSE((cc.set_configuration(a1), cc.in_collision(0.0)));
+  bool hit = false;
+  for (int k = 0; k <= 500; ++k) hit |= (cc.set_configuration(a0 + (k / 500.0) * (a1 - a0)), cc.in_collision(0.0));
+  ASSERT_TRUE(hit);
+  const StepCheck s = cc.check_step(a0, a1, 0.0, 400);
+  EXPECT_FALSE(s.safe);
+  EXPECT_LT(s.reached, (145.0 - 100.0) / 50.0);  // stopped before the plate
+  cc.remove_objects();
+  EXPECT_TRUE(cc.check_step(a0, a1, 0.0, 400).safe);
+}
+
 TEST(CollisionChecker, ANanOrNegativeMarginIsNeverSafe) {
   const HandModel m = test::bundled("robotiq_3f");
   const AllowedCollisions acm = compute_allowed_collisions(m);
