@@ -13,6 +13,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kClosedRoom = 0.002;  // m beyond the margin at a mode's closed configuration
 constexpr int kAdvances = 200;         // conservative-advancement steps per segment while building
 constexpr int kQuickAdvances = 60;     // online: a segment that needs more is not worth proving
+constexpr int kDirectAdvances = 32;    // online: the straight segment from start to goal
+constexpr int kCheapAdvances = 16;     // online first tries (entries, shortcuts): most that pass need few
 constexpr double kSampleRoom = 0.0005; // m beyond the margin around a corridor sample
 constexpr double kEscapeRoom = 0.002;  // m beyond the margin an end point is moved out to
 }
@@ -220,7 +222,7 @@ PlanResult ModeRoadmap::transition(const Eigen::VectorXd& from_in, const Eigen::
   if (std::string why = planner_->refuse(to_in, "goal"); !why.empty()) return r.reason = why, finish();
   std::vector<Eigen::VectorXd>& path = r.trajectory.waypoints;
   ++r.segment_checks;
-  if (cc.check_step(from_in, to_in, margin, kQuickAdvances).safe) {
+  if (cc.check_step(from_in, to_in, margin, kDirectAdvances).safe) {
     path = {from_in, to_in};
   } else {
     head_.assign(1, from_in);
@@ -235,7 +237,7 @@ PlanResult ModeRoadmap::transition(const Eigen::VectorXd& from_in, const Eigen::
     Eigen::VectorXd from = head_.back(), to = tail_.back();
     const size_t n = nodes_.size();
     // Nearest-first candidates for the way in and the way out.
-    auto nearest = [&](const Eigen::VectorXd& q, bool into, std::vector<std::pair<int, double>>& out) {
+    auto nearest = [&](const Eigen::VectorXd& q, bool into, std::vector<std::pair<int, double>>& out, int advances, int candidates) {
       order_.resize(n);
       key_.resize(n);
       for (size_t k = 0; k < n; ++k) {
@@ -243,29 +245,32 @@ PlanResult ModeRoadmap::transition(const Eigen::VectorXd& from_in, const Eigen::
         key_[k] = cost(q, nodes_[k].a);
       }
       std::sort(order_.begin(), order_.end(), [&](int x, int y) { return key_[static_cast<size_t>(x)] < key_[static_cast<size_t>(y)]; });
-      for (size_t k = 0; k < n && static_cast<int>(k) < options_.entry_candidates; ++k) {
+      for (size_t k = 0; k < n && static_cast<int>(k) < candidates; ++k) {
         const int node = order_[k];
         ++r.segment_checks;
-        const bool ok = into ? cc.check_step(q, nodes_[static_cast<size_t>(node)].a, margin, kQuickAdvances).safe
-                             : cc.check_step(nodes_[static_cast<size_t>(node)].a, q, margin, kQuickAdvances).safe;
+        const bool ok = into ? cc.check_step(q, nodes_[static_cast<size_t>(node)].a, margin, advances).safe
+                             : cc.check_step(nodes_[static_cast<size_t>(node)].a, q, margin, advances).safe;
         if (ok) out.push_back({node, key_[static_cast<size_t>(node)]});
-        if (out.size() >= 2) break;  // the two nearest reachable nodes are enough
+        if (out.size() >= 1) break;  // the nearest reachable node is enough
       }
     };
     std::vector<std::pair<int, double>> ins, outs;
-    nearest(from, true, ins);
-    nearest(to, false, outs);
+    // Cheap tries first; the nearest few again with the full budget when none passed.
+    nearest(from, true, ins, kCheapAdvances, options_.entry_candidates);
+    if (ins.empty()) nearest(from, true, ins, kQuickAdvances, 3);
+    nearest(to, false, outs, kCheapAdvances, options_.entry_candidates);
+    if (outs.empty()) nearest(to, false, outs, kQuickAdvances, 3);
     // An end with no way in or out is usually near contact: give it some room (a few short proven
     // steps up the clearance gradient; the goal's are walked backwards at the end) and try again.
     if (ins.empty() && head_.size() == 1) {
       escape(from_in, head_, r.segment_checks);
       from = head_.back();
-      nearest(from, true, ins);
+      nearest(from, true, ins, kQuickAdvances, options_.entry_candidates);
     }
     if (outs.empty() && tail_.size() == 1) {
       escape(to_in, tail_, r.segment_checks);
       to = tail_.back();
-      nearest(to, false, outs);
+      nearest(to, false, outs, kQuickAdvances, options_.entry_candidates);
     }
     double best = kInf;
     int bi = -1, bo = -1;
@@ -296,13 +301,17 @@ PlanResult ModeRoadmap::transition(const Eigen::VectorXd& from_in, const Eigen::
     std::vector<Eigen::VectorXd> shortcut{path.front()};
     size_t i = 0;
     while (i + 1 < path.size()) {
-      size_t j = path.size() - 1;
-      for (; j > i + 1 && budget > 0; --j) {
+      // Every segment of `path` is proven; a shortcut i → j only when its own check passes.
+      size_t next = i + 1;
+      for (size_t j = path.size() - 1; j > i + 1 && budget > 0; --j) {
         --budget;
         ++r.segment_checks;
-        if (cc.check_step(path[i], path[j], margin, kQuickAdvances).safe) break;
+        if (cc.check_step(path[i], path[j], margin, kCheapAdvances).safe) {
+          next = j;
+          break;
+        }
       }
-      if (j > i + 1 && budget <= 0 && !cc.check_step(path[i], path[j], margin, kQuickAdvances).safe) j = i + 1;
+      const size_t j = next;
       shortcut.push_back(path[j]);
       i = j;
     }

@@ -28,7 +28,7 @@ namespace telegrasp {
 
 struct RoadmapOptions {
   int entry_candidates = 6;   ///< nearest nodes tried for the way in and the way out
-  int shortcut_attempts = 6;  ///< step checks spent on shortcutting
+  int shortcut_attempts = 3;  ///< step checks spent on shortcutting
   int samples = 30;           ///< seeded random valid configurations added as corridor nodes (clearance ≥ margin + 0.5 mm)
   int neighbours = 6;         ///< each sample node is connected to this many nearest nodes
   std::uint64_t seed = 7;
