@@ -8,9 +8,9 @@ urdf: robotiq_3f.urdf
 
 # Register order rPRA, rPRB, rPRC, rPRS. A = finger_middle, B = finger_2, C = finger_1.
 actuators:
-  - {name: finger_a, unit: counts, min: 0, max: 255, max_speed: 255, home: 0}
-  - {name: finger_b, unit: counts, min: 0, max: 255, max_speed: 255, home: 0}
-  - {name: finger_c, unit: counts, min: 0, max: 255, max_speed: 255, home: 0}
+  - {name: finger_a, unit: counts, min: 0, max: 255, max_speed: 255, home: 0, underactuated: true}
+  - {name: finger_b, unit: counts, min: 0, max: 255, max_speed: 255, home: 0, underactuated: true}
+  - {name: finger_c, unit: counts, min: 0, max: 255, max_speed: 255, home: 0, underactuated: true}
   - {name: scissor,  unit: counts, min: 0, max: 255, max_speed: 255, home: 132.3}
 
 # Free-motion (no contact) under-actuation model (Indiana Univ. TR711 §4.1, as used by the ROS drivers),

@@ -74,6 +74,9 @@ struct Actuator {
   double max = 0.0;
   double max_speed = 0.0;  ///< actuator units per second
   double home = 0.0;       ///< the open/rest value, in [min, max]
+  /// The actuator drives a chain through a compliant linkage (the Robotiq's fingers): the couplings
+  /// describe free motion; when a phalanx is blocked the next joint takes up the motion (simulation).
+  bool underactuated = false;
 };
 
 /// How one movable joint follows one actuator: q = clamp(interp(a_knots → q_knots, a), lower, upper),

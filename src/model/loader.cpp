@@ -344,7 +344,7 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
     const std::string f = "actuators[" + std::to_string(i) + "]";
     const YAML::Node n = acts[i];
     if (!n.IsMap()) fail(where(y.file, n) + ": " + f + ": expected a mapping with name, unit, min, max, max_speed");
-    y.only_keys(n, {"name", "unit", "min", "max", "max_speed", "home", "description"}, f);
+    y.only_keys(n, {"name", "unit", "min", "max", "max_speed", "home", "underactuated", "description"}, f);
     Actuator a;
     a.name = y.string(y.require(n, "name", f), f + ".name");
     a.unit = y.string(y.require(n, "unit", f), f + ".unit");
@@ -352,6 +352,11 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
     a.max = y.number(y.require(n, "max", f), f + ".max");
     a.max_speed = y.number(y.require(n, "max_speed", f), f + ".max_speed");
     a.home = y.number_or(n, "home", a.min, f);
+    if (const YAML::Node u = n["underactuated"]) {
+      if (!u.IsScalar() || (u.Scalar() != "true" && u.Scalar() != "false"))
+        fail(where(y.file, u) + ": " + f + ".underactuated: expected true or false");
+      a.underactuated = u.Scalar() == "true";
+    }
     if (!(a.min < a.max)) fail(where(y.file, n) + ": " + f + ": expected min < max");
     if (!(a.max_speed > 0)) fail(where(y.file, n) + ": " + f + ".max_speed: expected > 0 (" + a.unit + "/s)");
     if (a.home < a.min || a.home > a.max) fail(where(y.file, n) + ": " + f + ".home: expected within [min, max]");

@@ -167,6 +167,16 @@ INSTANTIATE_TEST_SUITE_P(
   <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
   <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)", nullptr, {"hand.urdf", "base", "nope.stl", "not found"}},
         BadCase{"malformed yaml", nullptr, "format: [unclosed\n", {"actuation.yaml", "malformed YAML"}},
+        BadCase{"underactuated not a boolean", nullptr, R"(format: telegrasp-actuation/1
+name: t
+urdf: hand.urdf
+actuators:
+  - {name: m, unit: rad, min: -1, max: 1, max_speed: 1, underactuated: maybe}
+couplings:
+  - {joint: j1, actuator: m, multiplier: 1}
+modes:
+  - {name: basic, ready: {m: 0}, closing: {m: 1}}
+)", {"actuation.yaml", "actuators[0].underactuated", "true or false"}},
         BadCase{"wrong format", nullptr, "format: other/2\nname: t\n", {"actuation.yaml", "format", "telegrasp-actuation/1"}},
         BadCase{"unknown joint", nullptr, R"(format: telegrasp-actuation/1
 name: t
