@@ -66,6 +66,13 @@ add_library(telegrasp_planning
 add_library(telegrasp::planning ALIAS telegrasp_planning)
 target_link_libraries(telegrasp_planning PUBLIC telegrasp::collision PRIVATE telegrasp::dep_ompl telegrasp::warnings)
 
+# ---- telegrasp::sim: the Bullet world (hand btMultiBody, objects, hold validation) ----
+add_library(telegrasp_sim
+  sim/sim_world.cpp
+)
+add_library(telegrasp::sim ALIAS telegrasp_sim)
+target_link_libraries(telegrasp_sim PUBLIC telegrasp::kinematics PRIVATE telegrasp::dep_bullet telegrasp::warnings)
+
 # ---- telegrasp: the command line ----
 add_executable(telegrasp
   cli/main.cpp

@@ -57,3 +57,5 @@ target_link_libraries(teleop_cli_test PRIVATE nlohmann_json::nlohmann_json)
 # Tool (not a test): fits collision boxes around the upstream meshes for the bundled URDFs.
 add_executable(fit_collision_boxes tools/fit_collision_boxes.cpp)
 target_link_libraries(fit_collision_boxes PRIVATE telegrasp_test_support telegrasp::warnings)
+telegrasp_test(sim_world_test sim/sim_world_test.cpp)
+target_link_libraries(sim_world_test PRIVATE telegrasp::sim)

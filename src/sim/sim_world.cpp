@@ -1,0 +1,606 @@
+#include "sim/sim_world.hpp"
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "kinematics/kinematics.hpp"
+
+namespace telegrasp {
+
+namespace {
+
+constexpr double kShapeMargin = 0.0005;  // m: Bullet's collision margin on every convex shape (default 4 cm is hand-sized)
+
+btVector3 bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
+btQuaternion bt_quat(const Eigen::Matrix3d& R) {
+  const Eigen::Quaterniond q(R);
+  return btQuaternion(q.x(), q.y(), q.z(), q.w());
+}
+btTransform bt_pose(const Pose& X) { return btTransform(bt_quat(X.R), bt(X.p)); }
+Pose from_bt(const btTransform& T) {
+  Pose X;
+  const btQuaternion q = T.getRotation();
+  X.R = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
+  X.p = eig(T.getOrigin());
+  return X;
+}
+
+double shape_volume(const CollisionShape& s) {
+  switch (s.kind) {
+    case CollisionShape::Kind::kBox: return s.box_size.prod();
+    case CollisionShape::Kind::kSphere: return 4.0 / 3.0 * M_PI * std::pow(s.radius, 3);
+    case CollisionShape::Kind::kCylinder: return M_PI * s.radius * s.radius * s.length;
+    case CollisionShape::Kind::kCapsule: return M_PI * s.radius * s.radius * (s.length + 4.0 / 3.0 * s.radius);
+    case CollisionShape::Kind::kMesh: {
+      // Half the bounding box: only used to share a mass among pieces.
+      if (s.vertices_S.empty()) return 0.0;
+      Eigen::Vector3d lo = s.vertices_S[0], hi = lo;
+      for (const auto& v : s.vertices_S) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+      return 0.5 * (hi - lo).prod();
+    }
+  }
+  return 0.0;
+}
+
+std::unique_ptr<btCollisionShape> make_bt_shape(const CollisionShape& s, const std::string& where) {
+  std::unique_ptr<btCollisionShape> out;
+  switch (s.kind) {
+    case CollisionShape::Kind::kBox: out = std::make_unique<btBoxShape>(bt(0.5 * s.box_size)); break;
+    case CollisionShape::Kind::kSphere: out = std::make_unique<btSphereShape>(s.radius); break;
+    case CollisionShape::Kind::kCylinder:
+      out = std::make_unique<btCylinderShapeZ>(btVector3(s.radius, s.radius, 0.5 * s.length));
+      break;
+    case CollisionShape::Kind::kCapsule: out = std::make_unique<btCapsuleShapeZ>(s.radius, s.length); break;
+    case CollisionShape::Kind::kMesh: {
+      if (s.vertices_S.size() < 4) throw ModelError(where + ": a convex piece needs at least 4 vertices");
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const auto& v : s.vertices_S) hull->addPoint(bt(v), false);
+      hull->recalcLocalAabb();
+      hull->optimizeConvexHull();
+      out = std::move(hull);
+      break;
+    }
+  }
+  if (s.kind != CollisionShape::Kind::kSphere && s.kind != CollisionShape::Kind::kCapsule) out->setMargin(kShapeMargin);
+  return out;
+}
+
+}  // namespace
+
+SimObject make_sphere(const std::string& name, double radius_m, double mass_kg) {
+  SimObject o;
+  o.name = name;
+  o.mass_kg = mass_kg;
+  CollisionShape s;
+  s.kind = CollisionShape::Kind::kSphere;
+  s.radius = radius_m;
+  o.pieces.push_back(s);
+  return o;
+}
+SimObject make_box(const std::string& name, const Eigen::Vector3d& size_m, double mass_kg) {
+  SimObject o;
+  o.name = name;
+  o.mass_kg = mass_kg;
+  CollisionShape s;
+  s.kind = CollisionShape::Kind::kBox;
+  s.box_size = size_m;
+  o.pieces.push_back(s);
+  return o;
+}
+SimObject make_cylinder(const std::string& name, double radius_m, double length_m, double mass_kg) {
+  SimObject o;
+  o.name = name;
+  o.mass_kg = mass_kg;
+  CollisionShape s;
+  s.kind = CollisionShape::Kind::kCylinder;
+  s.radius = radius_m;
+  s.length = length_m;
+  o.pieces.push_back(s);
+  return o;
+}
+
+// ----------------------------------------------------------------------------------------------------
+
+struct SimWorld::Impl {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btMultiBodyConstraintSolver solver;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world;
+  std::unique_ptr<btMultiBody> hand;
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;  // owns every shape (children included)
+  std::vector<std::unique_ptr<btMultiBodyLinkCollider>> colliders;
+  std::vector<std::unique_ptr<btMultiBodyConstraint>> constraints;
+  std::vector<btMultiBodyJointMotor*> motors;  // per q index (null for none)
+  std::vector<int> q_mb_link;                  // q index → multibody link index
+  std::vector<Eigen::Vector3d> com_L;          // per hand link: centre of mass in the link frame
+  Eigen::VectorXd torque_limit, q_target, a_cmd;
+  double t = 0.0;
+
+  struct Object {
+    std::unique_ptr<btRigidBody> body;
+    std::unique_ptr<btDefaultMotionState> motion;
+    btCompoundShape* shape = nullptr;
+    btTransform X_OP;  // principal (body) frame in the object frame
+    Eigen::Vector3d force_W = Eigen::Vector3d::Zero();
+    double mass = 0.0;
+    bool alive = false;
+  };
+  std::vector<Object> objects;
+  std::vector<SimContact> contacts;
+  Object& live(int id) {
+    if (id < 0 || id >= static_cast<int>(objects.size()) || !objects[static_cast<size_t>(id)].alive)
+      throw ModelError("sim: no object with id " + std::to_string(id));
+    return objects[static_cast<size_t>(id)];
+  }
+
+  // Under-actuation per actuator: its joints in chain order, the stage (how many are blocked) and,
+  // per blocked joint, the target it had when it blocked.
+  struct Chain {
+    std::vector<int> q;          // q indices, root first
+    int stage = 0;
+    std::vector<double> blocked_at;  // where joint k stopped
+    double a_star = 0.0;             // free-motion actuator value of joint 0's block
+    double dir = 1.0;                // +1/−1: the way the chain's joints flex as the actuator closes
+    int stalled = 0;                 // consecutive steps the stage joint has lagged while stalled
+  };
+  std::vector<Chain> chains;  // per actuator (empty q: not under-actuated)
+};
+
+SimWorld::SimWorld(const HandModel& model, const SimOptions& options)
+    : model_(&model), options_(options), impl_(std::make_unique<Impl>()) {
+  Impl& I = *impl_;
+  if (!(options.time_step_s > 0 && options.time_step_s <= 0.01))
+    throw ModelError("sim options: time_step_s: expected in (0, 0.01] s, got " + std::to_string(options.time_step_s));
+  if (options.solver_iterations < 1) throw ModelError("sim options: solver_iterations: expected >= 1");
+  I.world = std::make_unique<btMultiBodyDynamicsWorld>(&I.dispatcher, &I.broadphase, &I.solver, &I.config);
+  I.world->setGravity(bt(options.gravity_W));
+  btContactSolverInfo& info = I.world->getSolverInfo();
+  info.m_numIterations = options.solver_iterations;
+  info.m_splitImpulse = 1;
+  info.m_splitImpulsePenetrationThreshold = -0.0002;
+  info.m_erp2 = 0.2;
+
+  const HandModel& m = model;
+  const int nl = static_cast<int>(m.links.size());
+  // Mass properties per link from its collision shapes.
+  std::vector<double> mass(static_cast<size_t>(nl), 0.0);
+  I.com_L.assign(static_cast<size_t>(nl), Eigen::Vector3d::Zero());
+  for (const CollisionShape& s : m.collision) {
+    const double v = shape_volume(s);
+    mass[static_cast<size_t>(s.link)] += v;
+    I.com_L[static_cast<size_t>(s.link)] += v * s.X_LS.p;
+  }
+  for (int l = 0; l < nl; ++l) {
+    if (mass[static_cast<size_t>(l)] > 0) I.com_L[static_cast<size_t>(l)] /= mass[static_cast<size_t>(l)];
+    mass[static_cast<size_t>(l)] = std::max(0.005, mass[static_cast<size_t>(l)] * options.link_density);
+  }
+  // Compound collider per link, in the link's centre-of-mass frame (axes of the link frame).
+  std::vector<btCompoundShape*> compound(static_cast<size_t>(nl), nullptr);
+  for (const CollisionShape& s : m.collision) {
+    const size_t l = static_cast<size_t>(s.link);
+    if (!compound[l]) {
+      auto c = std::make_unique<btCompoundShape>();
+      compound[l] = c.get();
+      I.shapes.push_back(std::move(c));
+    }
+    auto child = make_bt_shape(s, m.links[l].name);
+    Pose X = s.X_LS;
+    X.p -= I.com_L[l];
+    compound[l]->addChildShape(bt_pose(X), child.get());
+    I.shapes.push_back(std::move(child));
+  }
+  auto inertia_of = [&](int l) {
+    btVector3 in(1e-6, 1e-6, 1e-6);
+    if (compound[static_cast<size_t>(l)]) compound[static_cast<size_t>(l)]->calculateLocalInertia(mass[static_cast<size_t>(l)], in);
+    return in;
+  };
+  I.hand = std::make_unique<btMultiBody>(nl - 1, 0.0, btVector3(0, 0, 0), true, false);
+  I.hand->setBaseWorldTransform(bt_pose(options.X_WB * Pose{Eigen::Matrix3d::Identity(), I.com_L[0]}));
+  I.q_mb_link.assign(static_cast<size_t>(m.num_q()), -1);
+  for (int l = 1; l < nl; ++l) {
+    const Joint& j = m.joints[static_cast<size_t>(m.links[static_cast<size_t>(l)].parent_joint)];
+    const int parent = j.parent_link;
+    if (parent >= l) throw ModelError(m.urdf_path.string() + ": links are not in topological order (link '" + m.links[static_cast<size_t>(l)].name + "')");
+    const int i = l - 1;
+    const btQuaternion rot = bt_quat(j.X_PJ.R.transpose());
+    const btVector3 parent_com_to_pivot = bt(j.X_PJ.p - I.com_L[static_cast<size_t>(parent)]);
+    const btVector3 pivot_to_com = bt(I.com_L[static_cast<size_t>(l)]);
+    switch (j.type) {
+      case JointType::kRevolute:
+      case JointType::kContinuous:
+        I.hand->setupRevolute(i, mass[static_cast<size_t>(l)], inertia_of(l), parent - 1, rot, bt(j.axis_J), parent_com_to_pivot, pivot_to_com, true);
+        break;
+      case JointType::kPrismatic:
+        I.hand->setupPrismatic(i, mass[static_cast<size_t>(l)], inertia_of(l), parent - 1, rot, bt(j.axis_J), parent_com_to_pivot, pivot_to_com, true);
+        break;
+      case JointType::kFixed:
+        I.hand->setupFixed(i, mass[static_cast<size_t>(l)], inertia_of(l), parent - 1, rot, parent_com_to_pivot, pivot_to_com);
+        break;
+    }
+    if (j.movable()) I.q_mb_link[static_cast<size_t>(j.q_index)] = i;
+  }
+  I.hand->finalizeMultiDof();
+  I.hand->setHasSelfCollision(false);  // the supervisor keeps fingers apart; finger-finger contact is not simulated
+  I.hand->setLinearDamping(0.0);
+  I.hand->setAngularDamping(0.0);
+  I.hand->setUseGyroTerm(false);
+  I.world->addMultiBody(I.hand.get());
+  // Colliders.
+  auto add_collider = [&](int l) {
+    if (!compound[static_cast<size_t>(l)]) return;
+    auto c = std::make_unique<btMultiBodyLinkCollider>(I.hand.get(), l - 1);
+    c->setCollisionShape(compound[static_cast<size_t>(l)]);
+    c->setFriction(options.friction);
+    c->setRestitution(options.restitution);
+    I.world->addCollisionObject(c.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
+    if (l == 0) I.hand->setBaseCollider(c.get());
+    else I.hand->getLink(l - 1).m_collider = c.get();
+    I.colliders.push_back(std::move(c));
+  };
+  for (int l = 0; l < nl; ++l) add_collider(l);
+
+  // Torque limits: a fingertip's force limit times its lever arm from the joint (home configuration).
+  const int nq = m.num_q();
+  I.torque_limit = Eigen::VectorXd::Constant(nq, 0.0);
+  KinematicsData d(m);
+  update_kinematics(m, m.home_actuators(), d);
+  for (int f = 0; f < m.num_fingertips(); ++f) {
+    const Fingertip& tip = m.fingertips[static_cast<size_t>(f)];
+    if (!(tip.max_force > 0)) continue;
+    for (int ji : tip.chain_joints) {
+      const Joint& j = m.joints[static_cast<size_t>(ji)];
+      const double lever = j.type == JointType::kPrismatic ? 1.0 : (d.p_BF[static_cast<size_t>(f)] - d.X_BL[static_cast<size_t>(j.child_link)].p).norm();
+      I.torque_limit[j.q_index] = std::max(I.torque_limit[j.q_index], tip.max_force * std::max(lever, 0.01));
+    }
+  }
+  for (int qi = 0; qi < nq; ++qi) {
+    const Joint& j = m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])];
+    if (I.torque_limit[qi] <= 0) I.torque_limit[qi] = j.max_effort > 0 ? j.max_effort : 1.0;
+    I.torque_limit[qi] *= options.torque_scale;
+  }
+  // Motors and limits.
+  I.motors.assign(static_cast<size_t>(nq), nullptr);
+  for (int qi = 0; qi < nq; ++qi) {
+    const int link = I.q_mb_link[static_cast<size_t>(qi)];
+    const Joint& j = m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])];
+    auto motor = std::make_unique<btMultiBodyJointMotor>(I.hand.get(), link, 0.0, I.torque_limit[qi] * options.time_step_s);
+    I.motors[static_cast<size_t>(qi)] = motor.get();
+    I.world->addMultiBodyConstraint(motor.get());
+    I.constraints.push_back(std::move(motor));
+    if (std::isfinite(j.lower) && std::isfinite(j.upper)) {
+      auto lim = std::make_unique<btMultiBodyJointLimitConstraint>(I.hand.get(), link, j.lower, j.upper);
+      I.world->addMultiBodyConstraint(lim.get());
+      I.constraints.push_back(std::move(lim));
+    }
+  }
+  // Under-actuated chains.
+  I.chains.resize(m.actuators.size());
+  for (size_t a = 0; a < m.actuators.size(); ++a) {
+    if (!m.actuators[a].underactuated) continue;
+    for (int qi = 0; qi < nq; ++qi)
+      if (m.couplings[static_cast<size_t>(qi)].actuator == static_cast<int>(a)) I.chains[a].q.push_back(qi);
+    const size_t n = I.chains[a].q.size();
+    I.chains[a].blocked_at.assign(n, 0.0);
+    if (n > 0) {
+      const Coupling& c = m.couplings[static_cast<size_t>(I.chains[a].q[0])];
+      I.chains[a].dir = c.q_knots.back() >= c.q_knots.front() ? 1.0 : -1.0;
+    }
+  }
+  I.q_target = Eigen::VectorXd::Zero(nq);
+  reset_hand(m.home_actuators());
+}
+
+SimWorld::~SimWorld() {
+  Impl& I = *impl_;
+  for (auto& o : I.objects)
+    if (o.alive) I.world->removeRigidBody(o.body.get());
+  for (auto& c : I.constraints) I.world->removeMultiBodyConstraint(c.get());
+  for (auto& c : I.colliders) I.world->removeCollisionObject(c.get());
+  I.world->removeMultiBody(I.hand.get());
+}
+
+int SimWorld::add_object(const SimObject& object, const Pose& X_WO) {
+  Impl& I = *impl_;
+  const std::string where = "object '" + object.name + "'";
+  if (object.pieces.empty()) throw ModelError(where + ": no collision pieces");
+  if (!(object.mass_kg >= 0) || !std::isfinite(object.mass_kg)) throw ModelError(where + ": mass_kg: expected a finite value >= 0");
+  if (!X_WO.p.allFinite() || !X_WO.R.allFinite()) throw ModelError(where + ": pose is not finite");
+  auto compound = std::make_unique<btCompoundShape>();
+  std::vector<btScalar> masses;
+  double volume = 0.0;
+  for (const CollisionShape& s : object.pieces) volume += shape_volume(s);
+  for (const CollisionShape& s : object.pieces) {
+    if (!s.X_LS.p.allFinite()) throw ModelError(where + ": a piece pose is not finite");
+    auto child = make_bt_shape(s, where);
+    compound->addChildShape(bt_pose(s.X_LS), child.get());
+    masses.push_back(static_cast<btScalar>(volume > 0 ? std::max(object.mass_kg, 1e-3) * shape_volume(s) / volume : 1e-3));
+    I.shapes.push_back(std::move(child));
+  }
+  Impl::Object o;
+  btVector3 inertia(0, 0, 0);
+  o.X_OP.setIdentity();
+  if (object.mass_kg > 0) {
+    compound->calculatePrincipalAxisTransform(masses.data(), o.X_OP, inertia);
+    // Re-pose the pieces in the principal frame P.
+    const btTransform X_PO = o.X_OP.inverse();
+    for (int k = 0; k < compound->getNumChildShapes(); ++k)
+      compound->updateChildTransform(k, X_PO * compound->getChildTransform(k), false);
+    compound->recalculateLocalAabb();
+    const double scale = object.mass_kg / std::accumulate(masses.begin(), masses.end(), 0.0);
+    inertia *= static_cast<btScalar>(scale);
+  }
+  o.mass = object.mass_kg;
+  o.shape = compound.get();
+  o.motion = std::make_unique<btDefaultMotionState>(bt_pose(X_WO) * o.X_OP);
+  btRigidBody::btRigidBodyConstructionInfo ci(object.mass_kg, o.motion.get(), compound.get(), inertia);
+  ci.m_friction = object.friction >= 0 ? object.friction : options_.friction;
+  ci.m_restitution = options_.restitution;
+  ci.m_rollingFriction = 0.0005;
+  ci.m_spinningFriction = 0.0005;
+  o.body = std::make_unique<btRigidBody>(ci);
+  o.body->setActivationState(DISABLE_DEACTIVATION);
+  o.body->setUserIndex(static_cast<int>(I.objects.size()));
+  I.world->addRigidBody(o.body.get());
+  o.alive = true;
+  I.shapes.push_back(std::move(compound));
+  I.objects.push_back(std::move(o));
+  return static_cast<int>(I.objects.size()) - 1;
+}
+
+int SimWorld::add_table(double z_top_m) {
+  SimObject table = make_box("table", Eigen::Vector3d(1.0, 1.0, 0.05), 0.0);
+  Pose X;
+  X.p = Eigen::Vector3d(0, 0, z_top_m - 0.025);
+  return add_object(table, X);
+}
+
+
+void SimWorld::remove_object(int id) {
+  auto& o = impl_->live(id);
+  impl_->world->removeRigidBody(o.body.get());
+  o.alive = false;
+}
+
+Pose SimWorld::object_pose(int id) const {
+  const auto& o = impl_->live(id);
+  return from_bt(o.body->getWorldTransform() * o.X_OP.inverse());
+}
+
+Eigen::Vector3d SimWorld::object_velocity(int id) const { return eig(impl_->live(id).body->getLinearVelocity()); }
+
+void SimWorld::set_object_pose(int id, const Pose& X_WO) {
+  auto& o = impl_->live(id);
+  const btTransform T = bt_pose(X_WO) * o.X_OP;
+  o.body->setWorldTransform(T);
+  o.motion->setWorldTransform(T);
+  o.body->setLinearVelocity(btVector3(0, 0, 0));
+  o.body->setAngularVelocity(btVector3(0, 0, 0));
+}
+
+void SimWorld::set_object_force(int id, const Eigen::Vector3d& f_W) {
+  impl_->live(id).force_W = f_W.allFinite() ? f_W : Eigen::Vector3d::Zero();
+}
+
+double SimWorld::object_mass(int id) const { return impl_->live(id).mass; }
+
+void SimWorld::set_object_mass(int id, double mass_kg) {
+  auto& o = impl_->live(id);
+  if (!(mass_kg > 0) || !std::isfinite(mass_kg) || o.mass <= 0) throw ModelError("sim: set_object_mass: expected a dynamic object and a mass > 0");
+  const btVector3 inv = o.body->getInvInertiaDiagLocal();
+  btVector3 inertia(inv.x() > 0 ? 1 / inv.x() : 0, inv.y() > 0 ? 1 / inv.y() : 0, inv.z() > 0 ? 1 / inv.z() : 0);
+  inertia *= static_cast<btScalar>(mass_kg / o.mass);
+  o.body->setMassProps(mass_kg, inertia);
+  o.body->setGravity(impl_->world->getGravity());
+  o.mass = mass_kg;
+}
+
+void SimWorld::set_gravity(const Eigen::Vector3d& g_W) {
+  impl_->world->setGravity(bt(g_W));
+  for (auto& o : impl_->objects)
+    if (o.alive && o.mass > 0) o.body->setGravity(bt(g_W));
+}
+
+void SimWorld::reset_hand(const Eigen::Ref<const Eigen::VectorXd>& a_in) {
+  Impl& I = *impl_;
+  const HandModel& m = *model_;
+  Eigen::VectorXd a = m.home_actuators();
+  for (int i = 0; i < a.size() && i < a_in.size(); ++i)
+    if (std::isfinite(a_in[i])) a[i] = std::clamp(a_in[i], m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max);
+  KinematicsData d(m);
+  actuators_to_joints(m, a, d);
+  for (int qi = 0; qi < m.num_q(); ++qi) {
+    const int link = I.q_mb_link[static_cast<size_t>(qi)];
+    I.hand->setJointPos(link, d.q[qi]);
+    I.hand->setJointVel(link, 0.0);
+    I.q_target[qi] = d.q[qi];
+  }
+  for (auto& c : I.chains) c.stage = c.stalled = 0;
+  I.a_cmd = a;
+  btAlignedObjectArray<btQuaternion> scratch_q;
+  btAlignedObjectArray<btVector3> scratch_m;
+  I.hand->forwardKinematics(scratch_q, scratch_m);
+  I.hand->updateCollisionObjectWorldTransforms(scratch_q, scratch_m);
+  command(a);
+}
+
+// Joint targets from the actuator command: the couplings, then for each under-actuated chain the
+// travel of blocked joints handed on. Chain stage s: joints 0..s−1 are blocked (joint k at b_k). Let
+// a* be the actuator value at which free motion puts joint 0 where it blocked. Once joint 0 is
+// blocked, every later joint takes its free-motion value at a* plus only the closing part of its own
+// free travel since (the Robotiq's distal joint stops counter-rotating). A blocked joint keeps
+// pressing towards its target (its motor force-limited), and hands on what its target is ahead of
+// where it stopped: joint s gets that carry. Joints beyond s get none. A blocked joint whose target
+// falls back behind where it stopped is released (the actuator opened).
+void SimWorld::command(const Eigen::Ref<const Eigen::VectorXd>& a_in) {
+  Impl& I = *impl_;
+  const HandModel& m = *model_;
+  if (a_in.size() != m.num_actuators()) return;
+  for (int i = 0; i < a_in.size(); ++i)
+    if (std::isfinite(a_in[i])) I.a_cmd[i] = std::clamp(a_in[i], m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max);
+  for (int qi = 0; qi < m.num_q(); ++qi) {
+    const Coupling& c = m.couplings[static_cast<size_t>(qi)];
+    const Joint& j = m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])];
+    I.q_target[qi] = evaluate_coupling(c, j, c.actuator >= 0 ? I.a_cmd[c.actuator] : 0.0, nullptr);
+  }
+  for (size_t ai = 0; ai < I.chains.size(); ++ai) {
+    Impl::Chain& ch = I.chains[ai];
+    if (ch.q.empty() || ch.stage == 0) continue;
+    const double dir = ch.dir;
+    auto free_at = [&](int qi, double av) {
+      const Coupling& c = m.couplings[static_cast<size_t>(qi)];
+      return evaluate_coupling(c, m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])], av, nullptr);
+    };
+    double carry = 0.0;
+    for (int k = 0; k < static_cast<int>(ch.q.size()); ++k) {
+      const int qi = ch.q[static_cast<size_t>(k)];
+      const Joint& j = m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])];
+      double base = I.q_target[qi];  // free motion at a
+      if (k > 0) {
+        const double at = free_at(qi, ch.a_star);
+        base = at + dir * std::max(0.0, dir * (base - at));
+      }
+      if (k < ch.stage) {
+        const double u = base + carry;
+        const double ahead = dir * (u - ch.blocked_at[static_cast<size_t>(k)]);
+        if (ahead < 0.0) {  // the actuator opened: this joint and those after it are free again
+          ch.stage = k;
+          I.q_target[qi] = std::clamp(u, j.lower, j.upper);
+          carry = 0.0;
+          continue;
+        }
+        carry = dir * ahead;
+        I.q_target[qi] = std::clamp(u, j.lower, j.upper);
+      } else if (k == ch.stage) {
+        I.q_target[qi] = std::clamp(base + carry, j.lower, j.upper);
+        carry = 0.0;
+      } else {
+        I.q_target[qi] = std::clamp(base, j.lower, j.upper);
+      }
+    }
+  }
+  for (int qi = 0; qi < m.num_q(); ++qi) {
+    I.motors[static_cast<size_t>(qi)]->setPositionTarget(I.q_target[qi], options_.motor_gain);
+    I.motors[static_cast<size_t>(qi)]->setVelocityTarget(0.0, 1.0);
+  }
+}
+
+void SimWorld::step(int steps) {
+  Impl& I = *impl_;
+  const HandModel& m = *model_;
+  const double dt = options_.time_step_s;
+  for (int s = 0; s < steps; ++s) {
+    for (auto& o : I.objects)
+      if (o.alive && o.mass > 0 && !o.force_W.isZero()) o.body->applyCentralForce(bt(o.force_W));
+    I.world->stepSimulation(dt, 0, dt);
+    I.t += dt;
+    // Under-actuation: a joint that lags its target while stalled is blocked; the next joint takes over.
+    bool changed = false;
+    for (size_t ai = 0; ai < I.chains.size(); ++ai) {
+      Impl::Chain& ch = I.chains[ai];
+      if (ch.q.empty() || ch.stage >= static_cast<int>(ch.q.size()) - 1) continue;
+      const int qi = ch.q[static_cast<size_t>(ch.stage)];
+      const int link = I.q_mb_link[static_cast<size_t>(qi)];
+      const double q = I.hand->getJointPos(link), qd = I.hand->getJointVel(link);
+      const double target = I.q_target[qi];
+      const double lag = (target - q) * ch.dir;
+      if (lag > options_.block_error_rad && std::abs(qd) < 0.2) ++ch.stalled;
+      else ch.stalled = 0;
+      if (ch.stalled * dt < 0.02) continue;  // stalled for 20 ms: blocked (not merely accelerating)
+      ch.stalled = 0;
+      const size_t k = static_cast<size_t>(ch.stage);
+      ch.blocked_at[k] = q;
+      if (k == 0) {
+        // a*: where free motion puts joint 0 at q (the couplings are monotone; a flat stretch keeps a).
+        const Coupling& c = m.couplings[static_cast<size_t>(qi)];
+        ch.a_star = I.a_cmd[static_cast<Eigen::Index>(ai)];
+        for (size_t n = 1; n < c.a_knots.size(); ++n) {
+          const double q0 = c.q_knots[n - 1], q1 = c.q_knots[n];
+          if ((q - q0) * (q - q1) <= 0.0 && q1 != q0) {
+            ch.a_star = c.a_knots[n - 1] + (q - q0) / (q1 - q0) * (c.a_knots[n] - c.a_knots[n - 1]);
+            break;
+          }
+        }
+      }
+      ++ch.stage;
+      changed = true;
+    }
+    if (changed) command(I.a_cmd);
+    for (auto& o : I.objects)
+      if (o.alive) o.body->clearForces();
+  }
+  // Contacts of the last step.
+  I.contacts.clear();
+  const int nm = I.dispatcher.getNumManifolds();
+  for (int k = 0; k < nm; ++k) {
+    const btPersistentManifold* pm = I.dispatcher.getManifoldByIndexInternal(k);
+    const btCollisionObject* A = pm->getBody0();
+    const btCollisionObject* B = pm->getBody1();
+    auto link_of = [](const btCollisionObject* o) {
+      const auto* lc = btMultiBodyLinkCollider::upcast(o);
+      return lc ? lc->m_link + 1 : -1;
+    };
+    auto object_of = [](const btCollisionObject* o) {
+      return btRigidBody::upcast(o) ? o->getUserIndex() : -1;
+    };
+    const int la = link_of(A), lb = link_of(B), oa = object_of(A), ob = object_of(B);
+    for (int c = 0; c < pm->getNumContacts(); ++c) {
+      const btManifoldPoint& p = pm->getContactPoint(c);
+      if (p.getDistance() > 0.0005) continue;
+      SimContact sc;
+      if (la >= 0 && ob >= 0) {
+        sc.link = la, sc.object = ob, sc.p_W = eig(p.getPositionWorldOnB()), sc.n_W = -eig(p.m_normalWorldOnB);
+      } else if (lb >= 0 && oa >= 0) {
+        sc.link = lb, sc.object = oa, sc.p_W = eig(p.getPositionWorldOnA()), sc.n_W = eig(p.m_normalWorldOnB);
+      } else {
+        sc.link = -1, sc.object = oa >= 0 ? oa : ob, sc.p_W = eig(p.getPositionWorldOnB()), sc.n_W = eig(p.m_normalWorldOnB);
+      }
+      sc.normal_force_n = p.getAppliedImpulse() / dt;
+      I.contacts.push_back(sc);
+    }
+  }
+}
+
+double SimWorld::time_s() const { return impl_->t; }
+
+void SimWorld::joint_state(Eigen::VectorXd& q, Eigen::VectorXd& qd) const {
+  const Impl& I = *impl_;
+  const int nq = model_->num_q();
+  q.resize(nq);
+  qd.resize(nq);
+  for (int qi = 0; qi < nq; ++qi) {
+    q[qi] = I.hand->getJointPos(I.q_mb_link[static_cast<size_t>(qi)]);
+    qd[qi] = I.hand->getJointVel(I.q_mb_link[static_cast<size_t>(qi)]);
+  }
+}
+
+const Eigen::VectorXd& SimWorld::joint_targets() const { return impl_->q_target; }
+
+Pose SimWorld::link_pose(int link) const {
+  const Impl& I = *impl_;
+  if (link < 0 || link >= static_cast<int>(model_->links.size())) throw ModelError("sim: link index out of range");
+  const btVector3 origin_com = bt(-I.com_L[static_cast<size_t>(link)]);  // the link origin in its COM frame
+  if (link == 0) return from_bt(I.hand->getBaseWorldTransform() * btTransform(btQuaternion::getIdentity(), origin_com));
+  Pose X;
+  const btMatrix3x3 R = I.hand->localFrameToWorld(link - 1, btMatrix3x3::getIdentity());
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) X.R(r, c) = R[r][c];
+  X.p = eig(I.hand->localPosToWorld(link - 1, origin_com));
+  return X;
+}
+
+const std::vector<SimContact>& SimWorld::contacts() const { return impl_->contacts; }
+
+double SimWorld::joint_torque_limit(int qi) const { return impl_->torque_limit[qi]; }
+
+}  // namespace telegrasp

@@ -1,0 +1,113 @@
+// The simulated world (issue 5): a hand, objects and optionally a table in Bullet 3.24.
+//
+// The hand is a fixed-base btMultiBody built from the same HandModel as everything else: one link per
+// URDF link, revolute/prismatic/fixed joints with the URDF's frames and limits, the collision
+// primitives as colliders, and a position motor per movable joint whose force is limited (below).
+// Actuator commands go through the hand's couplings to joint targets, so SVH couplings are enforced
+// by construction. An actuator marked under-actuated in the actuation file (the Robotiq's fingers)
+// is emulated: when a phalanx is blocked, it keeps pressing where it stopped and the next joint
+// driven by the same actuator takes up the travel it could not make (see SimWorld::command).
+//
+// Frames and units: W is the world frame (z up, gravity −z by default); the hand's base B sits at
+// SimOptions::X_WB; object poses X_WO are the pose of the object's own frame O (its URDF/mesh frame,
+// not its centre of mass). SI units throughout; actuator values in the actuation file's units.
+//
+// Bullet headers stay inside sim_world.cpp (they are slow to compile).
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/hand_model.hpp"
+
+namespace telegrasp {
+
+struct SimOptions {
+  double time_step_s = 1.0 / 1000.0;  ///< fixed physics step
+  int solver_iterations = 30;
+  Pose X_WB;                          ///< hand base in the world
+  Eigen::Vector3d gravity_W = Eigen::Vector3d(0.0, 0.0, -9.81);
+  double friction = 1.0;              ///< Coulomb coefficient, fingers and objects (rubber pads on plastic)
+  double restitution = 0.0;
+  double link_density = 1500.0;       ///< kg/m³ for hand links (URDF inertias are placeholders)
+  double motor_gain = 0.3;            ///< position gain of the joint motors (Bullet's velocity-level kp)
+  /// Joint torque limit = a fingertip's max_force_n × its lever arm from the joint (N·m), times this
+  /// factor; the URDF effort limits are placeholders on the bundled hands.
+  double torque_scale = 1.0;
+  double block_error_rad = 0.03;      ///< under-actuation: a joint this far behind its target is blocked
+};
+
+/// An object: one or more convex pieces (primitives or hulls), posed in the object frame O.
+struct SimObject {
+  std::string name;
+  std::vector<CollisionShape> pieces;  ///< X_LS is the piece's pose in O; kMesh pieces use vertices_S (hull)
+  double mass_kg = 0.1;                ///< 0: static (a table, an obstacle)
+  double friction = -1.0;              ///< < 0: SimOptions::friction
+};
+
+SimObject make_sphere(const std::string& name, double radius_m, double mass_kg);
+SimObject make_box(const std::string& name, const Eigen::Vector3d& size_m, double mass_kg);
+/// A cylinder along O's z (a disk is a short one).
+SimObject make_cylinder(const std::string& name, double radius_m, double length_m, double mass_kg);
+
+struct SimContact {
+  int link = -1;     ///< hand link index (HandModel::links), −1 when neither body is a hand link
+  int object = -1;   ///< object id, −1 for the hand itself
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< contact point on the object (or the other body)
+  Eigen::Vector3d n_W = Eigen::Vector3d::Zero();  ///< unit normal, pointing from the hand link into the object
+  double normal_force_n = 0.0;                     ///< last step's normal impulse / time step
+};
+
+class SimWorld {
+ public:
+  SimWorld(const HandModel& model, const SimOptions& options = {});
+  ~SimWorld();
+  SimWorld(const SimWorld&) = delete;
+  SimWorld& operator=(const SimWorld&) = delete;
+
+  /// Adds an object at X_WO; returns its id. Throws ModelError for an empty or non-finite object.
+  int add_object(const SimObject& object, const Pose& X_WO);
+  /// A static box whose top face is at height z_top (W), 1 m square.
+  int add_table(double z_top_m);
+  void remove_object(int id);
+  Pose object_pose(int id) const;
+  Eigen::Vector3d object_velocity(int id) const;  ///< linear velocity of the centre of mass (m/s)
+  void set_object_pose(int id, const Pose& X_WO);  ///< also zeroes its velocity
+  /// A force on the object's centre of mass for the next steps (until changed), in W (N).
+  void set_object_force(int id, const Eigen::Vector3d& f_W);
+  double object_mass(int id) const;
+  void set_object_mass(int id, double mass_kg);
+
+  void set_gravity(const Eigen::Vector3d& g_W);
+
+  /// Actuator targets (clamped to the actuators' limits; non-finite values keep the previous target).
+  void command(const Eigen::Ref<const Eigen::VectorXd>& a);
+  /// Sets every joint to the coupled configuration of a (no dynamics) and makes it the target.
+  void reset_hand(const Eigen::Ref<const Eigen::VectorXd>& a);
+  void step(int steps = 1);
+  double time_s() const;
+
+  /// Joint positions (HandModel q order) and velocities.
+  void joint_state(Eigen::VectorXd& q, Eigen::VectorXd& qd) const;
+  /// The joint targets the motors track after under-actuation (HandModel q order).
+  const Eigen::VectorXd& joint_targets() const;
+  /// Pose of a hand link frame in W.
+  Pose link_pose(int link) const;
+  /// Contacts of the last step between the hand and objects (and between objects).
+  const std::vector<SimContact>& contacts() const;
+  /// Largest joint torque the motor of q index i may apply (N·m or N).
+  double joint_torque_limit(int qi) const;
+
+  const HandModel& model() const { return *model_; }
+  const SimOptions& options() const { return options_; }
+
+ private:
+  struct Impl;
+  const HandModel* model_;
+  SimOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace telegrasp
