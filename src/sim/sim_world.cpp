@@ -77,36 +77,34 @@ std::unique_ptr<btCollisionShape> make_bt_shape(const CollisionShape& s, const s
 
 }  // namespace
 
-SimObject make_sphere(const std::string& name, double radius_m, double mass_kg) {
+namespace {
+SimObject one_piece(const std::string& name, const CollisionShape& piece, double mass_kg) {
   SimObject o;
   o.name = name;
   o.mass_kg = mass_kg;
+  o.pieces.push_back(piece);
+  return o;
+}
+}  // namespace
+
+SimObject make_sphere(const std::string& name, double radius_m, double mass_kg) {
   CollisionShape s;
   s.kind = CollisionShape::Kind::kSphere;
   s.radius = radius_m;
-  o.pieces.push_back(s);
-  return o;
+  return one_piece(name, s, mass_kg);
 }
 SimObject make_box(const std::string& name, const Eigen::Vector3d& size_m, double mass_kg) {
-  SimObject o;
-  o.name = name;
-  o.mass_kg = mass_kg;
   CollisionShape s;
   s.kind = CollisionShape::Kind::kBox;
   s.box_size = size_m;
-  o.pieces.push_back(s);
-  return o;
+  return one_piece(name, s, mass_kg);
 }
 SimObject make_cylinder(const std::string& name, double radius_m, double length_m, double mass_kg) {
-  SimObject o;
-  o.name = name;
-  o.mass_kg = mass_kg;
   CollisionShape s;
   s.kind = CollisionShape::Kind::kCylinder;
   s.radius = radius_m;
   s.length = length_m;
-  o.pieces.push_back(s);
-  return o;
+  return one_piece(name, s, mass_kg);
 }
 
 // ----------------------------------------------------------------------------------------------------
