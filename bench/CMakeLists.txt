@@ -14,3 +14,7 @@ target_compile_definitions(collision_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="$
 add_executable(planning_bench planning_bench.cpp)
 target_link_libraries(planning_bench PRIVATE telegrasp::planning benchmark::benchmark telegrasp::warnings)
 target_compile_definitions(planning_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
+
+add_executable(sim_bench sim_bench.cpp)
+target_link_libraries(sim_bench PRIVATE telegrasp::sim benchmark::benchmark telegrasp::warnings)
+target_compile_definitions(sim_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")

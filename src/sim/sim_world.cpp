@@ -241,6 +241,7 @@ SimWorld::SimWorld(const HandModel& model, const SimOptions& options)
     c->setCollisionShape(compound[static_cast<size_t>(l)]);
     c->setFriction(options.friction);
     c->setRestitution(options.restitution);
+    if (options.friction_anchors) c->setCollisionFlags(c->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
     I.world->addCollisionObject(c.get(), btBroadphaseProxy::DefaultFilter, btBroadphaseProxy::AllFilter);
     if (l == 0) I.hand->setBaseCollider(c.get());
     else I.hand->getLink(l - 1).m_collider = c.get();
@@ -344,10 +345,9 @@ int SimWorld::add_object(const SimObject& object, const Pose& X_WO) {
   btRigidBody::btRigidBodyConstructionInfo ci(object.mass_kg, o.motion.get(), compound.get(), inertia);
   ci.m_friction = object.friction >= 0 ? object.friction : options_.friction;
   ci.m_restitution = options_.restitution;
-  ci.m_rollingFriction = 0.0005;
-  ci.m_spinningFriction = 0.0005;
   o.body = std::make_unique<btRigidBody>(ci);
   o.body->setActivationState(DISABLE_DEACTIVATION);
+  if (options_.friction_anchors) o.body->setCollisionFlags(o.body->getCollisionFlags() | btCollisionObject::CF_HAS_FRICTION_ANCHOR);
   o.body->setUserIndex(static_cast<int>(I.objects.size()));
   I.world->addRigidBody(o.body.get());
   o.alive = true;

@@ -112,18 +112,25 @@ struct HoldRun {
   double slip_m = 0.0, rotation_rad = 0.0, max_speed_mps = 0.0, wander_m = 0.0;
   int contacts = 0;
 };
-HoldRun hold_cylinder() {
+HoldRun hold_cylinder(double friction = -1.0) {
   const HandModel m = test::bundled("robotiq_3f");
   SimWorld sim(m);
   sim.set_gravity(Eigen::Vector3d::Zero());
   Pose X;
   X.p = Eigen::Vector3d(0.0, 0.115, 0.0);
-  const int cyl = sim.add_object(make_cylinder("can", 0.033, 0.10, 0.3), X);
+  SimObject can = make_cylinder("can", 0.033, 0.10, 0.3);
+  can.friction = friction;
+  const int cyl = sim.add_object(can, X);
   Eigen::VectorXd a = m.modes[static_cast<size_t>(m.find_mode("basic"))].ready;
   for (int i = 0; i < 3; ++i) a[i] = 255;
-  const int per_s = static_cast<int>(1.0 / sim.options().time_step_s);
-  sim.command(a);
-  sim.step(per_s);  // close and settle
+  const int per_s = static_cast<int>(std::lround(1.0 / sim.options().time_step_s));
+  // Close at the actuators' speed limit (255 counts/s), then settle.
+  const Eigen::VectorXd a0 = m.modes[static_cast<size_t>(m.find_mode("basic"))].ready;
+  for (int k = 1; k <= per_s; ++k) {
+    sim.command(a0 + (a - a0) * (static_cast<double>(k) / per_s));
+    sim.step();
+  }
+  sim.step(per_s / 2);
   HoldRun r;
   for (const SimContact& c : sim.contacts()) r.contacts += c.object == cyl && c.link >= 0;
   sim.set_gravity(Eigen::Vector3d(0.0, 0.0, -9.81));
@@ -151,11 +158,20 @@ TEST(SimRobotiq, AWrappedCylinderIsHeldUnderGravity) {
   EXPECT_LT(r.rotation_rad, 5.0 * M_PI / 180.0);
 }
 
-// No jitter: the held object's speed stays below 2 mm/s over the last second. NOT MET YET (contact
-// parameters still being tuned: 27 mm/s spikes and 0.4 mm wander at 1 kHz); enable when it passes.
-TEST(SimRobotiq, DISABLED_AWellHeldCylinderDoesNotJitter) {
+// No jitter: the held object's speed stays below 2 mm/s over the last second (friction anchors, 2 ms
+// step, 10 iterations; without anchors the same hold shows 27 mm/s spikes at 1 kHz and 30 iterations).
+TEST(SimRobotiq, AWellHeldCylinderDoesNotJitter) {
   const HoldRun r = hold_cylinder();
   EXPECT_LT(r.max_speed_mps, 0.002);
+  EXPECT_LT(r.wander_m, 0.0002);
+}
+
+// The same grasp with a slippery can (friction 0.05 against the pads) does not hold (it is squeezed out
+// of the closing fingers): the anchors keep sticking contacts still but add no friction beyond the
+// Coulomb cone.
+TEST(SimRobotiq, ASlipperyCylinderSlidesOut) {
+  const HoldRun r = hold_cylinder(0.05);
+  EXPECT_GT(r.slip_m, 0.005);
 }
 
 }  // namespace

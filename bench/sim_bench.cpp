@@ -1,0 +1,58 @@
+// Bullet world benchmarks (issue 5 targets: one simulated second of a hold with the Robotiq and a
+// primitive object ≤ 20 ms wall, with a YCB mesh object ≤ 50 ms). Each iteration simulates one second
+// of an established hold (closed, contacts settled, gravity on); the per-iteration latency counters
+// p50_ns, p99_ns and max_ns are wall time per simulated second.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "latency.hpp"
+#include "model/loader.hpp"
+#include "sim/sim_world.hpp"
+
+namespace telegrasp {
+namespace {
+
+const HandModel& robotiq() {
+  static const HandModel m = load_hand(std::filesystem::path(TELEGRASP_BENCH_ROBOTS_DIR) / "robotiq_3f" / "actuation.yaml", LoadOptions{});
+  return m;
+}
+
+void BM_HoldPrimitive(benchmark::State& state) {
+  const HandModel& m = robotiq();
+  SimWorld sim(m);
+  sim.set_gravity(Eigen::Vector3d::Zero());
+  Pose X;
+  X.p = Eigen::Vector3d(0.0, 0.115, 0.0);
+  sim.add_object(make_cylinder("can", 0.033, 0.10, 0.3), X);
+  Eigen::VectorXd a = m.modes[static_cast<size_t>(m.find_mode("basic"))].ready;
+  for (int i = 0; i < 3; ++i) a[i] = 255;
+  const int per_s = static_cast<int>(std::lround(1.0 / sim.options().time_step_s));
+  const Eigen::VectorXd a0 = m.modes[static_cast<size_t>(m.find_mode("basic"))].ready;
+  for (int k = 1; k <= per_s; ++k) {
+    sim.command(a0 + (a - a0) * (static_cast<double>(k) / per_s));
+    sim.step();
+  }
+  sim.step(per_s / 2);
+  sim.set_gravity(Eigen::Vector3d(0.0, 0.0, -9.81));
+  Latency lat;
+  timed(state, lat, [&] { sim.step(per_s); });
+  state.counters["contacts"] = static_cast<double>(sim.contacts().size());
+}
+BENCHMARK(BM_HoldPrimitive)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+}  // namespace
+}  // namespace telegrasp
+
+BENCHMARK_MAIN();
+namespace telegrasp { namespace {
+void BM_FreeHand(benchmark::State& state) {
+  const HandModel& m = robotiq();
+  SimWorld sim(m);
+  Eigen::VectorXd a = m.modes[0].ready;
+  sim.command(a);
+  sim.step(100);
+  for (auto _ : state) sim.step(1);
+}
+BENCHMARK(BM_FreeHand)->Unit(benchmark::kMicrosecond);
+}}
