@@ -18,6 +18,7 @@ namespace telegrasp {
 
 namespace {
 
+constexpr double kStopImpulse = 100.0;  // N·s (N·m·s): a joint stop's impulse bound per step (Bullet's default; a hard stop)
 constexpr double kShapeMargin = 0.0005;  // m: Bullet's collision margin on every convex shape (default 4 cm is hand-sized)
 
 btVector3 bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
@@ -153,6 +154,19 @@ struct SimWorld::Impl {
     int stalled = 0;                 // consecutive steps the stage joint has lagged while stalled
   };
   std::vector<Chain> chains;  // per actuator (empty q: not under-actuated)
+
+  // Non-back-drivable drives (the Robotiq's worm gear): per q index of an under-actuated chain, the
+  // joint's limit constraint, whose opening-side bound becomes a ratchet at the joint's position once
+  // the joint has stalled against a load; the ratchet follows further closing and is released when
+  // the command opens the joint.
+  struct Ratchet {
+    btMultiBodyJointLimitConstraint* limit = nullptr;
+    double lower = 0.0, upper = 0.0;  // the joint's own limits
+    double dir = 1.0;
+    int stalled = 0;
+    bool engaged = false;
+  };
+  std::vector<Ratchet> ratchets;  // per q index (limit null: not ratcheted)
 };
 
 SimWorld::SimWorld(const HandModel& model, const SimOptions& options)
@@ -249,7 +263,10 @@ SimWorld::SimWorld(const HandModel& model, const SimOptions& options)
   };
   for (int l = 0; l < nl; ++l) add_collider(l);
 
-  // Torque limits: a fingertip's force limit times its lever arm from the joint (home configuration).
+  // Torque limits: a finger's force limit at the end of each phalanx — the joint's torque limit is the
+  // fingertip's max_force_n times the length of the phalanx it turns (to the next joint of the chain,
+  // the last one to the fingertip pad). A contact near the joint can press harder, as on the real
+  // fingers, but no phalanx exerts more than the finger's rated force at its end.
   const int nq = m.num_q();
   I.torque_limit = Eigen::VectorXd::Constant(nq, 0.0);
   KinematicsData d(m);
@@ -257,9 +274,12 @@ SimWorld::SimWorld(const HandModel& model, const SimOptions& options)
   for (int f = 0; f < m.num_fingertips(); ++f) {
     const Fingertip& tip = m.fingertips[static_cast<size_t>(f)];
     if (!(tip.max_force > 0)) continue;
-    for (int ji : tip.chain_joints) {
-      const Joint& j = m.joints[static_cast<size_t>(ji)];
-      const double lever = j.type == JointType::kPrismatic ? 1.0 : (d.p_BF[static_cast<size_t>(f)] - d.X_BL[static_cast<size_t>(j.child_link)].p).norm();
+    for (size_t k = 0; k < tip.chain_joints.size(); ++k) {
+      const Joint& j = m.joints[static_cast<size_t>(tip.chain_joints[k])];
+      const Eigen::Vector3d end = k + 1 < tip.chain_joints.size()
+                                      ? d.X_BL[static_cast<size_t>(m.joints[static_cast<size_t>(tip.chain_joints[k + 1])].child_link)].p
+                                      : d.p_BF[static_cast<size_t>(f)];
+      const double lever = j.type == JointType::kPrismatic ? 1.0 : (end - d.X_BL[static_cast<size_t>(j.child_link)].p).norm();
       I.torque_limit[j.q_index] = std::max(I.torque_limit[j.q_index], tip.max_force * std::max(lever, 0.01));
     }
   }
@@ -270,6 +290,7 @@ SimWorld::SimWorld(const HandModel& model, const SimOptions& options)
   }
   // Motors and limits.
   I.motors.assign(static_cast<size_t>(nq), nullptr);
+  std::vector<btMultiBodyJointLimitConstraint*> limits(static_cast<size_t>(nq), nullptr);
   for (int qi = 0; qi < nq; ++qi) {
     const int link = I.q_mb_link[static_cast<size_t>(qi)];
     const Joint& j = m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])];
@@ -279,6 +300,7 @@ SimWorld::SimWorld(const HandModel& model, const SimOptions& options)
     I.constraints.push_back(std::move(motor));
     if (std::isfinite(j.lower) && std::isfinite(j.upper)) {
       auto lim = std::make_unique<btMultiBodyJointLimitConstraint>(I.hand.get(), link, j.lower, j.upper);
+      limits[static_cast<size_t>(qi)] = lim.get();
       I.world->addMultiBodyConstraint(lim.get());
       I.constraints.push_back(std::move(lim));
     }
@@ -296,6 +318,16 @@ SimWorld::SimWorld(const HandModel& model, const SimOptions& options)
       I.chains[a].dir = c.q_knots.back() >= c.q_knots.front() ? 1.0 : -1.0;
     }
   }
+  I.ratchets.resize(static_cast<size_t>(nq));
+  for (const Impl::Chain& ch : I.chains)
+    for (int qi : ch.q) {
+      Impl::Ratchet& r = I.ratchets[static_cast<size_t>(qi)];
+      const Joint& j = m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])];
+      const Coupling& c = m.couplings[static_cast<size_t>(qi)];
+      r.limit = limits[static_cast<size_t>(qi)];
+      r.lower = j.lower, r.upper = j.upper;
+      r.dir = c.q_knots.back() >= c.q_knots.front() ? 1.0 : -1.0;
+    }
   I.q_target = Eigen::VectorXd::Zero(nq);
   reset_hand(m.home_actuators());
 }
@@ -375,6 +407,8 @@ Pose SimWorld::object_pose(int id) const {
   return from_bt(o.body->getWorldTransform() * o.X_OP.inverse());
 }
 
+Eigen::Vector3d SimWorld::object_com(int id) const { return eig(impl_->live(id).body->getCenterOfMassPosition()); }
+
 Eigen::Vector3d SimWorld::object_velocity(int id) const { return eig(impl_->live(id).body->getLinearVelocity()); }
 
 void SimWorld::set_object_pose(int id, const Pose& X_WO) {
@@ -424,6 +458,13 @@ void SimWorld::reset_hand(const Eigen::Ref<const Eigen::VectorXd>& a_in) {
     I.q_target[qi] = d.q[qi];
   }
   for (auto& c : I.chains) c.stage = c.stalled = 0;
+  for (auto& r : I.ratchets) {
+    if (!r.limit) continue;
+    r.engaged = false, r.stalled = 0;
+    r.limit->setMaxAppliedImpulse(kStopImpulse);
+    r.limit->setLowerBound(r.lower);
+    r.limit->setUpperBound(r.upper);
+  }
   I.a_cmd = a;
   btAlignedObjectArray<btQuaternion> scratch_q;
   btAlignedObjectArray<btVector3> scratch_m;
@@ -534,6 +575,36 @@ void SimWorld::step(int steps) {
       changed = true;
     }
     if (changed) command(I.a_cmd);
+    // Ratchets: a joint that has lagged its target while stalled for 20 ms cannot be pushed back open
+    // (by more than 2 mrad); it may close further; it opens again when its target opens past it.
+    for (size_t qi = 0; qi < I.ratchets.size(); ++qi) {
+      Impl::Ratchet& r = I.ratchets[qi];
+      if (!r.limit) continue;
+      const int link = I.q_mb_link[qi];
+      const double q = I.hand->getJointPos(link), qd = I.hand->getJointVel(link);
+      const double lag = (I.q_target[static_cast<Eigen::Index>(qi)] - q) * r.dir;
+      if (r.engaged) {
+        if (lag < 0.0) {
+          r.engaged = false;
+          r.limit->setMaxAppliedImpulse(kStopImpulse);
+          r.limit->setLowerBound(r.lower);
+          r.limit->setUpperBound(r.upper);
+          continue;
+        }
+        if (r.dir > 0) r.limit->setLowerBound(std::clamp(std::max<double>(r.limit->getLowerBound(), q - 0.002), r.lower, r.upper));
+        else r.limit->setUpperBound(std::clamp(std::min<double>(r.limit->getUpperBound(), q + 0.002), r.lower, r.upper));
+        continue;
+      }
+      if (lag > options_.block_error_rad && std::abs(qd) < 0.2) ++r.stalled;
+      else r.stalled = 0;
+      if (r.stalled * dt < 0.02) continue;
+      r.engaged = true;
+      r.stalled = 0;
+      if (options_.backdrive_torque_factor > 0)
+        r.limit->setMaxAppliedImpulse(options_.backdrive_torque_factor * I.torque_limit[static_cast<Eigen::Index>(qi)] * dt);
+      if (r.dir > 0) r.limit->setLowerBound(std::clamp(q - 0.002, r.lower, r.upper));
+      else r.limit->setUpperBound(std::clamp(q + 0.002, r.lower, r.upper));
+    }
     for (auto& o : I.objects)
       if (o.alive) o.body->clearForces();
   }

@@ -43,6 +43,11 @@ struct SimOptions {
   /// factor; the URDF effort limits are placeholders on the bundled hands.
   double torque_scale = 1.0;
   double block_error_rad = 0.03;      ///< under-actuation: a joint this far behind its target is blocked
+  /// Under-actuated drives are not back-drivable (the Robotiq's worm gear): a stalled joint holds its
+  /// position. 0: rigidly (a joint stop); > 0: against up to this factor times its torque limit, then
+  /// it gives way. The gear's holding torque is not in the data sheets; the finite setting makes held
+  /// objects jitter (34 mm/s spikes at 2.0 on the can of tests/sim), so the default is rigid.
+  double backdrive_torque_factor = 0.0;
 };
 
 /// An object: one or more convex pieces (primitives or hulls), posed in the object frame O.
@@ -80,6 +85,7 @@ class SimWorld {
   void remove_object(int id);
   Pose object_pose(int id) const;
   Eigen::Vector3d object_velocity(int id) const;  ///< linear velocity of the centre of mass (m/s)
+  Eigen::Vector3d object_com(int id) const;       ///< centre of mass in W (m)
   void set_object_pose(int id, const Pose& X_WO);  ///< also zeroes its velocity
   /// A force on the object's centre of mass for the next steps (until changed), in W (N).
   void set_object_force(int id, const Eigen::Vector3d& f_W);

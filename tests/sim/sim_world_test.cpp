@@ -6,6 +6,7 @@
 #include <random>
 
 #include "kinematics/kinematics.hpp"
+#include "sim/hold.hpp"
 #include "sim/sim_world.hpp"
 #include "support/test_paths.hpp"
 
@@ -95,7 +96,8 @@ TEST(SimRobotiq, ABlockedProximalPhalanxHandsItsTravelToTheNextJoints) {
   KinematicsData free(m);
   actuators_to_joints(m, a, free);
   EXPECT_LT(q[q1], free.q[q1] - 0.2) << "the proximal joint is stopped by the post";
-  EXPECT_GT(q[q2], 0.3) << "the middle joint took up the travel";
+  // The middle joint took up travel (free motion leaves it at 0) until its phalanx met the post too.
+  EXPECT_GT(q[q2], 0.15) << "the middle joint took up the travel";
   EXPECT_GT(q[q3], free.q[q3] + 0.2) << "the distal joint no longer counter-rotates";
   // Without the post the same command is free motion.
   SimWorld clear(m);
@@ -107,33 +109,31 @@ TEST(SimRobotiq, ABlockedProximalPhalanxHandsItsTravelToTheNextJoints) {
   EXPECT_NEAR(q[q2], free.q[q2], 0.03);
 }
 
-// A cylinder closed on in basic mode, then gravity along its axis (friction alone holds it) for 2 s.
+// A can (r 33 mm, 0.3 kg) closed on in medium wrap (placed by make_hold_case: axis across the fingers'
+// closing plane, touching the palm), then gravity along its axis (friction alone holds it) for 2 s.
 struct HoldRun {
   double slip_m = 0.0, rotation_rad = 0.0, max_speed_mps = 0.0, wander_m = 0.0;
   int contacts = 0;
 };
 HoldRun hold_cylinder(double friction = -1.0) {
   const HandModel m = test::bundled("robotiq_3f");
+  SimObject can = make_cylinder("can", 0.033, 0.12, 0.3);
+  can.friction = friction;
+  const HoldCase c = make_hold_case(m, "medium_wrap", can);
   SimWorld sim(m);
   sim.set_gravity(Eigen::Vector3d::Zero());
-  Pose X;
-  X.p = Eigen::Vector3d(0.0, 0.115, 0.0);
-  SimObject can = make_cylinder("can", 0.033, 0.10, 0.3);
-  can.friction = friction;
-  const int cyl = sim.add_object(can, X);
-  Eigen::VectorXd a = m.modes[static_cast<size_t>(m.find_mode("basic"))].ready;
-  for (int i = 0; i < 3; ++i) a[i] = 255;
+  sim.reset_hand(c.a_open);
+  const int cyl = sim.add_object(c.object, c.X_HO);
   const int per_s = static_cast<int>(std::lround(1.0 / sim.options().time_step_s));
   // Close at the actuators' speed limit (255 counts/s), then settle.
-  const Eigen::VectorXd a0 = m.modes[static_cast<size_t>(m.find_mode("basic"))].ready;
   for (int k = 1; k <= per_s; ++k) {
-    sim.command(a0 + (a - a0) * (static_cast<double>(k) / per_s));
+    sim.command(c.a_open + (c.a_close - c.a_open) * (static_cast<double>(k) / per_s));
     sim.step();
   }
   sim.step(per_s / 2);
   HoldRun r;
-  for (const SimContact& c : sim.contacts()) r.contacts += c.object == cyl && c.link >= 0;
-  sim.set_gravity(Eigen::Vector3d(0.0, 0.0, -9.81));
+  for (const SimContact& k : sim.contacts()) r.contacts += k.object == cyl && k.link >= 0;
+  sim.set_gravity(-9.81 * c.X_HO.R.col(2));
   const Pose X0 = sim.object_pose(cyl);
   sim.step(per_s);
   const Eigen::Vector3d p_mid = sim.object_pose(cyl).p;
@@ -166,12 +166,42 @@ TEST(SimRobotiq, AWellHeldCylinderDoesNotJitter) {
   EXPECT_LT(r.wander_m, 0.0002);
 }
 
-// The same grasp with a slippery can (friction 0.05 against the pads) does not hold (it is squeezed out
-// of the closing fingers): the anchors keep sticking contacts still but add no friction beyond the
-// Coulomb cone.
-TEST(SimRobotiq, ASlipperyCylinderSlidesOut) {
-  const HoldRun r = hold_cylinder(0.05);
-  EXPECT_GT(r.slip_m, 0.005);
+// Friction, not the wrap, holds the can along its axis: the axial load at which it starts to slide
+// (1 mm) grows with the friction coefficient — a slippery can (0.2) gives way at well under half the
+// load of the rubber-on-plastic one (1.0). (The anchors keep sticking contacts still; they add no
+// friction beyond the Coulomb cone.)
+double axial_capacity_n(double friction) {
+  const HandModel m = test::bundled("robotiq_3f");
+  SimObject can = make_cylinder("can", 0.033, 0.12, 0.3);
+  can.friction = friction;
+  const HoldCase c = make_hold_case(m, "medium_wrap", can);
+  SimWorld sim(m);
+  sim.set_gravity(Eigen::Vector3d::Zero());
+  sim.reset_hand(c.a_open);
+  const int cyl = sim.add_object(c.object, c.X_HO);
+  const int per_s = static_cast<int>(std::lround(1.0 / sim.options().time_step_s));
+  for (int k = 1; k <= per_s; ++k) {
+    sim.command(c.a_open + (c.a_close - c.a_open) * (static_cast<double>(k) / per_s));
+    sim.step();
+  }
+  sim.step(per_s / 2);
+  const Eigen::Vector3d axis = c.X_HO.R.col(2);
+  const Eigen::Vector3d p0 = sim.object_com(cyl);
+  double F = 0.0;
+  while (F < 2000.0) {
+    F += 100.0 / per_s;  // 100 N/s
+    sim.set_object_force(cyl, -F * axis);
+    sim.step();
+    if ((sim.object_com(cyl) - p0).norm() > 0.001) break;
+  }
+  std::printf("friction %.2f: the can slides at %.1f N along its axis\n", friction, F);
+  return F;
+}
+
+TEST(SimRobotiq, AxialHoldingCapacityGrowsWithFriction) {
+  const double grippy = axial_capacity_n(1.0), slippery = axial_capacity_n(0.2);
+  EXPECT_GT(grippy, 10.0 * 0.3 * 9.81);
+  EXPECT_LT(slippery, 0.5 * grippy);
 }
 
 }  // namespace
