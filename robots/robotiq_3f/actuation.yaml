@@ -36,6 +36,10 @@ couplings:
   - {joint: palm_finger_2_joint, actuator: scissor, knots: [[0, -0.192], [255, 0.1784]]}
   - {joint: palm_finger_1_joint, actuator: scissor, knots: [[0, 0.192], [255, -0.1784]]}
 
+# Palm (base frame, m): a point on its centre line between the fingers and its outward normal; hold
+# validation and grasp planning place objects along it.
+palm: {point: [0.0, 0.0, 0.0], normal: [0, 1, 0]}
+
 # Fingertip frames (not in the upstream description): the centroid of the flat palmar face of link_3's
 # collision mesh (its largest face, 715 mm²); the normal is that face's outward normal, the mesh's +y
 # turned by the 0.52 rad mesh yaw, the way joints 1-3 curl the finger.

@@ -126,6 +126,16 @@ struct GraspPose {
   std::string where;        ///< "file:line" of the entry, for error messages
 };
 
+/// The palm, for placing objects (hold validation, grasp planning): a point on the palm's centre line
+/// and the palm's outward normal, in the base frame B. Declared by the actuation file's optional
+/// `palm` entry; when absent, declared = false and users derive one (hold.cpp: the base origin and the
+/// direction from it to the fingertips' centroid).
+struct Palm {
+  Eigen::Vector3d p_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d n_B = Eigen::Vector3d::UnitZ();
+  bool declared = false;
+};
+
 class HandModel {
  public:
   std::string name;
@@ -148,6 +158,7 @@ class HandModel {
   std::array<int, 5> operator_fingertips{{-1, -1, -1, -1, -1}};
   std::vector<JointMapEntry> joint_mapping;  ///< empty: the hand has no joint-to-joint map
   std::vector<GraspPose> grasp_poses;        ///< may be empty (the pose mapper then uses the modes)
+  Palm palm;
 
   int num_q() const { return static_cast<int>(q_joint.size()); }
   int num_actuators() const { return static_cast<int>(actuators.size()); }

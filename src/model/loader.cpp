@@ -432,6 +432,16 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
            "' is neither coupled to an actuator nor listed under held; expected one of the two");
   }
 
+  // Palm.
+  if (const YAML::Node pn = root["palm"]) {
+    y.only_keys(pn, {"point", "normal"}, "palm");
+    model.palm.p_B = scale * y.vec3(y.require(pn, "point", "palm"), "palm.point");
+    model.palm.n_B = y.vec3(y.require(pn, "normal", "palm"), "palm.normal");
+    if (!(model.palm.n_B.norm() > 1e-9)) fail(where(y.file, pn) + ": palm.normal: expected a non-zero vector");
+    model.palm.n_B.normalize();
+    model.palm.declared = true;
+  }
+
   // Fingertips.
   if (const YAML::Node tips = root["fingertips"]) {
     if (!tips.IsSequence()) fail(where(y.file, tips) + ": fingertips: expected a list");
@@ -575,7 +585,7 @@ HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) 
   const Yaml y{actuation_file};
   if (!root.IsMap()) fail(actuation_file.string() + ": expected a YAML mapping at the top level");
   y.only_keys(root, {"format", "name", "description", "urdf", "nominal_hand_length_m", "actuators", "couplings",
-                     "held", "fingertips", "modes", "operator_fingers", "joint_mapping", "grasp_poses"},
+                     "held", "fingertips", "modes", "operator_fingers", "joint_mapping", "grasp_poses", "palm"},
               "(top level)");
   const std::string format = y.string(y.require(root, "format", "(top level)"), "format");
   if (format != "telegrasp-actuation/1")

@@ -67,6 +67,7 @@ double object_support(const SimObject& object, const Eigen::Vector3d& d_O) {
 }
 
 Eigen::Vector3d grasp_approach(const HandModel& m, const Eigen::VectorXd& a_closed) {
+  if (m.palm.declared) return m.palm.n_B;
   KinematicsData d(m);
   update_kinematics(m, a_closed, d);
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
@@ -82,25 +83,17 @@ Eigen::Vector3d grasp_closing_axis(const HandModel& m, const Eigen::VectorXd& a_
   update_kinematics(m, a_open, d0);
   update_kinematics(m, a_closed, d1);
   const Eigen::Vector3d n = grasp_approach(m, a_closed);
-  // Principal axis of the tip positions' spread at the open pose, perpendicular to the approach: the
-  // fingers close across this axis (towards each other), so it is the axis of opposition.
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : d0.p_BF) mean += p;
-  mean /= static_cast<double>(std::max<size_t>(1, d0.p_BF.size()));
-  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  // Principal axis of the fingertips' closing motion perpendicular to the approach: the fingers move
+  // towards each other along it (the axis of opposition).
   const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose();
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
   for (size_t f = 0; f < d0.p_BF.size(); ++f) {
-    // Weight by how far the tip moves: fingers that stay put do not oppose anything.
-    const double w = (d1.p_BF[f] - d0.p_BF[f]).norm() + 1e-6;
-    const Eigen::Vector3d v = P * (d0.p_BF[f] - mean);
-    C += w * v * v.transpose();
+    const Eigen::Vector3d v = P * (d1.p_BF[f] - d0.p_BF[f]);
+    C += v * v.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
-  Eigen::Vector3d axis = es.eigenvectors().col(2);
-  axis = P * axis;
-  if (axis.norm() < 1e-9) {
-    axis = n.unitOrthogonal();
-  }
+  Eigen::Vector3d axis = P * es.eigenvectors().col(2);
+  if (axis.norm() < 1e-9) axis = n.unitOrthogonal();
   return axis.normalized();
 }
 
@@ -127,12 +120,24 @@ HoldCase make_hold_case(const HandModel& m, const std::string& grasp, const SimO
   const GraspPose* pose = nullptr;
   for (const GraspPose& g : m.grasp_poses)
     if (g.grasp == grasp) pose = &g;
-  if (!pose) {
-    std::string known;
-    for (const GraspPose& g : m.grasp_poses) known += (known.empty() ? "" : ", ") + g.grasp;
-    throw ModelError(m.name + ": no grasp pose named '" + grasp + "' (the hand has: " + known + ")");
-  }
   const GraspDefinition* def = find_grasp(grasp);
+  GraspPose from_mode;
+  if (!pose) {
+    // No pose for this grasp in the actuation file: the grasp's mode, from its ready configuration
+    // half-way along its closing direction.
+    const int mi = def ? m.find_mode(to_string(def->mode)) : -1;
+    if (mi < 0) {
+      std::string known;
+      for (const GraspDefinition& g : grasp_table()) known += (known.empty() ? "" : ", ") + std::string(g.name);
+      throw ModelError(m.name + ": unknown grasp '" + grasp + "' (expected one of: " + known + ")");
+    }
+    const Mode& mode = m.modes[static_cast<size_t>(mi)];
+    from_mode.grasp = grasp;
+    from_mode.open = mode.ready;
+    const Eigen::VectorXd full = closing_command(m, mode.ready, mode.ready + mode.closing);
+    from_mode.closed = mode.ready + 0.5 * (full - mode.ready);
+    pose = &from_mode;
+  }
   const bool power = def ? def->type == GraspType::kPower : true;
   HoldCase c;
   c.grasp = grasp;
@@ -147,14 +152,10 @@ HoldCase make_hold_case(const HandModel& m, const std::string& grasp, const SimO
   c.X_HO.R.col(0) = n;
   c.X_HO.R.col(1) = z.cross(n);
   c.X_HO.R.col(2) = z;
-  // Palm face along the approach: the support of the palm's shapes at the open configuration.
-  KinematicsData d(m);
-  update_kinematics(m, pose->open, d);
-  const std::vector<int> finger = finger_of_links(m);
-  double palm = d.X_BL[0].p.dot(n);
-  for (const CollisionShape& s : m.collision)
-    if (finger[static_cast<size_t>(s.link)] < 0) palm = std::max(palm, shape_support(s, d.X_BL[static_cast<size_t>(s.link)] * s.X_LS, n));
-  // The object's extent towards the palm (along −n in H is −x in O).
+  // Start with the object's back at the palm point (or the base origin); the clearance search below
+  // moves it out until it clears the palm and the open fingers. The object's extent towards the palm
+  // is its support along −x of O (−n in H).
+  const double palm = m.palm.declared ? m.palm.p_B.dot(n) : 0.0;
   const double back = object_support(object, -Eigen::Vector3d::UnitX());
   const double clear = 0.002;
   KinematicsData dc(m);
@@ -162,10 +163,34 @@ HoldCase make_hold_case(const HandModel& m, const std::string& grasp, const SimO
   Eigen::Vector3d tips = Eigen::Vector3d::Zero();
   for (const auto& p : dc.p_BF) tips += p;
   tips /= static_cast<double>(std::max<size_t>(1, dc.p_BF.size()));
-  const Eigen::Vector3d lateral = tips - tips.dot(n) * n;  // the approach axis through the tips
-  double along = power ? palm + clear + back : std::max(tips.dot(n), palm + clear + back);
-  // The origin of O so that its piece extents sit where computed (O's origin may be off-centre).
+  // The approach axis: through the declared palm point, else through the closed tips' centroid.
+  const Eigen::Vector3d through = m.palm.declared ? m.palm.p_B : tips;
+  const Eigen::Vector3d lateral = through - through.dot(n) * n;
+  double along = power ? palm + back : std::max(tips.dot(n), palm + back);
   c.X_HO.p = lateral + along * n;
+  // Out along the approach until the object is clear of the open hand (a finger, the SVH's thumb, may
+  // sit in front of the palm), 2 mm at a time, at most 20 cm; also shifted along its own axis by up to
+  // ±3 cm: the placement nearest the palm wins (then the smallest shift).
+  SimOptions so;
+  so.gravity_W.setZero();
+  SimWorld sim(m, so);
+  sim.reset_hand(c.a_open);
+  const Pose start = c.X_HO;
+  const int id = sim.add_object(c.object, start);
+  int best_k = 1 << 30;
+  for (double shift : {0.0, 0.01, -0.01, 0.02, -0.02, 0.03, -0.03}) {
+    for (int k = 0; k < 100 && k < best_k; ++k) {
+      Pose X = start;
+      X.p += k * clear * n + shift * z;
+      sim.set_object_pose(id, X);
+      if (!sim.object_touches_hand(id)) {
+        X.p += clear * n;  // 2 mm clear
+        best_k = k;
+        c.X_HO = X;
+        break;
+      }
+    }
+  }
   return c;
 }
 

@@ -107,7 +107,9 @@ Eigen::VectorXd closing_command(const HandModel& model, const Eigen::VectorXd& a
 /// object's symmetry axis (its O z) along approach × closing axis, its centre on the approach axis —
 /// for power grasps touching the palm (2 mm clear of it), for precision grasps at the fingertips'
 /// centroid of the closed pose, moved out along the approach until 2 mm clear of the palm.
-/// Throws ModelError naming the grasp when the hand has no such grasp pose.
+/// A grasp the hand has no pose for uses its mode (seed 001 Table 1): open at the mode's ready
+/// configuration, closed half-way along the mode's closing direction to the actuator limits.
+/// Throws ModelError naming the grasp when it is not a grasp of the taxonomy.
 HoldCase make_hold_case(const HandModel& model, const std::string& grasp, const SimObject& object);
 
 /// The support of an object along a unit direction d of its frame O: max over its pieces of p·d (m).

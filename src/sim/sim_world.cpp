@@ -668,6 +668,23 @@ Pose SimWorld::link_pose(int link) const {
   return X;
 }
 
+bool SimWorld::object_touches_hand(int id, double depth_m) {
+  Impl& I = *impl_;
+  const btCollisionObject* body = I.live(id).body.get();
+  I.world->performDiscreteCollisionDetection();
+  const int nm = I.dispatcher.getNumManifolds();
+  for (int k = 0; k < nm; ++k) {
+    const btPersistentManifold* pm = I.dispatcher.getManifoldByIndexInternal(k);
+    const btCollisionObject* A = pm->getBody0();
+    const btCollisionObject* B = pm->getBody1();
+    const btCollisionObject* other = A == body ? B : (B == body ? A : nullptr);
+    if (!other || !btMultiBodyLinkCollider::upcast(other)) continue;
+    for (int c = 0; c < pm->getNumContacts(); ++c)
+      if (pm->getContactPoint(c).getDistance() < -depth_m) return true;
+  }
+  return false;
+}
+
 const std::vector<SimContact>& SimWorld::contacts() const { return impl_->contacts; }
 
 double SimWorld::joint_torque_limit(int qi) const { return impl_->torque_limit[qi]; }

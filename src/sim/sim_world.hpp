@@ -107,6 +107,9 @@ class SimWorld {
   const Eigen::VectorXd& joint_targets() const;
   /// Pose of a hand link frame in W.
   Pose link_pose(int link) const;
+  /// Runs collision detection at the current state (no dynamics): does the object overlap a hand link
+  /// (penetration deeper than depth_m)?
+  bool object_touches_hand(int id, double depth_m = 0.0);
   /// Contacts of the last step between the hand and objects (and between objects).
   const std::vector<SimContact>& contacts() const;
   /// Largest joint torque the motor of q index i may apply (N·m or N).

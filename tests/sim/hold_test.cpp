@@ -1,6 +1,7 @@
 // Hold validation: the procedure of src/sim/hold.hpp on primitive objects.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "sim/hold.hpp"
@@ -22,7 +23,69 @@ TEST(Hold, RobotiqWrapsACanAndHoldsIt) {
   const HoldCase c = make_hold_case(m, "medium_wrap", make_cylinder("can", 0.033, 0.12, 0.3));
   const HoldReport r = evaluate_hold(m, c);
   print("robotiq medium_wrap can", r);
+  ASSERT_TRUE(r.grasped) << r.reason;
   EXPECT_TRUE(r.held) << r.reason;
+  EXPECT_EQ(r.phases.size(), 7u);  // six gravity directions and the shake
+  for (int f = 0; f < 3; ++f) EXPECT_GT(r.contacts_per_finger[static_cast<size_t>(f)], 0) << r.finger_names[static_cast<size_t>(f)];
+  EXPECT_GT(r.max_payload_kg, 0.3);
+  EXPECT_GT(r.max_contact_force_n, 0.3 * 9.81 / 3.0);
+  EXPECT_GT(r.sim_time_s, 7 * 2.0);
+}
+
+TEST(Hold, RobotiqHoldsABallInAPowerSphereGrasp) {
+  const HandModel m = test::bundled("robotiq_3f");
+  const HoldCase c = make_hold_case(m, "power_sphere", make_sphere("ball", 0.035, 0.2));
+  HoldOptions o;
+  o.load_test = false;
+  const HoldReport r = evaluate_hold(m, c, o);
+  print("robotiq power_sphere ball", r);
+  EXPECT_TRUE(r.held) << r.reason;
+}
+
+TEST(Hold, SvhPinchesASmallBox) {
+  const HandModel m = test::bundled("schunk_svh");
+  const HoldCase c = make_hold_case(m, "palmar_pinch", make_box("box", Eigen::Vector3d(0.03, 0.03, 0.03), 0.05));
+  HoldOptions o;
+  o.load_test = false;
+  const HoldReport r = evaluate_hold(m, c, o);
+  print("svh palmar_pinch box", r);
+  EXPECT_TRUE(r.held) << r.reason;
+}
+
+// The same can at 200 kg (well beyond what friction at the fingers' force limits can carry): not held,
+// and the report says in which phase it went.
+TEST(Hold, AFarTooHeavyCanIsNotHeld) {
+  const HandModel m = test::bundled("robotiq_3f");
+  const HoldCase c = make_hold_case(m, "medium_wrap", make_cylinder("can", 0.033, 0.12, 200.0));
+  HoldOptions o;
+  o.load_test = false;
+  const HoldReport r = evaluate_hold(m, c, o);
+  print("robotiq medium_wrap 200 kg can", r);
+  EXPECT_TRUE(r.grasped);
+  EXPECT_FALSE(r.held);
+  EXPECT_GT(r.slip_m, o.slip_limit_m);
+  EXPECT_NE(r.reason.find("gravity"), std::string::npos) << r.reason;
+}
+
+TEST(Hold, MalformedCasesAreRefusedWithTheReason) {
+  const HandModel m = test::bundled("robotiq_3f");
+  HoldCase c = make_hold_case(m, "medium_wrap", make_cylinder("can", 0.033, 0.12, 0.3));
+  HoldCase wrong = c;
+  wrong.a_close.resize(2);
+  EXPECT_THROW(evaluate_hold(m, wrong), ModelError);
+  wrong = c;
+  wrong.a_open[0] = std::nan("");
+  EXPECT_THROW(evaluate_hold(m, wrong), ModelError);
+  wrong = c;
+  wrong.object.mass_kg = 0.0;
+  EXPECT_THROW(evaluate_hold(m, wrong), ModelError);
+  try {
+    make_hold_case(m, "power_spear", c.object);
+    ADD_FAILURE() << "an unknown grasp was accepted";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("power_spear"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("power_sphere"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
