@@ -17,4 +17,5 @@ target_compile_definitions(planning_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${
 
 add_executable(sim_bench sim_bench.cpp)
 target_link_libraries(sim_bench PRIVATE telegrasp::sim benchmark::benchmark telegrasp::warnings)
-target_compile_definitions(sim_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
+target_compile_definitions(sim_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}"
+                                            TELEGRASP_BENCH_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")

@@ -8,6 +8,7 @@
 
 #include "latency.hpp"
 #include "model/loader.hpp"
+#include "sim/hold.hpp"
 #include "sim/sim_world.hpp"
 
 namespace telegrasp {
@@ -41,18 +42,54 @@ void BM_HoldPrimitive(benchmark::State& state) {
 }
 BENCHMARK(BM_HoldPrimitive)->Unit(benchmark::kMillisecond)->Iterations(10);
 
+// The hand alone in free space, one 2 ms step: the floor under every hold (motor and joint-limit
+// constraint rows, articulated-body dynamics).
+void BM_FreeHandStep(benchmark::State& state) {
+  const HandModel& m = robotiq();
+  SimWorld sim(m);
+  sim.command(m.modes[0].ready);
+  sim.step(100);
+  Latency lat;
+  timed(state, lat, [&] { sim.step(1); });
+}
+BENCHMARK(BM_FreeHandStep)->Unit(benchmark::kMicrosecond);
+
+// The same hold on a YCB mesh (005 tomato soup can, its V-HACD collision mesh as one convex hull),
+// from ../shared/reference/objects; skipped when absent.
+void BM_HoldMesh(benchmark::State& state) {
+  const std::filesystem::path obj = std::filesystem::path(TELEGRASP_BENCH_SHARED_DIR) /
+                                    "reference/objects/eleramp_pybullet-object-models/pybullet_object_models/ycb_objects/YcbTomatoSoupCan/collision_vhacd.obj";
+  if (!std::filesystem::exists(obj)) {
+    state.SkipWithError("../shared/reference/objects is absent");
+    return;
+  }
+  const HandModel& m = robotiq();
+  SimObject can;
+  can.name = "tomato_soup_can";
+  can.mass_kg = 0.349;
+  CollisionShape s;
+  s.kind = CollisionShape::Kind::kMesh;
+  load_mesh_file(obj, Eigen::Vector3d::Ones(), s.vertices_S, s.triangles);
+  can.pieces.push_back(s);
+  const HoldCase c = make_hold_case(m, "medium_wrap", can);
+  SimWorld sim(m);
+  sim.set_gravity(Eigen::Vector3d::Zero());
+  sim.reset_hand(c.a_open);
+  sim.add_object(c.object, c.X_HO);
+  const int per_s = static_cast<int>(std::lround(1.0 / sim.options().time_step_s));
+  for (int k = 1; k <= per_s; ++k) {
+    sim.command(c.a_open + (c.a_close - c.a_open) * (static_cast<double>(k) / per_s));
+    sim.step();
+  }
+  sim.step(per_s / 2);
+  sim.set_gravity(Eigen::Vector3d(0.0, 0.0, -9.81));
+  Latency lat;
+  timed(state, lat, [&] { sim.step(per_s); });
+  state.counters["contacts"] = static_cast<double>(sim.contacts().size());
+}
+BENCHMARK(BM_HoldMesh)->Unit(benchmark::kMillisecond)->Iterations(10);
+
 }  // namespace
 }  // namespace telegrasp
 
 BENCHMARK_MAIN();
-namespace telegrasp { namespace {
-void BM_FreeHand(benchmark::State& state) {
-  const HandModel& m = robotiq();
-  SimWorld sim(m);
-  Eigen::VectorXd a = m.modes[0].ready;
-  sim.command(a);
-  sim.step(100);
-  for (auto _ : state) sim.step(1);
-}
-BENCHMARK(BM_FreeHand)->Unit(benchmark::kMicrosecond);
-}}

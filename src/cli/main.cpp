@@ -34,6 +34,28 @@ int main(int argc, char** argv) {
   auto* robots = app.add_subcommand("robots", "List the bundled hands: actuators, joints, fingertips, modes");
   robots->add_flag("--json", json, "Print only a JSON document on stdout");
 
+  telegrasp::cli::RobotArgs hold_robot;
+  telegrasp::cli::ObjectArgs hold_object;
+  std::string hold_grasp;
+  auto* hold = app.add_subcommand(
+      "hold",
+      "Hold validation in Bullet: close a grasp on an object until the contacts settle, then gravity in six\n"
+      "directions of the hand frame (2 s each), a shake (5 m/s^2 at 3 Hz along x, y, z) and a load growing along\n"
+      "the palm normal until the object slips. Held: slip < 5 mm and rotation < 5 deg in every phase.\n"
+      "Exits 0 whenever the evaluation ran, held or not (docs/sim.md)");
+  add_robot_options(hold, hold_robot);
+  hold->add_option("--object", hold_object.object,
+                   "sphere | cylinder | box | disk (size options below), or an .obj/.stl mesh file (its convex hull)")
+      ->required();
+  hold->add_option("--grasp", hold_grasp, "Grasp, snake_case (power_sphere, medium_wrap, palmar_pinch, ...; seed 001 Table 1)")
+      ->required();
+  hold->add_option("--mass", hold_object.mass, "Object mass in kg (default 0.2)");
+  hold->add_option("--radius", hold_object.radius, "Sphere/cylinder/disk radius in m (defaults 0.035/0.033/0.05)");
+  hold->add_option("--length", hold_object.length, "Cylinder/disk length in m (defaults 0.12/0.015)");
+  hold->add_option("--size", hold_object.size, "Box edges x,y,z in m (default 0.05,0.05,0.05)");
+  hold->add_option("--scale", hold_object.scale, "Mesh file units to m (default 1)");
+  hold->add_flag("--json", json, "Print only a JSON document on stdout");
+
   telegrasp::cli::RobotArgs fk_robot;
   std::optional<std::string> fk_actuators, fk_joints;
   auto* fk = app.add_subcommand("fk", "Forward kinematics: every link frame and fingertip in the base link frame");
@@ -194,6 +216,7 @@ int main(int argc, char** argv) {
     if (robots->parsed()) return telegrasp::cli::cmd_robots(json);
     if (fk->parsed()) return telegrasp::cli::cmd_fk(fk_robot, fk_actuators, fk_joints, json);
     if (ik->parsed()) return telegrasp::cli::cmd_ik(ik_robot, ik_tips, ik_mode, ik_seed, ik_tol, json);
+    if (hold->parsed()) return telegrasp::cli::cmd_hold(hold_robot, hold_object, hold_grasp, json);
     if (check->parsed()) return telegrasp::cli::cmd_check(chk_robot, chk_act, chk_joints, chk_margin, chk_list, json);
     if (plan->parsed()) {
       if (!plan_from && !plan_from_a) throw CLI::RequiredError("--from or --from-actuators");

@@ -1,0 +1,103 @@
+// hold: the Bullet hold validation from the command line.
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_support.hpp"
+#include "cli/commands.hpp"
+#include "model/loader.hpp"
+#include "sim/hold.hpp"
+
+namespace telegrasp::cli {
+namespace {
+
+using nlohmann::json;
+
+double positive(const std::optional<double>& v, double fallback, const std::string& flag, double hi) {
+  if (!v) return fallback;
+  if (!(*v > 0.0 && *v <= hi)) throw InputError(flag + ": expected a value in (0, " + std::to_string(hi) + "], got " + std::to_string(*v));
+  return *v;
+}
+
+}  // namespace
+
+SimObject make_cli_object(const ObjectArgs& o) {
+  const std::string& name = o.object;
+  const double mass = positive(o.mass, 0.2, "--mass", 1000.0);
+  if (name == "sphere") return make_sphere("sphere", positive(o.radius, 0.035, "--radius", 0.5), mass);
+  if (name == "cylinder") return make_cylinder("cylinder", positive(o.radius, 0.033, "--radius", 0.5), positive(o.length, 0.12, "--length", 1.0), mass);
+  if (name == "disk") return make_cylinder("disk", positive(o.radius, 0.05, "--radius", 0.5), positive(o.length, 0.015, "--length", 1.0), mass);
+  if (name == "box") {
+    Eigen::Vector3d size(0.05, 0.05, 0.05);
+    if (o.size) {
+      const auto parts = split(*o.size, ',');
+      if (parts.size() != 3) throw InputError("--size: expected x,y,z in m, got '" + *o.size + "'");
+      for (int i = 0; i < 3; ++i) {
+        size[i] = parse_number(parts[static_cast<size_t>(i)], "--size");
+        if (!(size[i] > 0.0 && size[i] <= 1.0)) throw InputError("--size: each edge in (0, 1] m");
+      }
+    }
+    return make_box("box", size, mass);
+  }
+  const std::filesystem::path path(name);
+  std::string ext = path.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".obj" || ext == ".stl") {
+    if (!std::filesystem::exists(path)) throw InputError("--object: no file '" + name + "'");
+    // One convex piece: the hull of every vertex of the file (concave objects are filled in).
+    CollisionShape s;
+    s.kind = CollisionShape::Kind::kMesh;
+    const double scale = positive(o.scale, 1.0, "--scale", 1000.0);
+    load_mesh_file(path, Eigen::Vector3d::Constant(scale), s.vertices_S, s.triangles);
+    SimObject obj;
+    obj.name = path.stem().string();
+    obj.mass_kg = mass;
+    obj.pieces.push_back(std::move(s));
+    return obj;
+  }
+  throw InputError("--object: expected sphere, cylinder, box, disk or an .obj/.stl file, got '" + name + "'");
+}
+
+int cmd_hold(const RobotArgs& r, const ObjectArgs& obj, const std::string& grasp, bool as_json) {
+  return run_guarded([&] {
+    const HandModel m = load_hand(r);
+    const SimObject object = make_cli_object(obj);
+    const HoldCase c = make_hold_case(m, grasp, object);
+    const HoldReport rep = evaluate_hold(m, c);
+    json fingers = json::object();
+    for (size_t f = 0; f < rep.finger_names.size(); ++f) fingers[rep.finger_names[f]] = rep.contacts_per_finger[f];
+    json phases = json::array();
+    for (const HoldPhase& p : rep.phases) phases.push_back({{"name", p.name}, {"slip_m", p.slip_m}, {"rotation_rad", p.rotation_rad}, {"held", p.held}});
+    const json out = {{"robot", m.name},
+                      {"object", object.name},
+                      {"grasp", grasp},
+                      {"mass_kg", object.mass_kg},
+                      {"grasped", rep.grasped},
+                      {"held", rep.held},
+                      {"reason", rep.reason},
+                      {"slip_m", rep.slip_m},
+                      {"rotation_rad", rep.rotation_rad},
+                      {"max_payload_kg", rep.max_payload_kg},
+                      {"payload_at_cap", rep.payload_at_cap},
+                      {"max_contact_force_n", rep.max_contact_force_n},
+                      {"contacts_per_finger", fingers},
+                      {"phases", phases},
+                      {"object_position_m", {c.X_HO.p.x(), c.X_HO.p.y(), c.X_HO.p.z()}},
+                      {"sim_time_s", rep.sim_time_s},
+                      {"wall_time_s", rep.wall_time_s}};
+    if (as_json) {
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << m.name << " " << grasp << " on " << object.name << " (" << object.mass_kg << " kg): "
+                << (rep.held ? "held" : "not held") << (rep.reason.empty() ? "" : " — " + rep.reason) << "\n"
+                << "  slip " << rep.slip_m * 1e3 << " mm, rotation " << rep.rotation_rad * 180.0 / M_PI << " deg, max payload "
+                << rep.max_payload_kg << " kg" << (rep.payload_at_cap ? " (at the load cap)" : "") << ", max contact force "
+                << rep.max_contact_force_n << " N\n";
+      for (const HoldPhase& p : rep.phases)
+        std::cout << "  " << p.name << ": slip " << p.slip_m * 1e3 << " mm, rotation " << p.rotation_rad * 180.0 / M_PI << " deg\n";
+      std::cout << "  simulated " << rep.sim_time_s << " s in " << rep.wall_time_s << " s wall\n";
+    }
+    return 0;
+  });
+}
+
+}  // namespace telegrasp::cli
