@@ -460,6 +460,7 @@ void SimWorld::reset_hand(const Eigen::Ref<const Eigen::VectorXd>& a_in) {
   for (auto& c : I.chains) c.stage = c.stalled = 0;
   for (auto& r : I.ratchets) {
     if (!r.limit) continue;
+    if (r.engaged) I.world->addMultiBodyConstraint(I.motors[static_cast<size_t>(&r - I.ratchets.data())]);
     r.engaged = false, r.stalled = 0;
     r.limit->setMaxAppliedImpulse(kStopImpulse);
     r.limit->setLowerBound(r.lower);
@@ -541,6 +542,10 @@ void SimWorld::step(int steps) {
   for (int s = 0; s < steps; ++s) {
     for (auto& o : I.objects)
       if (o.alive && o.mass > 0 && !o.force_W.isZero()) o.body->applyCentralForce(bt(o.force_W));
+    // A ratcheted joint presses with its motor's full torque (a saturated motor is a constant torque;
+    // applying it directly saves the motor's constraint row).
+    for (size_t qi = 0; qi < I.ratchets.size(); ++qi)
+      if (I.ratchets[qi].engaged) I.hand->addJointTorque(I.q_mb_link[qi], I.ratchets[qi].dir * I.torque_limit[static_cast<Eigen::Index>(qi)]);
     I.world->stepSimulation(dt, 0, dt);
     I.t += dt;
     // Under-actuation: a joint that lags its target while stalled is blocked; the next joint takes over.
@@ -586,6 +591,7 @@ void SimWorld::step(int steps) {
       if (r.engaged) {
         if (lag < 0.0) {
           r.engaged = false;
+          I.world->addMultiBodyConstraint(I.motors[qi]);
           r.limit->setMaxAppliedImpulse(kStopImpulse);
           r.limit->setLowerBound(r.lower);
           r.limit->setUpperBound(r.upper);
@@ -599,6 +605,7 @@ void SimWorld::step(int steps) {
       else r.stalled = 0;
       if (r.stalled * dt < 0.02) continue;
       r.engaged = true;
+      I.world->removeMultiBodyConstraint(I.motors[qi]);
       r.stalled = 0;
       if (options_.backdrive_torque_factor > 0)
         r.limit->setMaxAppliedImpulse(options_.backdrive_torque_factor * I.torque_limit[static_cast<Eigen::Index>(qi)] * dt);

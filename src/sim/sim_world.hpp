@@ -24,14 +24,14 @@
 
 namespace telegrasp {
 
-// Contact and solver settings (docs/sim.md shows how they were chosen): a 2 ms step with 10 solver
+// Contact and solver settings (docs/sim.md shows how they were chosen): a 4 ms step with 15 solver
 // iterations, friction anchors on every hand link and object (Bullet keeps a sticking contact point
 // where it first touched and corrects drift back to it, so a held object does not creep or jitter
 // through the fingers; it still slides once the friction cone is exceeded), no rolling or spinning
 // friction, split impulse for penetration recovery, 0.5 mm collision margins.
 struct SimOptions {
-  double time_step_s = 1.0 / 500.0;   ///< fixed physics step
-  int solver_iterations = 10;
+  double time_step_s = 1.0 / 250.0;   ///< fixed physics step
+  int solver_iterations = 15;
   bool friction_anchors = true;
   Pose X_WB;                          ///< hand base in the world
   Eigen::Vector3d gravity_W = Eigen::Vector3d(0.0, 0.0, -9.81);

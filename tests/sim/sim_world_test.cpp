@@ -167,9 +167,9 @@ TEST(SimRobotiq, AWrappedCylinderIsHeldUnderGravity) {
 }
 
 // No creep, no jitter: over the last second the held can stays within 0.1 mm of where it was and its
-// speed over 20 ms windows stays below 2 mm/s (measured: 0.024 mm and 1.93 mm/s; Bullet's per-step
-// velocity shows single 15 mm/s solver spikes that move it by 0.03 mm). Friction anchors, 2 ms step,
-// 10 iterations; without anchors the can wandered 0.4 mm with 27 mm/s spikes at 1 kHz and 30 iterations.
+// speed over 20 ms windows stays below 2 mm/s (measured at 4 ms / 15 iterations: 0.078 mm and
+// 0.14 mm/s, per-step velocity 0.1 mm/s). Without friction anchors the can wandered 0.4 mm with 27 mm/s
+// spikes at 1 kHz and 30 iterations.
 TEST(SimRobotiq, AWellHeldCylinderDoesNotJitter) {
   const HoldRun r = hold_cylinder();
   EXPECT_LT(r.max_speed_mps, 0.002);
