@@ -69,10 +69,11 @@ target_link_libraries(telegrasp_planning PUBLIC telegrasp::collision PRIVATE tel
 # ---- telegrasp::sim: the Bullet world (hand btMultiBody, objects, hold validation) ----
 add_library(telegrasp_sim
   sim/hold.cpp
+  sim/object_file.cpp
   sim/sim_world.cpp
 )
 add_library(telegrasp::sim ALIAS telegrasp_sim)
-target_link_libraries(telegrasp_sim PUBLIC telegrasp::kinematics telegrasp::intent PRIVATE telegrasp::dep_bullet telegrasp::warnings)
+target_link_libraries(telegrasp_sim PUBLIC telegrasp::kinematics telegrasp::intent PRIVATE telegrasp::dep_bullet telegrasp::warnings urdfdom::urdfdom_model)
 
 # ---- telegrasp: the command line ----
 add_executable(telegrasp

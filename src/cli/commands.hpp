@@ -50,14 +50,13 @@ int cmd_plan(const RobotArgs& robot, const std::optional<std::string>& from_mode
 int cmd_transitions(const RobotArgs& robot, double margin_m, bool json);
 int cmd_intent_eval(int operators, unsigned long long first_seed, const std::string& ranges, bool json);
 
-/// The object of hold / grasp-plan: a primitive (sphere, cylinder, box, disk) or an .obj/.stl file.
+/// The object of hold / grasp-plan: a primitive (sphere, cylinder, box, disk) or an .urdf/.obj/.stl file.
 struct ObjectArgs {
   std::string object;
   std::optional<double> mass;    ///< kg (default 0.2)
   std::optional<double> radius;  ///< m: sphere 0.035, cylinder 0.033, disk 0.05
   std::optional<double> length;  ///< m: cylinder 0.12, disk 0.015
   std::optional<std::string> size;  ///< box x,y,z in m (default 0.05 each)
-  std::optional<double> scale;   ///< mesh file units → m (default 1)
 };
 int cmd_hold(const RobotArgs& robot, const ObjectArgs& object, const std::string& grasp, bool json);
 

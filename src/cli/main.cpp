@@ -45,15 +45,15 @@ int main(int argc, char** argv) {
       "Exits 0 whenever the evaluation ran, held or not (docs/sim.md)");
   add_robot_options(hold, hold_robot);
   hold->add_option("--object", hold_object.object,
-                   "sphere | cylinder | box | disk (size options below), or an .obj/.stl mesh file (its convex hull)")
+                   "sphere | cylinder | box | disk (size options below), or an object .urdf (e.g. the YCB URDFs), .obj or .stl "
+                   "file (each OBJ o-group / mesh part one convex piece; frame and mass as in the file)")
       ->required();
   hold->add_option("--grasp", hold_grasp, "Grasp, snake_case (power_sphere, medium_wrap, palmar_pinch, ...; seed 001 Table 1)")
       ->required();
-  hold->add_option("--mass", hold_object.mass, "Object mass in kg (default 0.2)");
+  hold->add_option("--mass", hold_object.mass, "Object mass in kg (default: the URDF's; primitives 0.2, OBJ/STL 0.1)");
   hold->add_option("--radius", hold_object.radius, "Sphere/cylinder/disk radius in m (defaults 0.035/0.033/0.05)");
   hold->add_option("--length", hold_object.length, "Cylinder/disk length in m (defaults 0.12/0.015)");
   hold->add_option("--size", hold_object.size, "Box edges x,y,z in m (default 0.05,0.05,0.05)");
-  hold->add_option("--scale", hold_object.scale, "Mesh file units to m (default 1)");
   hold->add_flag("--json", json, "Print only a JSON document on stdout");
 
   telegrasp::cli::RobotArgs fk_robot;

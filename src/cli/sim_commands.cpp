@@ -6,6 +6,7 @@
 #include "cli/commands.hpp"
 #include "model/loader.hpp"
 #include "sim/hold.hpp"
+#include "sim/object_file.hpp"
 
 namespace telegrasp::cli {
 namespace {
@@ -41,20 +42,14 @@ SimObject make_cli_object(const ObjectArgs& o) {
   const std::filesystem::path path(name);
   std::string ext = path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".obj" || ext == ".stl") {
+  if (ext == ".urdf" || ext == ".obj" || ext == ".stl") {
     if (!std::filesystem::exists(path)) throw InputError("--object: no file '" + name + "'");
-    // One convex piece: the hull of every vertex of the file (concave objects are filled in).
-    CollisionShape s;
-    s.kind = CollisionShape::Kind::kMesh;
-    const double scale = positive(o.scale, 1.0, "--scale", 1000.0);
-    load_mesh_file(path, Eigen::Vector3d::Constant(scale), s.vertices_S, s.triangles);
-    SimObject obj;
-    obj.name = path.stem().string();
-    obj.mass_kg = mass;
-    obj.pieces.push_back(std::move(s));
+    // The file's mass unless --mass is given (OBJ/STL: 0.1 kg).
+    SimObject obj = load_object_file(path, o.mass ? std::optional<double>(mass) : std::nullopt);
+    if (!(obj.mass_kg > 0.0)) throw InputError("--object: '" + name + "' is static (mass 0); give --mass to hold it");
     return obj;
   }
-  throw InputError("--object: expected sphere, cylinder, box, disk or an .obj/.stl file, got '" + name + "'");
+  throw InputError("--object: expected sphere, cylinder, box, disk or an .urdf/.obj/.stl file, got '" + name + "'");
 }
 
 int cmd_hold(const RobotArgs& r, const ObjectArgs& obj, const std::string& grasp, bool as_json) {

@@ -39,6 +39,16 @@ std::vector<std::string> bundled_robot_names();
 HandModel load_robot(const std::string& robot, const std::optional<std::filesystem::path>& actuation_file,
                      LoadOptions options = {});
 
+/// One mesh of a file (an OBJ `o` group, an STL solid, a COLLADA geometry), in the file's frame.
+struct MeshPart {
+  std::string name;
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> triangles;
+};
+/// The meshes of a file (assimp), each on its own, node transforms applied, times `scale`. Throws
+/// ModelError when the file cannot be read, holds no triangles or has a non-finite vertex.
+std::vector<MeshPart> load_mesh_parts(const std::filesystem::path& path, const Eigen::Vector3d& scale);
+
 /// Loads the triangles of a mesh file (assimp), in the file's own units times `scale`.
 /// Throws ModelError when the file cannot be read or holds no triangles.
 void load_mesh_file(const std::filesystem::path& path, const Eigen::Vector3d& scale,

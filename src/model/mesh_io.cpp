@@ -10,8 +10,7 @@
 
 namespace telegrasp {
 
-void load_mesh_file(const std::filesystem::path& path, const Eigen::Vector3d& scale,
-                    std::vector<Eigen::Vector3d>& vertices, std::vector<std::array<int, 3>>& triangles) {
+std::vector<MeshPart> load_mesh_parts(const std::filesystem::path& path, const Eigen::Vector3d& scale) {
   Assimp::Importer importer;
   // Keep COLLADA's <unit> scaling (metres) but not its Y-up → Z-up conversion: URDF tools use the file's axes.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
@@ -19,30 +18,42 @@ void load_mesh_file(const std::filesystem::path& path, const Eigen::Vector3d& sc
                                                               aiProcess_SortByPType);
   if (!scene || !scene->mRootNode)
     throw ModelError(path.string() + ": cannot read mesh: " + importer.GetErrorString());
-  vertices.clear();
-  triangles.clear();
+  std::vector<MeshPart> parts;
   std::function<void(const aiNode*, const aiMatrix4x4&)> walk = [&](const aiNode* node, const aiMatrix4x4& parent) {
     const aiMatrix4x4 T = parent * node->mTransformation;
     for (unsigned mi = 0; mi < node->mNumMeshes; ++mi) {
       const aiMesh* mesh = scene->mMeshes[node->mMeshes[mi]];
-      const int base = static_cast<int>(vertices.size());
+      MeshPart part;
+      part.name = mesh->mName.length > 0 ? std::string(mesh->mName.C_Str()) : std::string(node->mName.C_Str());
       for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
         const aiVector3D w = T * mesh->mVertices[v];
-        vertices.emplace_back(scale.x() * w.x, scale.y() * w.y, scale.z() * w.z);
+        part.vertices.emplace_back(scale.x() * w.x, scale.y() * w.y, scale.z() * w.z);
       }
       for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
         const aiFace& face = mesh->mFaces[f];
         if (face.mNumIndices != 3) continue;
-        triangles.push_back({base + static_cast<int>(face.mIndices[0]), base + static_cast<int>(face.mIndices[1]),
-                             base + static_cast<int>(face.mIndices[2])});
+        part.triangles.push_back({static_cast<int>(face.mIndices[0]), static_cast<int>(face.mIndices[1]), static_cast<int>(face.mIndices[2])});
       }
+      for (const auto& v : part.vertices)
+        if (!v.allFinite()) throw ModelError(path.string() + ": mesh part '" + part.name + "' has a non-finite vertex");
+      if (!part.triangles.empty()) parts.push_back(std::move(part));
     }
     for (unsigned c = 0; c < node->mNumChildren; ++c) walk(node->mChildren[c], T);
   };
   walk(scene->mRootNode, aiMatrix4x4());
-  if (triangles.empty()) throw ModelError(path.string() + ": mesh holds no triangles");
-  for (const auto& v : vertices)
-    if (!v.allFinite()) throw ModelError(path.string() + ": mesh has a non-finite vertex");
+  if (parts.empty()) throw ModelError(path.string() + ": mesh holds no triangles");
+  return parts;
+}
+
+void load_mesh_file(const std::filesystem::path& path, const Eigen::Vector3d& scale,
+                    std::vector<Eigen::Vector3d>& vertices, std::vector<std::array<int, 3>>& triangles) {
+  vertices.clear();
+  triangles.clear();
+  for (const MeshPart& part : load_mesh_parts(path, scale)) {
+    const int base = static_cast<int>(vertices.size());
+    vertices.insert(vertices.end(), part.vertices.begin(), part.vertices.end());
+    for (const auto& t : part.triangles) triangles.push_back({base + t[0], base + t[1], base + t[2]});
+  }
 }
 
 }  // namespace telegrasp
