@@ -71,6 +71,7 @@ add_library(telegrasp_sim
   sim/hold.cpp
   sim/object_file.cpp
   sim/sim_world.cpp
+  sim/tactile.cpp
 )
 add_library(telegrasp::sim ALIAS telegrasp_sim)
 target_link_libraries(telegrasp_sim PUBLIC telegrasp::kinematics telegrasp::intent PRIVATE telegrasp::dep_bullet telegrasp::warnings urdfdom::urdfdom_model)

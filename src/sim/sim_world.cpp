@@ -424,6 +424,12 @@ void SimWorld::set_object_force(int id, const Eigen::Vector3d& f_W) {
   impl_->live(id).force_W = f_W.allFinite() ? f_W : Eigen::Vector3d::Zero();
 }
 
+void SimWorld::set_object_guide(int id, bool x, bool y, bool z, bool rotate) {
+  auto& o = impl_->live(id);
+  o.body->setLinearFactor(btVector3(x ? 1 : 0, y ? 1 : 0, z ? 1 : 0));
+  o.body->setAngularFactor(rotate ? 1.0 : 0.0);
+}
+
 double SimWorld::object_mass(int id) const { return impl_->live(id).mass; }
 
 void SimWorld::set_object_mass(int id, double mass_kg) {

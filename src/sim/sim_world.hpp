@@ -89,6 +89,9 @@ class SimWorld {
   void set_object_pose(int id, const Pose& X_WO);  ///< also zeroes its velocity
   /// A force on the object's centre of mass for the next steps (until changed), in W (N).
   void set_object_force(int id, const Eigen::Vector3d& f_W);
+  /// A fixture for tests and calibration: the object may only translate along the world axes flagged
+  /// and turn only when rotate (a plunger in a guide). All true: free (the default).
+  void set_object_guide(int id, bool x, bool y, bool z, bool rotate);
   double object_mass(int id) const;
   void set_object_mass(int id, double mass_kg);
 
