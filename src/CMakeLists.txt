@@ -70,6 +70,7 @@ target_link_libraries(telegrasp_planning PUBLIC telegrasp::collision PRIVATE tel
 add_library(telegrasp_sim
   sim/hold.cpp
   sim/object_file.cpp
+  sim/sim_driver.cpp
   sim/sim_world.cpp
   sim/tactile.cpp
 )

@@ -1,0 +1,154 @@
+#include "sim/sim_driver.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "kinematics/kinematics.hpp"
+
+namespace telegrasp {
+
+SimHandDriver::SimHandDriver(const HandModel& model, const SimOptions& sim, const SimDriverOptions& options)
+    : model_(&model), options_(options), world_(std::make_unique<SimWorld>(model, sim)), tactile_(model, options.tactile) {
+  if (!(options.rate_hz > 0) || !(options.real_time_factor >= 0) || !std::isfinite(options.real_time_factor))
+    throw ModelError("sim driver options: rate_hz must be > 0 and real_time_factor >= 0");
+  const int na = model.num_actuators(), nq = model.num_q(), nf = model.num_fingertips();
+  command_ = model.home_actuators();
+  for (HandDriverState* s : {&published_, &back_}) {
+    s->actuators = Eigen::VectorXd::Zero(na);
+    s->q = Eigen::VectorXd::Zero(nq);
+    s->tactile_raw.assign(static_cast<size_t>(nf), {0, 0, 0, 0});
+  }
+  q_scratch_ = Eigen::VectorXd::Zero(nq);
+  qd_scratch_ = Eigen::VectorXd::Zero(nq);
+}
+
+SimHandDriver::~SimHandDriver() { stop(); }
+
+SimWorld& SimHandDriver::world() {
+  if (running_) throw DriverError(name() + ": the world can only be set up before start()");
+  return *world_;
+}
+
+void SimHandDriver::start() {
+  if (running_) return;
+  running_ = true;
+  thread_ = std::thread([this] { run(); });
+}
+
+void SimHandDriver::stop() noexcept {
+  running_ = false;
+  if (thread_.joinable()) thread_.join();
+}
+
+void SimHandDriver::command(const Eigen::Ref<const Eigen::VectorXd>& a) noexcept {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (a.size() != command_.size()) {
+    if (faults_.size() < 16)
+      faults_.push_back("command refused: " + std::to_string(a.size()) + " actuator values, expected " + std::to_string(command_.size()));
+    return;
+  }
+  for (int i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(a[i])) continue;  // keeps the previous value
+    const Actuator& act = model_->actuators[static_cast<size_t>(i)];
+    command_[i] = std::clamp(a[i], act.min, act.max);
+  }
+  has_command_ = true;
+}
+
+bool SimHandDriver::read_state(HandDriverState& out) noexcept {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (published_.seq == 0) return false;
+  out.t_s = published_.t_s;
+  out.seq = published_.seq;
+  out.actuators = published_.actuators;  // no allocation once out has the sizes
+  out.q = published_.q;
+  if (out.tactile_raw.size() != published_.tactile_raw.size()) out.tactile_raw = published_.tactile_raw;
+  else std::copy(published_.tactile_raw.begin(), published_.tactile_raw.end(), out.tactile_raw.begin());
+  out.tactile_seq = published_.tactile_seq;
+  out.tactile_t_s = published_.tactile_t_s;
+  out.ready = published_.ready;
+  out.fault = !faults_.empty();
+  return true;
+}
+
+std::vector<std::string> SimHandDriver::faults() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return faults_;
+}
+
+void SimHandDriver::measure(HandDriverState& s) {
+  const HandModel& m = *model_;
+  world_->joint_state(q_scratch_, qd_scratch_);
+  s.q = q_scratch_;
+  // Each actuator: the value whose free-motion joint positions are nearest (least squares) to the
+  // measured ones of the joints it drives — a grid of 128 steps, then a ternary refinement.
+  for (int ai = 0; ai < m.num_actuators(); ++ai) {
+    const Actuator& act = m.actuators[static_cast<size_t>(ai)];
+    auto cost = [&](double av) {
+      double e = 0.0;
+      for (int qi = 0; qi < m.num_q(); ++qi) {
+        const Coupling& c = m.couplings[static_cast<size_t>(qi)];
+        if (c.actuator != ai) continue;
+        const double r = evaluate_coupling(c, m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])], av, nullptr) - q_scratch_[qi];
+        e += r * r;
+      }
+      return e;
+    };
+    double best = act.home, best_e = cost(act.home);
+    const int n = 128;
+    for (int k = 0; k <= n; ++k) {
+      const double av = act.min + (act.max - act.min) * k / n;
+      const double e = cost(av);
+      if (e < best_e) best_e = e, best = av;
+    }
+    double lo = std::max(act.min, best - (act.max - act.min) / n), hi = std::min(act.max, best + (act.max - act.min) / n);
+    for (int it = 0; it < 40; ++it) {
+      const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
+      if (cost(m1) <= cost(m2)) hi = m2;
+      else lo = m1;
+    }
+    s.actuators[ai] = std::clamp(0.5 * (lo + hi), act.min, act.max);
+  }
+  const TactileFrame& tf = tactile_.frame();
+  std::copy(tf.raw.begin(), tf.raw.end(), s.tactile_raw.begin());
+  s.tactile_seq = tf.seq;
+  s.tactile_t_s = tf.t;
+  s.t_s = world_->time_s();
+  s.ready = true;
+}
+
+void SimHandDriver::run() {
+  using clock = std::chrono::steady_clock;
+  const double dt = world_->options().time_step_s;
+  const double period = 1.0 / options_.rate_hz;
+  Eigen::VectorXd a = command_;
+  auto next = clock::now();
+  double next_pub = 0.0;
+  std::uint64_t seq = 0;
+  while (running_) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (has_command_) a = command_, has_command_ = false;
+    }
+    world_->command(a);
+    world_->step();
+    tactile_.update(*world_);
+    if (world_->time_s() >= next_pub - 1e-9) {
+      // On schedule on average (a state can only come at a physics step: 4 ms steps at 100 Hz give
+      // 8 and 12 ms intervals).
+      next_pub = std::max(next_pub + period, world_->time_s());
+      measure(back_);
+      back_.seq = ++seq;
+      std::lock_guard<std::mutex> lock(mutex_);
+      std::swap(published_, back_);
+    }
+    if (options_.real_time_factor > 0) {
+      next += std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(dt / options_.real_time_factor));
+      const auto now = clock::now();
+      if (now - next > std::chrono::milliseconds(100)) next = now;  // fell behind: do not try to catch up
+      std::this_thread::sleep_until(next);
+    }
+  }
+}
+
+}  // namespace telegrasp

@@ -1,0 +1,63 @@
+// The simulated gripper: the Bullet world behind the HandDriver interface (issue 5), the embedded
+// default "hardware" of the main job. Its thread steps the world in real time (or faster, for tests
+// and offline runs), takes the latest actuator command at every physics step, publishes the state at
+// the device's rate and the TakkTile cells at theirs (60 Hz).
+//
+// Measured actuator positions: for each actuator, the value whose free-motion joint positions are
+// nearest (least squares) to the measured positions of the joints it drives. A Robotiq finger stopped
+// by an object therefore reads below its command, as the real gripper's position echo does.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "driver/hand_driver.hpp"
+#include "sim/sim_world.hpp"
+#include "sim/tactile.hpp"
+
+namespace telegrasp {
+
+struct SimDriverOptions {
+  double rate_hz = 100.0;          ///< state publication rate (the Robotiq over Modbus TCP: 100 Hz)
+  double real_time_factor = 1.0;   ///< simulated s per wall s; 0: as fast as the machine steps
+  TactileOptions tactile;
+};
+
+class SimHandDriver final : public HandDriver {
+ public:
+  /// Throws ModelError for a non-positive rate or a negative real-time factor.
+  SimHandDriver(const HandModel& model, const SimOptions& sim = {}, const SimDriverOptions& options = {});
+  ~SimHandDriver() override;
+
+  /// The world, for set-up before start() (objects, table, gravity). Throws DriverError once started.
+  SimWorld& world();
+
+  std::string name() const override { return "sim:" + model_->name; }
+  double rate_hz() const override { return options_.rate_hz; }
+  void start() override;
+  void command(const Eigen::Ref<const Eigen::VectorXd>& a) noexcept override;
+  bool read_state(HandDriverState& out) noexcept override;
+  std::vector<std::string> faults() const override;
+  void stop() noexcept override;
+
+ private:
+  void run();
+  void measure(HandDriverState& s);
+
+  const HandModel* model_;
+  SimDriverOptions options_;
+  std::unique_ptr<SimWorld> world_;
+  TactileSim tactile_;
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+  mutable std::mutex mutex_;  // guards command_, has_command_, published_, faults_
+  Eigen::VectorXd command_;
+  bool has_command_ = false;
+  HandDriverState published_, back_;
+  std::vector<std::string> faults_;
+  Eigen::VectorXd q_scratch_, qd_scratch_;
+};
+
+}  // namespace telegrasp
