@@ -169,6 +169,42 @@ struct SimWorld::Impl {
   std::vector<Ratchet> ratchets;  // per q index (limit null: not ratcheted)
 };
 
+namespace {
+// The hand–object (and object–object) contact points of the dispatcher's manifolds, nearer than 0.5 mm;
+// normal forces from the last solve (impulse / dt), or 0 when dt is 0 (detection without a step).
+void collect_contacts(SimWorld::Impl& I, double dt) {
+  I.contacts.clear();
+  const int nm = I.dispatcher.getNumManifolds();
+  for (int k = 0; k < nm; ++k) {
+    const btPersistentManifold* pm = I.dispatcher.getManifoldByIndexInternal(k);
+    const btCollisionObject* A = pm->getBody0();
+    const btCollisionObject* B = pm->getBody1();
+    auto link_of = [](const btCollisionObject* o) {
+      const auto* lc = btMultiBodyLinkCollider::upcast(o);
+      return lc ? lc->m_link + 1 : -1;
+    };
+    auto object_of = [](const btCollisionObject* o) {
+      return btRigidBody::upcast(o) ? o->getUserIndex() : -1;
+    };
+    const int la = link_of(A), lb = link_of(B), oa = object_of(A), ob = object_of(B);
+    for (int c = 0; c < pm->getNumContacts(); ++c) {
+      const btManifoldPoint& p = pm->getContactPoint(c);
+      if (p.getDistance() > 0.0005) continue;
+      SimContact sc;
+      if (la >= 0 && ob >= 0) {
+        sc.link = la, sc.object = ob, sc.p_W = eig(p.getPositionWorldOnB()), sc.n_W = -eig(p.m_normalWorldOnB);
+      } else if (lb >= 0 && oa >= 0) {
+        sc.link = lb, sc.object = oa, sc.p_W = eig(p.getPositionWorldOnA()), sc.n_W = eig(p.m_normalWorldOnB);
+      } else {
+        sc.link = -1, sc.object = oa >= 0 ? oa : ob, sc.p_W = eig(p.getPositionWorldOnB()), sc.n_W = eig(p.m_normalWorldOnB);
+      }
+      sc.normal_force_n = dt > 0 ? p.getAppliedImpulse() / dt : 0.0;
+      I.contacts.push_back(sc);
+    }
+  }
+}
+}  // namespace
+
 SimWorld::SimWorld(const HandModel& model, const SimOptions& options)
     : model_(&model), options_(options), impl_(std::make_unique<Impl>()) {
   Impl& I = *impl_;
@@ -621,36 +657,13 @@ void SimWorld::step(int steps) {
     for (auto& o : I.objects)
       if (o.alive) o.body->clearForces();
   }
-  // Contacts of the last step.
-  I.contacts.clear();
-  const int nm = I.dispatcher.getNumManifolds();
-  for (int k = 0; k < nm; ++k) {
-    const btPersistentManifold* pm = I.dispatcher.getManifoldByIndexInternal(k);
-    const btCollisionObject* A = pm->getBody0();
-    const btCollisionObject* B = pm->getBody1();
-    auto link_of = [](const btCollisionObject* o) {
-      const auto* lc = btMultiBodyLinkCollider::upcast(o);
-      return lc ? lc->m_link + 1 : -1;
-    };
-    auto object_of = [](const btCollisionObject* o) {
-      return btRigidBody::upcast(o) ? o->getUserIndex() : -1;
-    };
-    const int la = link_of(A), lb = link_of(B), oa = object_of(A), ob = object_of(B);
-    for (int c = 0; c < pm->getNumContacts(); ++c) {
-      const btManifoldPoint& p = pm->getContactPoint(c);
-      if (p.getDistance() > 0.0005) continue;
-      SimContact sc;
-      if (la >= 0 && ob >= 0) {
-        sc.link = la, sc.object = ob, sc.p_W = eig(p.getPositionWorldOnB()), sc.n_W = -eig(p.m_normalWorldOnB);
-      } else if (lb >= 0 && oa >= 0) {
-        sc.link = lb, sc.object = oa, sc.p_W = eig(p.getPositionWorldOnA()), sc.n_W = eig(p.m_normalWorldOnB);
-      } else {
-        sc.link = -1, sc.object = oa >= 0 ? oa : ob, sc.p_W = eig(p.getPositionWorldOnB()), sc.n_W = eig(p.m_normalWorldOnB);
-      }
-      sc.normal_force_n = p.getAppliedImpulse() / dt;
-      I.contacts.push_back(sc);
-    }
-  }
+  collect_contacts(I, dt);
+}
+
+const std::vector<SimContact>& SimWorld::detect_contacts() {
+  impl_->world->performDiscreteCollisionDetection();
+  collect_contacts(*impl_, 0.0);
+  return impl_->contacts;
 }
 
 double SimWorld::time_s() const { return impl_->t; }

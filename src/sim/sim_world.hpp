@@ -113,6 +113,9 @@ class SimWorld {
   /// Runs collision detection at the current state (no dynamics): does the object overlap a hand link
   /// (penetration deeper than depth_m)?
   bool object_touches_hand(int id, double depth_m = 0.0);
+  /// Collision detection at the current state without a step (kinematic use: grasp planning closes
+  /// fingers with reset_hand and asks where they touch); the contacts carry no forces.
+  const std::vector<SimContact>& detect_contacts();
   /// Contacts of the last step between the hand and objects (and between objects).
   const std::vector<SimContact>& contacts() const;
   /// Largest joint torque the motor of q index i may apply (N·m or N).
@@ -121,8 +124,10 @@ class SimWorld {
   const HandModel& model() const { return *model_; }
   const SimOptions& options() const { return options_; }
 
+ public:
+  struct Impl;  // Bullet state (sim_world.cpp)
+
  private:
-  struct Impl;
   const HandModel* model_;
   SimOptions options_;
   std::unique_ptr<Impl> impl_;
