@@ -35,6 +35,7 @@ find_package(ompl REQUIRED)
 find_library(TELEGRASP_OMPL_LIBRARY NAMES ompl REQUIRED)
 # Bullet: CMake's own FindBullet module (Bullet's CONFIG file is broken on Debian).
 find_package(Bullet REQUIRED MODULE)
+find_package(Qhull REQUIRED)  # Debian libqhull-dev: the reentrant C library Qhull::qhull_r
 
 # Interface targets for the heavy geometry/planning/physics libraries, used by later stages.
 add_library(telegrasp_dep_fcl INTERFACE)

@@ -12,6 +12,7 @@ packages=(
   libfcl-dev libccd-dev liboctomap-dev                     # collision (FCL 0.7 + libccd)
   libompl-dev                        # motion planning (OMPL 1.5)
   libbullet-dev                      # physics (Bullet 3.24)
+  libqhull-dev                       # convex hulls for the grasp-quality metric (qhull 2020.2)
   libgtest-dev libgmock-dev libbenchmark-dev               # tests and benchmarks
 )
 

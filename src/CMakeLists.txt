@@ -68,6 +68,7 @@ target_link_libraries(telegrasp_planning PUBLIC telegrasp::collision PRIVATE tel
 
 # ---- telegrasp::sim: the Bullet world (hand btMultiBody, objects, hold validation) ----
 add_library(telegrasp_sim
+  sim/grasp_quality.cpp
   sim/hold.cpp
   sim/object_file.cpp
   sim/sim_driver.cpp
@@ -75,7 +76,7 @@ add_library(telegrasp_sim
   sim/tactile.cpp
 )
 add_library(telegrasp::sim ALIAS telegrasp_sim)
-target_link_libraries(telegrasp_sim PUBLIC telegrasp::kinematics telegrasp::intent PRIVATE telegrasp::dep_bullet telegrasp::warnings urdfdom::urdfdom_model)
+target_link_libraries(telegrasp_sim PUBLIC telegrasp::kinematics telegrasp::intent PRIVATE telegrasp::dep_bullet telegrasp::warnings urdfdom::urdfdom_model Qhull::qhull_r)
 
 # ---- telegrasp: the command line ----
 add_executable(telegrasp
