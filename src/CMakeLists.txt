@@ -68,6 +68,7 @@ target_link_libraries(telegrasp_planning PUBLIC telegrasp::collision PRIVATE tel
 
 # ---- telegrasp::sim: the Bullet world (hand btMultiBody, objects, hold validation) ----
 add_library(telegrasp_sim
+  sim/grasp_planner.cpp
   sim/grasp_quality.cpp
   sim/hold.cpp
   sim/object_file.cpp

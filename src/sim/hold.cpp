@@ -177,18 +177,32 @@ HoldCase make_hold_case(const HandModel& m, const std::string& grasp, const SimO
   sim.reset_hand(c.a_open);
   const Pose start = c.X_HO;
   const int id = sim.add_object(c.object, start);
-  int best_k = 1 << 30;
+  // Coarse to fine: 1 cm steps find the first clear placement, then 2 mm steps back from it find the
+  // nearest (a placement between two clear ones is taken as clear).
+  auto touches = [&](double along_m, double shift) {
+    Pose X = start;
+    X.p += along_m * n + shift * z;
+    sim.set_object_pose(id, X);
+    return sim.object_touches_hand(id);
+  };
+  double best = 1e9;
   for (double shift : {0.0, 0.01, -0.01, 0.02, -0.02, 0.03, -0.03}) {
-    for (int k = 0; k < 100 && k < best_k; ++k) {
-      Pose X = start;
-      X.p += k * clear * n + shift * z;
-      sim.set_object_pose(id, X);
-      if (!sim.object_touches_hand(id)) {
-        X.p += clear * n;  // 2 mm clear
-        best_k = k;
-        c.X_HO = X;
+    double coarse = -1.0;
+    for (double s = 0.0; s <= 0.2 + 1e-9 && s < best; s += 0.01)
+      if (!touches(s, shift)) {
+        coarse = s;
         break;
       }
+    if (coarse < 0.0) continue;
+    double fine = coarse;
+    for (double s = coarse - clear; s > coarse - 0.01 + 1e-9 && s >= 0.0; s -= clear) {
+      if (touches(s, shift)) break;
+      fine = s;
+    }
+    if (fine < best) {
+      best = fine;
+      c.X_HO = start;
+      c.X_HO.p += (fine + clear) * n + shift * z;  // 2 mm clear
     }
   }
   return c;
