@@ -8,7 +8,9 @@
 
 #include "latency.hpp"
 #include "model/loader.hpp"
+#include "sim/grasp_planner.hpp"
 #include "sim/hold.hpp"
+#include "sim/object_file.hpp"
 #include "sim/sim_world.hpp"
 
 namespace telegrasp {
@@ -88,6 +90,34 @@ void BM_HoldMesh(benchmark::State& state) {
   state.counters["contacts"] = static_cast<double>(sim.contacts().size());
 }
 BENCHMARK(BM_HoldMesh)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+// Grasp planning per object (issue 5 target: 100 candidates scored and the top 5 validated in Bullet
+// within 2 s): a can (primitive) and the YCB mustard bottle (4 convex pieces, skipped without ../shared).
+void BM_GraspPlan(benchmark::State& state, bool ycb) {
+  const HandModel& m = robotiq();
+  SimObject o = make_cylinder("can", 0.033, 0.12, 0.3);
+  if (ycb) {
+    const std::filesystem::path urdf = std::filesystem::path(TELEGRASP_BENCH_SHARED_DIR) /
+                                       "reference/objects/eleramp_pybullet-object-models/pybullet_object_models/ycb_objects/YcbMustardBottle/model.urdf";
+    if (!std::filesystem::exists(urdf)) {
+      state.SkipWithError("../shared/reference/objects is absent");
+      return;
+    }
+    o = load_object_file(urdf);
+  }
+  Latency lat;
+  double scoring = 0.0, validation = 0.0;
+  int found = 0;
+  timed(state, lat, [&] {
+    const GraspPlan p = plan_grasp(m, o);
+    scoring += p.scoring_wall_s, validation += p.validation_wall_s, found += p.found;
+  });
+  state.counters["scoring_s"] = scoring / static_cast<double>(state.iterations());
+  state.counters["validation_s"] = validation / static_cast<double>(state.iterations());
+  state.counters["found"] = found;
+}
+BENCHMARK_CAPTURE(BM_GraspPlan, can, false)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK_CAPTURE(BM_GraspPlan, ycb_mustard, true)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace
 }  // namespace telegrasp

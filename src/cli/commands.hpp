@@ -59,5 +59,6 @@ struct ObjectArgs {
   std::optional<std::string> size;  ///< box x,y,z in m (default 0.05 each)
 };
 int cmd_hold(const RobotArgs& robot, const ObjectArgs& object, const std::string& grasp, bool json);
+int cmd_grasp_plan(const RobotArgs& robot, const ObjectArgs& object, int candidates, int validate, bool json);
 
 }  // namespace telegrasp::cli

@@ -56,6 +56,24 @@ int main(int argc, char** argv) {
   hold->add_option("--size", hold_object.size, "Box edges x,y,z in m (default 0.05,0.05,0.05)");
   hold->add_flag("--json", json, "Print only a JSON document on stdout");
 
+  telegrasp::cli::RobotArgs gp_robot;
+  telegrasp::cli::ObjectArgs gp_object;
+  int gp_candidates = 100, gp_validate = 5;
+  auto* gp = app.add_subcommand(
+      "grasp-plan",
+      "Grasp planning: taxonomy grasps for the object's shape class, sampled placements scored by a kinematic\n"
+      "closing and the Ferrari-Canny epsilon (qhull), the best per grasp validated by the Bullet hold test.\n"
+      "Prints the best grasp: mode, hand pose in the object frame (X_OH), actuator targets, scores");
+  add_robot_options(gp, gp_robot);
+  gp->add_option("--object", gp_object.object, "sphere | cylinder | box | disk, or an object .urdf/.obj/.stl file")->required();
+  gp->add_option("--mass", gp_object.mass, "Object mass in kg (default: the URDF's; primitives 0.2, OBJ/STL 0.1)");
+  gp->add_option("--radius", gp_object.radius, "Sphere/cylinder/disk radius in m");
+  gp->add_option("--length", gp_object.length, "Cylinder/disk length in m");
+  gp->add_option("--size", gp_object.size, "Box edges x,y,z in m");
+  gp->add_option("--candidates", gp_candidates, "Placements to score (default 100)");
+  gp->add_option("--validate", gp_validate, "Candidates validated in Bullet (default 5)");
+  gp->add_flag("--json", json, "Print only a JSON document on stdout");
+
   telegrasp::cli::RobotArgs fk_robot;
   std::optional<std::string> fk_actuators, fk_joints;
   auto* fk = app.add_subcommand("fk", "Forward kinematics: every link frame and fingertip in the base link frame");
@@ -216,6 +234,7 @@ int main(int argc, char** argv) {
     if (robots->parsed()) return telegrasp::cli::cmd_robots(json);
     if (fk->parsed()) return telegrasp::cli::cmd_fk(fk_robot, fk_actuators, fk_joints, json);
     if (ik->parsed()) return telegrasp::cli::cmd_ik(ik_robot, ik_tips, ik_mode, ik_seed, ik_tol, json);
+    if (gp->parsed()) return telegrasp::cli::cmd_grasp_plan(gp_robot, gp_object, gp_candidates, gp_validate, json);
     if (hold->parsed()) return telegrasp::cli::cmd_hold(hold_robot, hold_object, hold_grasp, json);
     if (check->parsed()) return telegrasp::cli::cmd_check(chk_robot, chk_act, chk_joints, chk_margin, chk_list, json);
     if (plan->parsed()) {

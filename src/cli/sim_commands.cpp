@@ -1,10 +1,13 @@
 // hold: the Bullet hold validation from the command line.
+#include <Eigen/Geometry>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_support.hpp"
 #include "cli/commands.hpp"
+#include "intent/grasp_taxonomy.hpp"
 #include "model/loader.hpp"
+#include "sim/grasp_planner.hpp"
 #include "sim/hold.hpp"
 #include "sim/object_file.hpp"
 
@@ -90,6 +93,77 @@ int cmd_hold(const RobotArgs& r, const ObjectArgs& obj, const std::string& grasp
       for (const HoldPhase& p : rep.phases)
         std::cout << "  " << p.name << ": slip " << p.slip_m * 1e3 << " mm, rotation " << p.rotation_rad * 180.0 / M_PI << " deg\n";
       std::cout << "  simulated " << rep.sim_time_s << " s in " << rep.wall_time_s << " s wall\n";
+    }
+    return 0;
+  });
+}
+
+namespace {
+json pose_json(const Pose& X) {
+  const Eigen::Quaterniond q(X.R);
+  return {{"position_m", {X.p.x(), X.p.y(), X.p.z()}}, {"quaternion_wxyz", {q.w(), q.x(), q.y(), q.z()}}};
+}
+json vec_json(const Eigen::VectorXd& v) {
+  json a = json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+}  // namespace
+
+int cmd_grasp_plan(const RobotArgs& r, const ObjectArgs& obj, int candidates, int validate, bool as_json) {
+  return run_guarded([&] {
+    if (candidates < 1 || candidates > 10000) throw InputError("--candidates: expected 1..10000");
+    if (validate < 0 || validate > 100) throw InputError("--validate: expected 0..100");
+    const HandModel m = load_hand(r);
+    const SimObject object = make_cli_object(obj);
+    GraspPlanOptions o;
+    o.candidates = candidates;
+    o.validate = validate;
+    const GraspPlan p = plan_grasp(m, object, o);
+    const GraspDefinition* def = find_grasp(p.best.grasp);
+    json ranked = json::array();
+    for (size_t k = 0; k < p.ranked.size() && k < 10; ++k)
+      ranked.push_back({{"grasp", p.ranked[k].grasp}, {"epsilon", p.ranked[k].epsilon}, {"contacts", p.ranked[k].contacts}});
+    json validated = json::array();
+    for (size_t k = 0; k < p.validated.size(); ++k)
+      validated.push_back({{"grasp", p.ranked[static_cast<size_t>(p.validated_index[k])].grasp},
+                           {"epsilon", p.ranked[static_cast<size_t>(p.validated_index[k])].epsilon},
+                           {"held", p.validated[k].held},
+                           {"slip_m", p.validated[k].slip_m},
+                           {"rotation_rad", p.validated[k].rotation_rad},
+                           {"reason", p.validated[k].reason}});
+    const json out = {{"robot", m.name},
+                      {"object", object.name},
+                      {"shape_class", to_string(p.shape.shape_class)},
+                      {"extents_m", {p.shape.extents_m[0], p.shape.extents_m[1], p.shape.extents_m[2]}},
+                      {"found", p.found},
+                      {"reason", p.reason},
+                      {"grasp", p.best.grasp},
+                      {"mode", def ? to_string(def->mode) : ""},
+                      {"X_OH", pose_json(p.best.X_OH)},
+                      {"actuators_open", vec_json(p.best.hold.a_open)},
+                      {"actuators_close", vec_json(p.best.hold.a_close)},
+                      {"actuators_contact", vec_json(p.best.a_contact)},
+                      {"epsilon", p.best.epsilon},
+                      {"held", p.best_report.held},
+                      {"slip_m", p.best_report.slip_m},
+                      {"rotation_rad", p.best_report.rotation_rad},
+                      {"max_contact_force_n", p.best_report.max_contact_force_n},
+                      {"candidates", p.ranked.size()},
+                      {"top", ranked},
+                      {"validated", validated},
+                      {"scoring_wall_s", p.scoring_wall_s},
+                      {"validation_wall_s", p.validation_wall_s}};
+    if (as_json) {
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << m.name << " on " << object.name << " (" << to_string(p.shape.shape_class) << "): "
+                << (p.found ? "best " + p.best.grasp : "no validated grasp — " + p.reason) << ", epsilon " << p.best.epsilon
+                << (p.found ? ", held in Bullet" : "") << "\n";
+      for (const auto& v : validated)
+        std::cout << "  validated " << v["grasp"].get<std::string>() << ": epsilon " << v["epsilon"].get<double>() << ", "
+                  << (v["held"].get<bool>() ? "held" : "not held (" + v["reason"].get<std::string>() + ")") << "\n";
+      std::cout << "  " << p.ranked.size() << " candidates scored in " << p.scoring_wall_s << " s, validated in " << p.validation_wall_s << " s\n";
     }
     return 0;
   });
