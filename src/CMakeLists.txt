@@ -70,6 +70,7 @@ target_link_libraries(telegrasp_planning PUBLIC telegrasp::collision PRIVATE tel
 add_library(telegrasp_sim
   sim/grasp_planner.cpp
   sim/grasp_quality.cpp
+  sim/grasping_test.cpp
   sim/hold.cpp
   sim/object_file.cpp
   sim/sim_driver.cpp

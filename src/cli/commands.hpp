@@ -60,5 +60,7 @@ struct ObjectArgs {
 };
 int cmd_hold(const RobotArgs& robot, const ObjectArgs& object, const std::string& grasp, bool json);
 int cmd_grasp_plan(const RobotArgs& robot, const ObjectArgs& object, int candidates, int validate, bool json);
+int cmd_taxonomy_test(const std::string& robots, const std::string& output, const std::optional<std::string>& objects_dir, int threads,
+                      bool json);
 
 }  // namespace telegrasp::cli

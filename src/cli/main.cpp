@@ -74,6 +74,20 @@ int main(int argc, char** argv) {
   gp->add_option("--validate", gp_validate, "Candidates validated in Bullet (default 5)");
   gp->add_flag("--json", json, "Print only a JSON document on stdout");
 
+  std::string tt_robots = "robotiq_3f,schunk_svh", tt_output = "taxonomy-test.md";
+  std::optional<std::string> tt_objects;
+  int tt_threads = 2;
+  auto* tt = app.add_subcommand(
+      "taxonomy-test",
+      "The seed's grasping test in Bullet: Cutkosky's test objects (YCB models where ../shared has them,\n"
+      "primitives otherwise) x hands x a power and a precision grasp -> success and payload per grasp and hand,\n"
+      "written as Markdown with the check of the seed's conclusions (docs/sim.md)");
+  tt->add_option("--robots", tt_robots, "Comma-separated bundled hands (default robotiq_3f,schunk_svh)");
+  tt->add_option("--output", tt_output, "Markdown report file (default taxonomy-test.md)");
+  tt->add_option("--objects", tt_objects, "Object models directory (default ../shared/reference/objects when it exists)");
+  tt->add_option("--threads", tt_threads, "Worker threads (default 2)");
+  tt->add_flag("--json", json, "Print the results as JSON instead of the Markdown");
+
   telegrasp::cli::RobotArgs fk_robot;
   std::optional<std::string> fk_actuators, fk_joints;
   auto* fk = app.add_subcommand("fk", "Forward kinematics: every link frame and fingertip in the base link frame");
@@ -234,6 +248,7 @@ int main(int argc, char** argv) {
     if (robots->parsed()) return telegrasp::cli::cmd_robots(json);
     if (fk->parsed()) return telegrasp::cli::cmd_fk(fk_robot, fk_actuators, fk_joints, json);
     if (ik->parsed()) return telegrasp::cli::cmd_ik(ik_robot, ik_tips, ik_mode, ik_seed, ik_tol, json);
+    if (tt->parsed()) return telegrasp::cli::cmd_taxonomy_test(tt_robots, tt_output, tt_objects, tt_threads, json);
     if (gp->parsed()) return telegrasp::cli::cmd_grasp_plan(gp_robot, gp_object, gp_candidates, gp_validate, json);
     if (hold->parsed()) return telegrasp::cli::cmd_hold(hold_robot, hold_object, hold_grasp, json);
     if (check->parsed()) return telegrasp::cli::cmd_check(chk_robot, chk_act, chk_joints, chk_margin, chk_list, json);

@@ -1,5 +1,6 @@
 // hold: the Bullet hold validation from the command line.
 #include <Eigen/Geometry>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -8,6 +9,7 @@
 #include "intent/grasp_taxonomy.hpp"
 #include "model/loader.hpp"
 #include "sim/grasp_planner.hpp"
+#include "sim/grasping_test.hpp"
 #include "sim/hold.hpp"
 #include "sim/object_file.hpp"
 
@@ -164,6 +166,50 @@ int cmd_grasp_plan(const RobotArgs& r, const ObjectArgs& obj, int candidates, in
         std::cout << "  validated " << v["grasp"].get<std::string>() << ": epsilon " << v["epsilon"].get<double>() << ", "
                   << (v["held"].get<bool>() ? "held" : "not held (" + v["reason"].get<std::string>() + ")") << "\n";
       std::cout << "  " << p.ranked.size() << " candidates scored in " << p.scoring_wall_s << " s, validated in " << p.validation_wall_s << " s\n";
+    }
+    return 0;
+  });
+}
+
+int cmd_taxonomy_test(const std::string& robots, const std::string& output, const std::optional<std::string>& objects_dir, int threads,
+                      bool as_json) {
+  return run_guarded([&] {
+    if (threads < 1 || threads > 64) throw InputError("--threads: expected 1..64");
+    std::vector<HandModel> models;
+    for (const std::string& name : split(robots, ',')) {
+      RobotArgs r;
+      r.robot = name;
+      models.push_back(load_hand(r));
+    }
+    if (models.empty()) throw InputError("--robots: expected a comma-separated list of hands");
+    std::vector<const HandModel*> hands;
+    for (const HandModel& m : models) hands.push_back(&m);
+    std::filesystem::path dir;
+    if (objects_dir) {
+      dir = *objects_dir;
+      if (!std::filesystem::is_directory(dir)) throw InputError("--objects: no directory '" + *objects_dir + "'");
+    } else {
+      for (const char* guess : {"../shared/reference/objects", "../../shared/reference/objects"})
+        if (std::filesystem::is_directory(guess)) {
+          dir = guess;
+          break;
+        }
+    }
+    const GraspingReport rep = run_grasping_test(hands, cutkosky_test_objects(dir), threads);
+    const std::string md = rep.markdown();
+    std::ofstream out(output);
+    if (!out) throw InputError("--output: cannot write '" + output + "'");
+    out << md;
+    out.close();
+    if (as_json) {
+      json rows = json::array();
+      for (const GraspingResult& r : rep.results)
+        rows.push_back({{"object", r.object}, {"hand", r.hand}, {"grasp", r.grasp}, {"power", r.power}, {"planned", r.planned},
+                        {"held", r.planned && r.hold.held}, {"max_payload_kg", r.hold.max_payload_kg}, {"payload_at_cap", r.hold.payload_at_cap},
+                        {"max_contact_force_n", r.hold.max_contact_force_n}, {"epsilon", r.epsilon}, {"reason", r.hold.reason}});
+      std::cout << json{{"output", output}, {"objects_dir", dir.string()}, {"results", rows}, {"wall_time_s", rep.wall_s}}.dump(2) << "\n";
+    } else {
+      std::cout << md;
     }
     return 0;
   });

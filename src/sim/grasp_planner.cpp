@@ -141,7 +141,14 @@ GraspPlan plan_grasp(const HandModel& m, const SimObject& object, const GraspPla
   GraspPlan plan;
   plan.shape = classify_object(object);
   const SimObject obj_P = reframed(object, plan.shape.X_OP);
-  const std::vector<std::string> grasps = candidate_grasps(m, plan.shape);
+  std::vector<std::string> grasps = o.grasps.empty() ? candidate_grasps(m, plan.shape) : o.grasps;
+  for (const std::string& g : grasps) {
+    const GraspDefinition* def = find_grasp(g);
+    if (!def) throw ModelError("grasp plan options: unknown grasp '" + g + "'");
+  }
+  // Only the grasps whose mode the hand has.
+  grasps.erase(std::remove_if(grasps.begin(), grasps.end(), [&](const std::string& g) { return m.find_mode(to_string(find_grasp(g)->mode)) < 0; }),
+               grasps.end());
   if (grasps.empty()) {
     plan.reason = "no taxonomy grasp of this hand fits a " + std::string(to_string(plan.shape.shape_class));
     return plan;

@@ -47,6 +47,7 @@ ObjectShape classify_object(const SimObject& object);
 std::vector<std::string> candidate_grasps(const HandModel& model, const ObjectShape& shape);
 
 struct GraspPlanOptions {
+  std::vector<std::string> grasps;  ///< candidate grasps to use instead of the shape class's (empty: by class)
   int candidates = 100;
   int validate = 5;
   unsigned seed = 1;
