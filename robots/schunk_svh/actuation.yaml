@@ -41,9 +41,10 @@ couplings:
   - {joint: right_hand_index_spread,           actuator: Finger_Spread, multiplier: 0.5}
   - {joint: right_hand_ring_spread,            actuator: Finger_Spread, multiplier: 0.5}
 
-# Palm (base frame, m): a point on its centre line below the index/middle knuckles (z 0.11) and its
+# Palm (base frame, m): a point on its centre line just above the index/middle knuckles (z 0.11: power
+# grasps then sit under the proximal phalanges, clear of the opposed thumb) and its
 # outward (palmar) normal; hold validation and grasp planning place objects along it.
-palm: {point: [0.005, 0.0, 0.085], normal: [0, 1, 0]}
+palm: {point: [0.005, 0.0, 0.12], normal: [0, 1, 0]}
 
 # Fingertip frames (not upstream): where a +y ray from the middle of the palm-facing rubber pad of the
 # distal mesh meets its surface; +y is palmar (flexion about +z moves the chain along link +x toward +y).

@@ -193,6 +193,7 @@ GraspPlan plan_grasp(const HandModel& m, const SimObject& object, const GraspPla
     GraspCandidate cand;
     cand.grasp = grasps[s.grasp];
     cand.hold = base;
+    cand.unperturbed = s.off == 0.0 && s.shift == 0.0 && s.turn == 0.0;
     const Eigen::Vector3d n = base.approach_H;
     cand.hold.X_HO.p += s.off * n + s.shift * base.X_HO.R.col(2);
     cand.hold.X_HO.R = about(n, s.turn) * base.X_HO.R;
@@ -259,6 +260,12 @@ GraspPlan plan_grasp(const HandModel& m, const SimObject& object, const GraspPla
       seen.push_back(plan.ranked[k].grasp);
       order.push_back(k);
     }
+  // Then each grasp's unperturbed placement (the hold case's own) if its closing touched with two or
+  // more of fingers/palm, even at epsilon 0: the kinematic closing (each finger frozen at its first
+  // touch) can miss a closure the dynamic closing finds. Then the rest by epsilon.
+  for (size_t k = 0; k < plan.ranked.size(); ++k)
+    if (plan.ranked[k].unperturbed && plan.ranked[k].touching_groups >= 2 && std::find(order.begin(), order.end(), k) == order.end())
+      order.push_back(k);
   for (size_t k = 0; k < plan.ranked.size(); ++k)
     if (plan.ranked[k].epsilon > 0 && std::find(order.begin(), order.end(), k) == order.end()) order.push_back(k);
   if (static_cast<int>(order.size()) > o.validate) order.resize(static_cast<size_t>(o.validate));

@@ -18,7 +18,9 @@
 //    at the end (points, normals into the object) give epsilon (μ = the sim's friction, torques about
 //    the centre of mass over ρ = the object's radius about it). A placement that touches the open hand
 //    scores 0.
-// 4. `validate` candidates — the best of each grasp first, then the rest by epsilon — are run through
+// 4. `validate` candidates — the best of each grasp first, then each grasp's unperturbed placement
+//    (even at epsilon 0 when two of fingers/palm touch: the kinematic closing can miss a closure the
+//    dynamic one finds), then the rest by epsilon — are run through
 //    evaluate_hold (shortened phases: options.validation); the result is the held one with the largest
 //    epsilon, else the best epsilon (found = false).
 #pragma once
@@ -63,6 +65,7 @@ struct GraspCandidate {
   int contacts = 0;
   int touching_groups = 0;  ///< fingers and palm touching after the kinematic closing
   Eigen::VectorXd a_contact;  ///< actuators where the kinematic closing stopped
+  bool unperturbed = false;   ///< the grasp's own hold-case placement (no offset, shift or turn)
 };
 
 struct GraspPlan {

@@ -158,13 +158,22 @@ HoldCase make_hold_case(const HandModel& m, const std::string& grasp, const SimO
   const double palm = m.palm.declared ? m.palm.p_B.dot(n) : 0.0;
   const double back = object_support(object, -Eigen::Vector3d::UnitX());
   const double clear = 0.002;
-  KinematicsData dc(m);
+  // The closed pose's centroid of the fingertips this grasp moves (> 5 mm from open to closed).
+  KinematicsData dc(m), dopen(m);
   update_kinematics(m, pose->closed, dc);
+  update_kinematics(m, pose->open, dopen);
   Eigen::Vector3d tips = Eigen::Vector3d::Zero();
-  for (const auto& p : dc.p_BF) tips += p;
-  tips /= static_cast<double>(std::max<size_t>(1, dc.p_BF.size()));
-  // The approach axis: through the declared palm point, else through the closed tips' centroid.
-  const Eigen::Vector3d through = m.palm.declared ? m.palm.p_B : tips;
+  int moving = 0;
+  for (size_t f = 0; f < dc.p_BF.size(); ++f)
+    if ((dc.p_BF[f] - dopen.p_BF[f]).norm() > 0.005) tips += dc.p_BF[f], ++moving;
+  if (moving == 0) {
+    for (const auto& p : dc.p_BF) tips += p;
+    moving = static_cast<int>(std::max<size_t>(1, dc.p_BF.size()));
+  }
+  tips /= static_cast<double>(moving);
+  // The approach axis: for power grasps through the declared palm point (else the tips' centroid);
+  // precision grasps hold the object between the fingertips, so through their centroid.
+  const Eigen::Vector3d through = power && m.palm.declared ? m.palm.p_B : tips;
   const Eigen::Vector3d lateral = through - through.dot(n) * n;
   double along = power ? palm + back : std::max(tips.dot(n), palm + back);
   c.X_HO.p = lateral + along * n;
@@ -256,20 +265,28 @@ HoldReport evaluate_hold(const HandModel& m, const HoldCase& c, const HoldOption
       if (v > 0) ramp_s = std::max(ramp_s, std::abs(c.a_close[i] - c.a_open[i]) / v);
     }
     const int n_ramp = std::max(1, static_cast<int>(std::ceil(ramp_s / dt)));
+    if (o.fix_object_while_closing) sim.set_object_guide(out.obj, false, false, false, false);
     for (int k = 1; k <= n_ramp; ++k) {
       sim.command(c.a_open + (c.a_close - c.a_open) * (static_cast<double>(k) / n_ramp));
       sim.step();
       observe(sim, out.obj);
     }
     Eigen::VectorXd q, qd;
-    int still = 0;
     const int need = std::max(1, static_cast<int>(std::lround(0.05 / dt)));
-    for (int k = 0; k * dt < o.settle_max_s && still < need; ++k) {
-      sim.step();
-      observe(sim, out.obj);
-      sim.joint_state(q, qd);
-      const bool quiet = (qd.size() == 0 || qd.cwiseAbs().maxCoeff() < 0.05) && sim.object_velocity(out.obj).norm() < 0.002;
-      still = quiet ? still + 1 : 0;
+    auto settle = [&] {
+      int still = 0;
+      for (int k = 0; k * dt < o.settle_max_s && still < need; ++k) {
+        sim.step();
+        observe(sim, out.obj);
+        sim.joint_state(q, qd);
+        const bool quiet = (qd.size() == 0 || qd.cwiseAbs().maxCoeff() < 0.05) && sim.object_velocity(out.obj).norm() < 0.002;
+        still = quiet ? still + 1 : 0;
+      }
+    };
+    settle();
+    if (o.fix_object_while_closing) {
+      sim.set_object_guide(out.obj, true, true, true, true);  // released into the fingers
+      settle();
     }
     std::vector<int> touching(static_cast<size_t>(nf + 1), 0);
     std::vector<char> seen(m.links.size(), 0);

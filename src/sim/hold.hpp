@@ -3,12 +3,14 @@
 //
 // Procedure (all in the hand's base frame H, which is the world frame of the simulation; gravity is
 // turned instead of the hand, the equivalent of holding the hand in six orientations):
-//  1. Close. Gravity off; the object at X_HO; the hand at the grasp's open configuration; the command
-//     moves from open towards close at the actuators' speed limits. close is normally beyond the object
-//     (the Robotiq closes to its stops; every motor is force-limited), so the fingers stop on the
-//     object and press with their force limit. Settled when every joint turns slower than 0.05 rad/s
-//     and the object moves slower than 2 mm/s for 50 ms (at most settle_max_s after the command has
-//     arrived). Grasped: at least two of {fingers, palm} touch the object and it moved < 3 cm.
+//  1. Close. Gravity off; the object at X_HO, held in place (fix_object_while_closing); the hand at
+//     the grasp's open configuration; the command moves from open towards close at the actuators'
+//     speed limits. close is normally beyond the object (the Robotiq closes to its stops; every motor
+//     is force-limited), so the fingers stop on the object and press with their force limit. Settled
+//     when every joint turns slower than 0.05 rad/s and the object moves slower than 2 mm/s for 50 ms
+//     (at most settle_max_s after the command has arrived); then the object is released into the
+//     fingers and settles again. Grasped: at least two of {fingers, palm} touch the object and it
+//     moved < 3 cm.
 //  2. Gravity in six directions (+x, +y, +z, −x, −y, −z of H, in that order so that each turn is 90°),
 //     turned over turn_s, then held phase_s each. Per phase: slip = largest displacement of the centre
 //     of mass from where it was when the phase began, rotation = largest rotation angle.
@@ -38,6 +40,9 @@ namespace telegrasp {
 struct HoldOptions {
   SimOptions sim;
   double settle_max_s = 1.0;
+  /// Hold the object in place while the fingers close (as a fixture or the table would; a light object
+  /// is otherwise knocked away by the first finger to arrive), release it once the joints settle.
+  bool fix_object_while_closing = true;
   double turn_s = 0.2;
   double phase_s = 2.0;
   double slip_limit_m = 0.005;
@@ -104,9 +109,10 @@ Eigen::Vector3d grasp_closing_axis(const HandModel& model, const Eigen::VectorXd
 Eigen::VectorXd closing_command(const HandModel& model, const Eigen::VectorXd& a_open, const Eigen::VectorXd& a_closed);
 
 /// A hold case for one of the hand's grasp poses (grasp_poses by snake_case name) and an object: the
-/// object's symmetry axis (its O z) along approach × closing axis, its centre on the approach axis —
-/// for power grasps touching the palm (2 mm clear of it), for precision grasps at the fingertips'
-/// centroid of the closed pose, moved out along the approach until 2 mm clear of the palm.
+/// object's symmetry axis (its O z) along approach × closing axis; for power grasps on the approach
+/// axis through the palm point, its back against the palm; for precision grasps at the centroid of the
+/// closed pose's moving fingertips; then moved out along the approach (and shifted along its axis by up
+/// to ±3 cm) until 2 mm clear of the open hand.
 /// A grasp the hand has no pose for uses its mode (seed 001 Table 1): open at the mode's ready
 /// configuration, closed half-way along the mode's closing direction to the actuator limits.
 /// Throws ModelError naming the grasp when it is not a grasp of the taxonomy.

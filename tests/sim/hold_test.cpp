@@ -42,14 +42,16 @@ TEST(Hold, RobotiqHoldsABallInAPowerSphereGrasp) {
   EXPECT_TRUE(r.held) << r.reason;
 }
 
-TEST(Hold, SvhPinchesASmallBox) {
+TEST(Hold, SvhWrapsACanAndHoldsABall) {
   const HandModel m = test::bundled("schunk_svh");
-  const HoldCase c = make_hold_case(m, "palmar_pinch", make_box("box", Eigen::Vector3d(0.03, 0.03, 0.03), 0.05));
   HoldOptions o;
   o.load_test = false;
-  const HoldReport r = evaluate_hold(m, c, o);
-  print("svh palmar_pinch box", r);
-  EXPECT_TRUE(r.held) << r.reason;
+  const HoldReport can = evaluate_hold(m, make_hold_case(m, "medium_wrap", make_cylinder("can", 0.03, 0.10, 0.2)), o);
+  print("svh medium_wrap can", can);
+  EXPECT_TRUE(can.held) << can.reason;
+  const HoldReport ball = evaluate_hold(m, make_hold_case(m, "power_sphere", make_sphere("ball", 0.035, 0.2)), o);
+  print("svh power_sphere ball", ball);
+  EXPECT_TRUE(ball.held) << ball.reason;
 }
 
 // The same can at 200 kg (well beyond what friction at the fingers' force limits can carry): not held,
