@@ -9,6 +9,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <numeric>
 
@@ -658,6 +659,28 @@ void SimWorld::step(int steps) {
       if (o.alive) o.body->clearForces();
   }
   collect_contacts(I, dt);
+}
+
+double SimWorld::link_pair_distance(int link_a, int link_b, double max_m) {
+  Impl& I = *impl_;
+  const int nl = static_cast<int>(model_->links.size());
+  if (link_a < 0 || link_b < 0 || link_a >= nl || link_b >= nl) throw ModelError("sim: link index out of range");
+  auto collider = [&](int l) -> btCollisionObject* {
+    return l == 0 ? I.hand->getBaseCollider() : I.hand->getLink(l - 1).m_collider;
+  };
+  btCollisionObject* a = collider(link_a);
+  btCollisionObject* b = collider(link_b);
+  if (!a || !b) return std::numeric_limits<double>::infinity();
+  struct Closest : btCollisionWorld::ContactResultCallback {
+    double d = std::numeric_limits<double>::infinity();
+    btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int, const btCollisionObjectWrapper*, int, int) override {
+      d = std::min<double>(d, cp.getDistance());
+      return 0;
+    }
+  } cb;
+  cb.m_closestDistanceThreshold = static_cast<btScalar>(max_m);
+  I.world->contactPairTest(a, b, cb);
+  return cb.d;
 }
 
 const std::vector<SimContact>& SimWorld::detect_contacts() {

@@ -113,6 +113,10 @@ class SimWorld {
   /// Runs collision detection at the current state (no dynamics): does the object overlap a hand link
   /// (penetration deeper than depth_m)?
   bool object_touches_hand(int id, double depth_m = 0.0);
+  /// The smallest signed distance between two hand links' colliders at the current state (m; < 0 in
+  /// penetration), as Bullet's narrow phase computes it; +infinity when they are farther apart than
+  /// max_m (or a link has no collider). For checking the collision layer against Bullet.
+  double link_pair_distance(int link_a, int link_b, double max_m = 0.001);
   /// Collision detection at the current state without a step (kinematic use: grasp planning closes
   /// fingers with reset_hand and asks where they touch); the contacts carry no forces.
   const std::vector<SimContact>& detect_contacts();

@@ -38,7 +38,12 @@ IndependentCheck::IndependentCheck(const HandModel& model, const AllowedCollisio
 
 IndependentCheck::~IndependentCheck() = default;
 
-bool IndependentCheck::collides(const Eigen::VectorXd& a) {
+bool IndependentCheck::collides(const Eigen::VectorXd& a) { return check(a, -1, -1); }
+
+bool IndependentCheck::pair_collides(const Eigen::VectorXd& a, int link_a, int link_b) { return check(a, link_a, link_b); }
+
+// Any non-allowed pair of shapes on different links (only the links x, y when x >= 0) intersecting.
+bool IndependentCheck::check(const Eigen::VectorXd& a, int x, int y) {
   Impl& I = *impl_;
   actuators_to_joints(I.model, a, I.data);
   forward_kinematics(I.model, I.data);
@@ -55,6 +60,7 @@ bool IndependentCheck::collides(const Eigen::VectorXd& a) {
     for (size_t j = i + 1; j < I.objects.size(); ++j) {
       const int la = I.model.collision[i].link, lb = I.model.collision[j].link;
       if (la == lb || I.acm.allowed(la, lb)) continue;
+      if (x >= 0 && !((la == x && lb == y) || (la == y && lb == x))) continue;
       if (!I.objects[i]->getAABB().overlap(I.objects[j]->getAABB())) continue;
       fcl::CollisionRequestd req;
       fcl::CollisionResultd res;

@@ -15,8 +15,11 @@ class IndependentCheck {
   ~IndependentCheck();
   /// True when any non-allowed pair of shapes on different links intersects at actuators a.
   bool collides(const Eigen::VectorXd& a);
+  /// True when a shape of link_a and one of link_b intersect at actuators a.
+  bool pair_collides(const Eigen::VectorXd& a, int link_a, int link_b);
 
  private:
+  bool check(const Eigen::VectorXd& a, int link_a, int link_b);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
