@@ -9,6 +9,7 @@
 #include "latency.hpp"
 #include "model/loader.hpp"
 #include "sim/grasp_planner.hpp"
+#include "sim/grasping_test.hpp"
 #include "sim/hold.hpp"
 #include "sim/object_file.hpp"
 #include "sim/sim_world.hpp"
@@ -118,6 +119,22 @@ void BM_GraspPlan(benchmark::State& state, bool ycb) {
 }
 BENCHMARK_CAPTURE(BM_GraspPlan, can, false)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK_CAPTURE(BM_GraspPlan, ycb_mustard, true)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+// The whole grasping test (issue 5 target: ≤ 90 s on this 2-core machine): 11 objects × 2 hands ×
+// power and precision, on 2 threads; YCB models from ../shared when present, primitives otherwise.
+void BM_TaxonomyTest(benchmark::State& state) {
+  static const HandModel svh = load_hand(std::filesystem::path(TELEGRASP_BENCH_ROBOTS_DIR) / "schunk_svh" / "actuation.yaml", LoadOptions{});
+  const std::filesystem::path dir = std::filesystem::path(TELEGRASP_BENCH_SHARED_DIR) / "reference/objects";
+  const std::vector<TestObject> objects = cutkosky_test_objects(std::filesystem::exists(dir) ? dir : std::filesystem::path());
+  Latency lat;
+  int held = 0;
+  timed(state, lat, [&] {
+    const GraspingReport rep = run_grasping_test({&robotiq(), &svh}, objects, 2);
+    for (const GraspingResult& r : rep.results) held += r.planned && r.hold.held;
+  });
+  state.counters["held"] = held / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_TaxonomyTest)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 }  // namespace
 }  // namespace telegrasp
