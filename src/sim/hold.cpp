@@ -158,19 +158,25 @@ HoldCase make_hold_case(const HandModel& m, const std::string& grasp, const SimO
   const double palm = m.palm.declared ? m.palm.p_B.dot(n) : 0.0;
   const double back = object_support(object, -Eigen::Vector3d::UnitX());
   const double clear = 0.002;
-  // The closed pose's centroid of the fingertips this grasp moves (> 5 mm from open to closed).
+  // Where the fingertips this grasp moves (> 5 mm from open to closed) meet at its closed pose.
   KinematicsData dc(m), dopen(m);
   update_kinematics(m, pose->closed, dc);
   update_kinematics(m, pose->open, dopen);
-  Eigen::Vector3d tips = Eigen::Vector3d::Zero();
-  int moving = 0;
+  // The two opposing groups (virtual fingers) split along the closing axis; the object goes half-way
+  // between their centroids, so a thumb opposing two fingers does not pull it towards the fingers.
+  std::vector<Eigen::Vector3d> moving;
   for (size_t f = 0; f < dc.p_BF.size(); ++f)
-    if ((dc.p_BF[f] - dopen.p_BF[f]).norm() > 0.005) tips += dc.p_BF[f], ++moving;
-  if (moving == 0) {
-    for (const auto& p : dc.p_BF) tips += p;
-    moving = static_cast<int>(std::max<size_t>(1, dc.p_BF.size()));
+    if ((dc.p_BF[f] - dopen.p_BF[f]).norm() > 0.005) moving.push_back(dc.p_BF[f]);
+  if (moving.empty()) moving = dc.p_BF;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : moving) mean += p / static_cast<double>(moving.size());
+  Eigen::Vector3d side[2] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  int count[2] = {0, 0};
+  for (const auto& p : moving) {
+    const int k = (p - mean).dot(x) >= 0.0 ? 1 : 0;
+    side[k] += p, ++count[k];
   }
-  tips /= static_cast<double>(moving);
+  const Eigen::Vector3d tips = count[0] > 0 && count[1] > 0 ? (0.5 * (side[0] / count[0] + side[1] / count[1])).eval() : mean;
   // The approach axis: for power grasps through the declared palm point (else the tips' centroid);
   // precision grasps hold the object between the fingertips, so through their centroid.
   const Eigen::Vector3d through = power && m.palm.declared ? m.palm.p_B : tips;

@@ -110,8 +110,8 @@ Eigen::VectorXd closing_command(const HandModel& model, const Eigen::VectorXd& a
 
 /// A hold case for one of the hand's grasp poses (grasp_poses by snake_case name) and an object: the
 /// object's symmetry axis (its O z) along approach × closing axis; for power grasps on the approach
-/// axis through the palm point, its back against the palm; for precision grasps at the centroid of the
-/// closed pose's moving fingertips; then moved out along the approach (and shifted along its axis by up
+/// axis through the palm point, its back against the palm; for precision grasps half-way between the
+/// two opposing groups of the closed pose's moving fingertips (split along the closing axis); then moved out along the approach (and shifted along its axis by up
 /// to ±3 cm) until 2 mm clear of the open hand.
 /// A grasp the hand has no pose for uses its mode (seed 001 Table 1): open at the mode's ready
 /// configuration, closed half-way along the mode's closing direction to the actuator limits.
