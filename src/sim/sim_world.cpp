@@ -170,10 +170,10 @@ struct SimWorld::Impl {
   std::vector<Ratchet> ratchets;  // per q index (limit null: not ratcheted)
 };
 
-namespace {
 // The hand–object (and object–object) contact points of the dispatcher's manifolds, nearer than 0.5 mm;
 // normal forces from the last solve (impulse / dt), or 0 when dt is 0 (detection without a step).
-void collect_contacts(SimWorld::Impl& I, double dt) {
+void SimWorld::collect_contacts(double dt) {
+  Impl& I = *impl_;
   I.contacts.clear();
   const int nm = I.dispatcher.getNumManifolds();
   for (int k = 0; k < nm; ++k) {
@@ -204,7 +204,6 @@ void collect_contacts(SimWorld::Impl& I, double dt) {
     }
   }
 }
-}  // namespace
 
 SimWorld::SimWorld(const HandModel& model, const SimOptions& options)
     : model_(&model), options_(options), impl_(std::make_unique<Impl>()) {
@@ -658,7 +657,7 @@ void SimWorld::step(int steps) {
     for (auto& o : I.objects)
       if (o.alive) o.body->clearForces();
   }
-  collect_contacts(I, dt);
+  collect_contacts(dt);
 }
 
 double SimWorld::link_pair_distance(int link_a, int link_b, double max_m) {
@@ -685,7 +684,7 @@ double SimWorld::link_pair_distance(int link_a, int link_b, double max_m) {
 
 const std::vector<SimContact>& SimWorld::detect_contacts() {
   impl_->world->performDiscreteCollisionDetection();
-  collect_contacts(*impl_, 0.0);
+  collect_contacts(0.0);
   return impl_->contacts;
 }
 

@@ -128,10 +128,11 @@ class SimWorld {
   const HandModel& model() const { return *model_; }
   const SimOptions& options() const { return options_; }
 
- public:
-  struct Impl;  // Bullet state (sim_world.cpp)
-
  private:
+  struct Impl;  // Bullet state (sim_world.cpp)
+  /// Fills impl_->contacts from the dispatcher's manifolds (forces = impulse / dt; 0 when dt is 0).
+  void collect_contacts(double dt);
+
   const HandModel* model_;
   SimOptions options_;
   std::unique_ptr<Impl> impl_;
