@@ -3,7 +3,7 @@ include(GoogleTest)
 
 # Test support: a small xacro subset expander (to read the upstream reference descriptions) and paths.
 add_library(telegrasp_test_support STATIC support/mini_xacro.cpp support/test_paths.cpp support/reference_models.cpp
-            support/reference_collision.cpp support/independent_check.cpp)
+            support/reference_collision.cpp support/independent_check.cpp support/cli_run.cpp)
 target_include_directories(telegrasp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(telegrasp_test_support PUBLIC telegrasp::mapping telegrasp::planning tinyxml2::tinyxml2
                                               urdfdom::urdfdom_model PRIVATE telegrasp::dep_fcl telegrasp::warnings)
@@ -75,3 +75,6 @@ telegrasp_test(bullet_collision_test sim/bullet_collision_test.cpp)
 target_link_libraries(bullet_collision_test PRIVATE telegrasp::sim telegrasp::collision telegrasp::dep_fcl)
 telegrasp_test(taxonomy_test sim/taxonomy_test.cpp)
 target_link_libraries(taxonomy_test PRIVATE telegrasp::sim)
+telegrasp_test(sim_cli_test cli/sim_cli_test.cpp)
+add_dependencies(sim_cli_test telegrasp)
+target_link_libraries(sim_cli_test PRIVATE nlohmann_json::nlohmann_json)

@@ -1,5 +1,8 @@
 #include "cli/cli_support.hpp"
 
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -96,6 +99,10 @@ int run_guarded(const std::function<int()>& body) {
     std::cerr << "error: " << e.what() << "\n";
   } catch (const std::invalid_argument& e) {
     std::cerr << "error: " << e.what() << "\n";
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "error: " << e.what() << "\n";  // a path the file system refuses (too long, unreadable)
+  } catch (const nlohmann::json::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";  // e.g. a name that is not valid UTF-8 in a JSON document
   }
   return 2;
 }

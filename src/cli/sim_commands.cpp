@@ -1,5 +1,6 @@
 // hold: the Bullet hold validation from the command line.
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -28,6 +29,13 @@ double positive(const std::optional<double>& v, double fallback, const std::stri
 
 SimObject make_cli_object(const ObjectArgs& o) {
   const std::string& name = o.object;
+  // Size options only where they mean something.
+  const bool round = name == "sphere" || name == "cylinder" || name == "disk";
+  if (o.radius && !round) throw InputError("--radius: applies to sphere, cylinder and disk, not '" + name + "'");
+  if (o.length && !(name == "cylinder" || name == "disk")) throw InputError("--length: applies to cylinder and disk, not '" + name + "'");
+  if (o.size && name != "box") throw InputError("--size: applies to box, not '" + name + "'");
+  if (o.mass && !(*o.mass >= 0.001 && *o.mass <= 1000.0))
+    throw InputError("--mass: expected 0.001 .. 1000 kg, got " + std::to_string(*o.mass));
   const double mass = positive(o.mass, 0.2, "--mass", 1000.0);
   if (name == "sphere") return make_sphere("sphere", positive(o.radius, 0.035, "--radius", 0.5), mass);
   if (name == "cylinder") return make_cylinder("cylinder", positive(o.radius, 0.033, "--radius", 0.5), positive(o.length, 0.12, "--length", 1.0), mass);
@@ -52,6 +60,8 @@ SimObject make_cli_object(const ObjectArgs& o) {
     // The file's mass unless --mass is given (OBJ/STL: 0.1 kg).
     SimObject obj = load_object_file(path, o.mass ? std::optional<double>(mass) : std::nullopt);
     if (!(obj.mass_kg > 0.0)) throw InputError("--object: '" + name + "' is static (mass 0); give --mass to hold it");
+    if (!(obj.mass_kg >= 0.001 && obj.mass_kg <= 1000.0))
+      throw InputError("--object: '" + name + "': mass " + std::to_string(obj.mass_kg) + " kg outside 0.001 .. 1000 kg; give --mass");
     return obj;
   }
   throw InputError("--object: expected sphere, cylinder, box, disk or an .urdf/.obj/.stl file, got '" + name + "'");
@@ -85,7 +95,7 @@ int cmd_hold(const RobotArgs& r, const ObjectArgs& obj, const std::string& grasp
                       {"sim_time_s", rep.sim_time_s},
                       {"wall_time_s", rep.wall_time_s}};
     if (as_json) {
-      std::cout << out.dump(2) << "\n";
+      std::cout << out.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
     } else {
       std::cout << m.name << " " << grasp << " on " << object.name << " (" << object.mass_kg << " kg): "
                 << (rep.held ? "held" : "not held") << (rep.reason.empty() ? "" : " — " + rep.reason) << "\n"
@@ -157,7 +167,7 @@ int cmd_grasp_plan(const RobotArgs& r, const ObjectArgs& obj, int candidates, in
                       {"scoring_wall_s", p.scoring_wall_s},
                       {"validation_wall_s", p.validation_wall_s}};
     if (as_json) {
-      std::cout << out.dump(2) << "\n";
+      std::cout << out.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
     } else {
       std::cout << m.name << " on " << object.name << " (" << to_string(p.shape.shape_class) << "): "
                 << (p.found ? "best " + p.best.grasp : "no validated grasp — " + p.reason) << ", epsilon " << p.best.epsilon
@@ -195,19 +205,23 @@ int cmd_taxonomy_test(const std::string& robots, const std::string& output, cons
           break;
         }
     }
-    const GraspingReport rep = run_grasping_test(hands, cutkosky_test_objects(dir), threads);
-    const std::string md = rep.markdown();
-    std::ofstream out(output);
+    std::ofstream out(output);  // opened first: a bad path fails before the run, not after it
     if (!out) throw InputError("--output: cannot write '" + output + "'");
+    const std::vector<TestObject> objects = cutkosky_test_objects(dir);
+    if (objects_dir && std::all_of(objects.begin(), objects.end(), [](const TestObject& t) { return t.source.rfind("primitive", 0) == 0; }))
+      throw InputError("--objects: no object models under '" + *objects_dir + "' (expected the layout of ../shared/reference/objects)");
+    const GraspingReport rep = run_grasping_test(hands, objects, threads);
+    const std::string md = rep.markdown();
     out << md;
     out.close();
+    if (!out) throw InputError("--output: writing '" + output + "' failed");
     if (as_json) {
       json rows = json::array();
       for (const GraspingResult& r : rep.results)
         rows.push_back({{"object", r.object}, {"hand", r.hand}, {"grasp", r.grasp}, {"power", r.power}, {"planned", r.planned},
                         {"held", r.planned && r.hold.held}, {"max_payload_kg", r.hold.max_payload_kg}, {"payload_at_cap", r.hold.payload_at_cap},
                         {"max_contact_force_n", r.hold.max_contact_force_n}, {"epsilon", r.epsilon}, {"reason", r.hold.reason}});
-      std::cout << json{{"output", output}, {"objects_dir", dir.string()}, {"results", rows}, {"wall_time_s", rep.wall_s}}.dump(2) << "\n";
+      std::cout << json{{"output", output}, {"objects_dir", dir.string()}, {"results", rows}, {"wall_time_s", rep.wall_s}}.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
     } else {
       std::cout << md;
     }

@@ -125,6 +125,8 @@ std::vector<std::string> candidate_grasps(const HandModel& m, const ObjectShape&
 // Friction cones as 4-sided pyramids while scoring (the hull of 8-sided ones costs several times more; the ranking
 // is what matters here).
 constexpr int kPlanningConeEdges = 4;
+// Epsilons below this are round-off of a lower-dimensional (flat) wrench set, not force closure.
+constexpr double kClosureEpsilon = 1e-9;
 
 GraspPlanOptions::GraspPlanOptions() {
   validation.phase_s = 0.5;
@@ -244,7 +246,9 @@ GraspPlan plan_grasp(const HandModel& m, const SimObject& object, const GraspPla
     const Eigen::Vector3d com = sim.object_com(id);
     double rho = 0.0;
     for (const Eigen::Vector3d& p : pts) rho = std::max(rho, (cand.hold.X_HO * p - com).norm());
-    cand.epsilon = cand.touching_groups >= 2 ? ferrari_canny_epsilon(gc, com, rho, so.friction, kPlanningConeEdges) : 0.0;
+    const double mu = object.friction >= 0 ? object.friction : so.friction;
+    cand.epsilon = cand.touching_groups >= 2 ? ferrari_canny_epsilon(gc, com, rho, mu, kPlanningConeEdges) : 0.0;
+    if (cand.epsilon < kClosureEpsilon) cand.epsilon = 0.0;  // qhull round-off on a flat wrench set is no closure
     plan.ranked.push_back(std::move(cand));
   }
   std::stable_sort(plan.ranked.begin(), plan.ranked.end(), [](const GraspCandidate& x, const GraspCandidate& y) { return x.epsilon > y.epsilon; });
@@ -282,10 +286,15 @@ GraspPlan plan_grasp(const HandModel& m, const SimObject& object, const GraspPla
     plan.best = plan.ranked[static_cast<size_t>(plan.validated_index[static_cast<size_t>(best_held)])];
     plan.best_report = plan.validated[static_cast<size_t>(best_held)];
   } else {
-    plan.best = plan.ranked.front();
-    if (!plan.validated.empty()) plan.best_report = plan.validated.front();
-    plan.reason = plan.validated.empty() ? "no candidate reaches force closure (epsilon 0)"
-                                         : "none of the " + std::to_string(plan.validated.size()) + " validated candidates held";
+    // Nothing held: the first validated candidate with its own report, else the best by epsilon.
+    if (!plan.validated.empty()) {
+      plan.best = plan.ranked[static_cast<size_t>(plan.validated_index.front())];
+      plan.best_report = plan.validated.front();
+      plan.reason = "none of the " + std::to_string(plan.validated.size()) + " validated candidates held";
+    } else {
+      plan.best = plan.ranked.front();
+      plan.reason = o.validate == 0 ? "no candidate validated (validate = 0)" : "no candidate reaches force closure (epsilon 0)";
+    }
   }
   return plan;
 }

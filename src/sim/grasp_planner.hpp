@@ -12,10 +12,12 @@
 // 2. Placements: each grasp's make_hold_case placement of the object (its longest axis as the object
 //    axis), then offsets along the approach (0, 5, 10, 15, 20 mm), shifts along the object axis
 //    (0, ±10 mm) and turns about the approach (0°, 30°, 60°, 90°): 60 per grasp, sampled (seeded) to
-//    `candidates` in all, every grasp's unperturbed placement kept.
+//    `candidates` in all, every grasp's unperturbed placement kept (when the budget allows: candidates
+//    ≥ the number of grasps).
 // 3. Kinematic closing: from the open configuration every closing actuator advances in 5 % steps
 //    of its travel; an actuator stops when one of the links it moves touches the object; the contacts
-//    at the end (points, normals into the object) give epsilon (μ = the sim's friction, torques about
+//    at the end (points, normals into the object) give epsilon (μ = the object's friction, else the
+//    sim's; epsilon below 1e-9 counts as 0; torques about
 //    the centre of mass over ρ = the object's radius about it). A placement that touches the open hand
 //    scores 0.
 // 4. `validate` candidates — the best of each grasp first, then each grasp's unperturbed placement
@@ -38,7 +40,7 @@ const char* to_string(ShapeClass c);
 
 struct ObjectShape {
   ShapeClass shape_class = ShapeClass::kBox;
-  Eigen::Vector3d extents_m = Eigen::Vector3d::Zero();  ///< a ≥ b ≥ c, along P's x, y, z... sorted
+  Eigen::Vector3d extents_m = Eigen::Vector3d::Zero();  ///< (a, b, c) = longest, middle, shortest: along P's z, y, x
   Pose X_OP;  ///< principal frame P in O: origin at the extents' centre, z along the longest axis
 };
 
@@ -73,7 +75,7 @@ struct GraspPlan {
   std::string reason;
   ObjectShape shape;
   GraspCandidate best;
-  HoldReport best_report;
+  HoldReport best_report;              ///< the validation of `best` (empty when it was not validated)
   std::vector<GraspCandidate> ranked;  ///< every candidate, best epsilon first
   std::vector<HoldReport> validated;   ///< the reports of the validated ones, in ranked order
   std::vector<int> validated_index;    ///< their indices in ranked

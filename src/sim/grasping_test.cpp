@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -95,7 +96,10 @@ GraspingReport run_grasping_test(const std::vector<const HandModel*>& hands, con
   const auto t0 = std::chrono::steady_clock::now();
   GraspingReport rep;
   rep.objects = objects;
-  for (const HandModel* h : hands) rep.hands.push_back(h->name);
+  for (const HandModel* h : hands) {
+    rep.hands.push_back(h->name);
+    rep.tip_force_n.push_back(h->fingertips.empty() ? 0.0 : h->fingertips.front().max_force);
+  }
   struct Job {
     size_t object, hand;
     bool power;
@@ -106,8 +110,10 @@ GraspingReport run_grasping_test(const std::vector<const HandModel*>& hands, con
       for (bool power : {true, false}) jobs.push_back({o, h, power});
   rep.results.resize(jobs.size());
   std::atomic<size_t> next{0};
+  std::mutex error_mutex;
+  std::string first_error;
   auto worker = [&] {
-    for (size_t k; (k = next++) < jobs.size();) {
+    for (size_t k; (k = next++) < jobs.size();) try {
       const Job& j = jobs[k];
       const TestObject& t = objects[j.object];
       const HandModel& m = *hands[j.hand];
@@ -122,11 +128,17 @@ GraspingReport run_grasping_test(const std::vector<const HandModel*>& hands, con
       r.epsilon = plan.best.epsilon;
       if (plan.found) r.hold = evaluate_hold(m, plan.best.hold);
       else r.hold.reason = plan.reason;
+    } catch (const std::exception& e) {
+      // A bad hand or object: recorded, and the run fails once every worker is done.
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (first_error.empty()) first_error = e.what();
+      rep.results[k].hold.reason = e.what();
     }
   };
   std::vector<std::thread> pool;
   for (int i = 0; i < std::max(1, threads); ++i) pool.emplace_back(worker);
   for (auto& th : pool) th.join();
+  if (!first_error.empty()) throw ModelError("grasping test: " + first_error);
   rep.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;
 }
@@ -145,10 +157,15 @@ std::string GraspingReport::markdown() const {
     return "✓ `" + r->grasp + "` " + (r->hold.payload_at_cap ? "≥ " : "") + fmt(r->hold.max_payload_kg, 2) + " kg";
   };
   md << "# Grasping test (seed 000 §VI, Cutkosky's objects) in the Bullet world\n\n";
-  md << "Success: held in all six gravity directions and the shake (slip < 5 mm, rotation < 5° per 2 s phase); payload: the growing "
-        "load along the palm normal at 1 mm displacement (≥: the 400 N cap did not move it). Grasp placed by the planner restricted to "
-        "the grasp (100 candidates, Ferrari–Canny epsilon, best 3 validated). Friction 1.0, fingertip forces from the actuation files "
-        "(Robotiq 60 N, SVH 10 N).\n\n";
+  const HoldOptions defaults;
+  md << "Success: held in all six gravity directions and the shake (slip < " << fmt(defaults.slip_limit_m * 1e3, 0) << " mm, rotation < "
+     << fmt(defaults.rotation_limit_rad * 180.0 / M_PI, 0) << "° per " << fmt(defaults.phase_s, 1)
+     << " s phase); payload: the growing load along the palm normal at 1 mm displacement (≥: the " << fmt(defaults.load_max_n, 0)
+     << " N cap did not move it). Grasp placed by the planner restricted to the grasp (100 candidates, Ferrari–Canny epsilon, best 3 "
+        "validated). Friction "
+     << fmt(SimOptions{}.friction, 1) << ", fingertip forces from the actuation files";
+  for (size_t h = 0; h < hands.size(); ++h) md << (h ? ", " : " (") << hands[h] << " " << fmt(tip_force_n.size() > h ? tip_force_n[h] : 0.0, 0) << " N";
+  md << (hands.empty() ? "" : ")") << ".\n\n";
   md << "| object | model | mass kg |";
   for (const std::string& h : hands) md << " " << h << " power | " << h << " precision |";
   md << "\n|---|---|---|";

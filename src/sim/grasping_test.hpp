@@ -40,13 +40,16 @@ struct GraspingResult {
 struct GraspingReport {
   std::vector<TestObject> objects;
   std::vector<std::string> hands;
+  std::vector<double> tip_force_n;  ///< per hand, its first fingertip's max_force_n (for the report)
   std::vector<GraspingResult> results;
   double wall_s = 0.0;
   /// The table, the per-hand summary and the check of the seed's conclusions.
   std::string markdown() const;
 };
 
-/// Runs the test on `threads` threads (each (object, hand, grasp) is independent).
+/// Runs the test on `threads` threads (each (object, hand, grasp) is independent). A job that throws
+/// (a malformed hand or object) is recorded and the whole run then throws ModelError with the first
+/// message, after every worker has finished.
 GraspingReport run_grasping_test(const std::vector<const HandModel*>& hands, const std::vector<TestObject>& objects, int threads = 2);
 
 }  // namespace telegrasp

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <memory>
 
@@ -125,12 +126,13 @@ HoldCase make_hold_case(const HandModel& m, const std::string& grasp, const SimO
   if (!pose) {
     // No pose for this grasp in the actuation file: the grasp's mode, from its ready configuration
     // half-way along its closing direction.
-    const int mi = def ? m.find_mode(to_string(def->mode)) : -1;
-    if (mi < 0) {
+    if (!def) {
       std::string known;
       for (const GraspDefinition& g : grasp_table()) known += (known.empty() ? "" : ", ") + std::string(g.name);
       throw ModelError(m.name + ": unknown grasp '" + grasp + "' (expected one of: " + known + ")");
     }
+    const int mi = m.find_mode(to_string(def->mode));
+    if (mi < 0) throw ModelError(m.name + ": grasp '" + grasp + "' needs mode '" + to_string(def->mode) + "', which this hand does not have");
     const Mode& mode = m.modes[static_cast<size_t>(mi)];
     from_mode.grasp = grasp;
     from_mode.open = mode.ready;
@@ -220,6 +222,8 @@ HoldCase make_hold_case(const HandModel& m, const std::string& grasp, const SimO
       c.X_HO.p += (fine + clear) * n + shift * z;  // 2 mm clear
     }
   }
+  if (!(best < 1e9))
+    throw ModelError(m.name + ": grasp '" + grasp + "': no placement of object '" + object.name + "' within 20 cm of the palm clears the open hand");
   return c;
 }
 
@@ -231,9 +235,17 @@ HoldReport evaluate_hold(const HandModel& m, const HoldCase& c, const HoldOption
   if (!finite_vector(c.a_open) || !finite_vector(c.a_close) || !c.X_HO.p.allFinite() || !c.X_HO.R.allFinite() || !c.approach_H.allFinite())
     throw ModelError("hold '" + c.grasp + "': non-finite configuration or pose");
   if (c.object.pieces.empty()) throw ModelError("hold '" + c.grasp + "': the object has no collision pieces");
-  if (!(c.object.mass_kg > 0)) throw ModelError("hold '" + c.grasp + "': the object needs a mass > 0 kg");
-  if (!(o.phase_s > 0) || !(o.turn_s >= 0) || !(o.settle_max_s >= 0) || !(o.load_doubling_s > 0) || !(o.load_max_n > 0))
-    throw ModelError("hold options: phase_s, load_doubling_s, load_max_n must be > 0; turn_s, settle_max_s >= 0");
+  if (!(c.object.mass_kg >= 1e-4 && c.object.mass_kg <= 1e4)) throw ModelError("hold '" + c.grasp + "': the object needs a mass in 1e-4 .. 1e4 kg");
+  if (!(o.phase_s > 0 && o.phase_s <= 60) || !(o.turn_s >= 0 && o.turn_s <= 10) || !(o.settle_max_s >= 0 && o.settle_max_s <= 10) ||
+      !(o.load_doubling_s > 0 && o.load_doubling_s <= 60) || !(o.load_max_n > 0 && o.load_max_n <= 1e5) || !(o.g_mps2 > 0 && o.g_mps2 <= 100) ||
+      !(o.slip_limit_m > 0 && o.slip_limit_m <= 1) || !(o.rotation_limit_rad > 0 && o.rotation_limit_rad <= M_PI) ||
+      !(o.shake_accel_mps2 >= 0 && o.shake_accel_mps2 <= 1000) || !(o.shake_hz > 0 && o.shake_hz <= 100))
+    throw ModelError("hold options: expected phase_s in (0, 60], turn_s and settle_max_s in [0, 10], load_doubling_s in (0, 60], "
+                     "load_max_n in (0, 1e5], g_mps2 in (0, 100], slip_limit_m in (0, 1], rotation_limit_rad in (0, pi], "
+                     "shake_accel_mps2 in [0, 1000], shake_hz in (0, 100]");
+  if (!(o.sim.X_WB.p.isZero(0.0) && o.sim.X_WB.R.isIdentity(1e-12)))
+    throw ModelError("hold options: sim.X_WB must be the identity (the hold works in the hand's base frame)");
+  if (!(c.approach_H.norm() > 1e-9)) throw ModelError("hold '" + c.grasp + "': approach_H is zero");
   const Eigen::Vector3d n = c.approach_H.normalized();
   const std::vector<int> finger = finger_of_links(m);
   const int nf = m.num_fingertips();
@@ -308,7 +320,7 @@ HoldReport evaluate_hold(const HandModel& m, const HoldCase& c, const HoldOption
     if (record) {
       R.contacts_per_finger = touching;
       sim.joint_state(q, qd);
-      R.a_settled = q;
+      R.q_settled = q;
     }
     R.sim_time_s += sim.time_s();
     if (groups < 2 || moved > 0.03) {
@@ -334,27 +346,37 @@ HoldReport evaluate_hold(const HandModel& m, const HoldCase& c, const HoldOption
     HoldPhase ph;
     ph.name = name;
     const double t_start = sim.time_s();
+    // Slip and rotation from where the object was before the turn (sliding during a turn counts).
+    const Eigen::Vector3d com0 = sim.object_com(obj);
+    const Eigen::Matrix3d R0 = sim.object_pose(obj).R;
+    auto measure = [&] {
+      const Eigen::Vector3d com = sim.object_com(obj);
+      const Eigen::Matrix3d Rc = sim.object_pose(obj).R;
+      if (!com.allFinite() || !Rc.allFinite()) {  // the simulation blew up: never "held"
+        ph.slip_m = ph.rotation_rad = std::numeric_limits<double>::infinity();
+        return;
+      }
+      ph.slip_m = std::max(ph.slip_m, (com - com0).norm());
+      ph.rotation_rad = std::max(ph.rotation_rad, angle_between(R0, Rc));
+    };
     const int n_turn = static_cast<int>(std::lround(o.turn_s / dt));
-    for (int k = 1; k <= n_turn && !lost; ++k) {
+    for (int k = 1; k <= n_turn && !(ph.slip_m > 0.05); ++k) {
       sim.set_gravity(g_from + (g_to - g_from) * (static_cast<double>(k) / n_turn));
       sim.step();
       observe(sim, obj);
+      measure();
     }
     sim.set_gravity(g_to);
-    const Eigen::Vector3d com0 = sim.object_com(obj);
-    const Eigen::Matrix3d R0 = sim.object_pose(obj).R;
     const int steps = static_cast<int>(std::lround(o.phase_s / dt));
-    for (int k = 0; k < steps; ++k) {
+    for (int k = 0; k < steps && !(ph.slip_m > 0.05); ++k) {  // > 5 cm: dropped, no point simulating the fall
       sim.set_object_force(obj, extra_force(k * dt));
       sim.step();
       observe(sim, obj);
-      ph.slip_m = std::max(ph.slip_m, (sim.object_com(obj) - com0).norm());
-      ph.rotation_rad = std::max(ph.rotation_rad, angle_between(R0, sim.object_pose(obj).R));
-      if (ph.slip_m > 0.05) break;  // dropped: no point in simulating the fall
+      measure();
     }
     sim.set_object_force(obj, Eigen::Vector3d::Zero());
     ph.held = ph.slip_m < o.slip_limit_m && ph.rotation_rad < o.rotation_limit_rad;
-    lost = lost || ph.slip_m > 0.05;
+    lost = lost || !(ph.slip_m <= 0.05);
     R.sim_time_s += sim.time_s() - t_start;
     R.phases.push_back(ph);
   };
@@ -420,8 +442,11 @@ HoldReport evaluate_hold(const HandModel& m, const HoldCase& c, const HoldOption
         sim.step();
         observe(sim, obj);
         t += dt;
-        const double slip = (sim.object_com(obj) - com0).norm();
-        const double rot = angle_between(R0, sim.object_pose(obj).R);
+        const Eigen::Vector3d cnow = sim.object_com(obj);
+        const Eigen::Matrix3d Rnow = sim.object_pose(obj).R;
+        const bool finite = cnow.allFinite() && Rnow.allFinite();
+        const double slip = finite ? (cnow - com0).norm() : std::numeric_limits<double>::infinity();
+        const double rot = finite ? angle_between(R0, Rnow) : std::numeric_limits<double>::infinity();
         if (onset_load < 0 && (slip > 0.001 || rot > o.rotation_limit_rad)) onset_load = W + F;
         if (slip > o.slip_limit_m || rot > o.rotation_limit_rad) break;
         if (F >= o.load_max_n) {

@@ -13,7 +13,8 @@
 //     moved < 3 cm.
 //  2. Gravity in six directions (+x, +y, +z, −x, −y, −z of H, in that order so that each turn is 90°),
 //     turned over turn_s, then held phase_s each. Per phase: slip = largest displacement of the centre
-//     of mass from where it was when the phase began, rotation = largest rotation angle.
+//     of mass from where it was before the turn, rotation = largest rotation angle (a non-finite state
+//     counts as infinite slip).
 //  3. Shake: gravity along the approach axis (pulling the object out of the hand) plus a sinusoidal
 //     hand acceleration, shake_accel_mps2 at shake_hz, along x, y and z of H in turn (phase_s in all).
 //     The hand is fixed-base in the simulation, so the shake acts on the object as the pseudo-force
@@ -84,7 +85,7 @@ struct HoldReport {
   std::vector<std::string> finger_names;  ///< the hand's fingertips, then "palm"
   std::vector<int> contacts_per_finger;   ///< hand links of each finger touching the object after closing
   std::vector<HoldPhase> phases;
-  Eigen::VectorXd a_settled;              ///< joint positions after closing (HandModel q order)
+  Eigen::VectorXd q_settled;              ///< joint positions after closing (HandModel q order)
   double sim_time_s = 0.0, wall_time_s = 0.0;
 };
 
@@ -92,11 +93,12 @@ struct HoldReport {
 std::vector<int> finger_of_links(const HandModel& model);
 
 /// The hold validation above. Throws ModelError for a malformed case (wrong vector sizes, non-finite
-/// values, an empty object); everything the physics does is reported, never thrown.
+/// values, an empty object, a mass outside 1e-4 … 1e4 kg) or options out of range (including a
+/// non-identity sim.X_WB); everything the physics does is reported, never thrown.
 HoldReport evaluate_hold(const HandModel& model, const HoldCase& c, const HoldOptions& options = {});
 
-/// The approach axis of a grasp: from the palm (the base link's origin) towards the centroid of the
-/// fingertips at the grasp's closed configuration, unit, in H.
+/// The approach axis of a grasp, unit, in H: the declared palm normal (actuation file `palm`), else
+/// the direction from the base link's origin to the centroid of the fingertips at a_closed.
 Eigen::Vector3d grasp_approach(const HandModel& model, const Eigen::VectorXd& a_closed);
 
 /// The direction in H along which the fingers of a grasp mostly close (perpendicular to the approach):
@@ -115,7 +117,9 @@ Eigen::VectorXd closing_command(const HandModel& model, const Eigen::VectorXd& a
 /// to ±3 cm) until 2 mm clear of the open hand.
 /// A grasp the hand has no pose for uses its mode (seed 001 Table 1): open at the mode's ready
 /// configuration, closed half-way along the mode's closing direction to the actuator limits.
-/// Throws ModelError naming the grasp when it is not a grasp of the taxonomy.
+/// A pose named in the actuation file but not in the taxonomy is placed as a power grasp. Throws
+/// ModelError naming the grasp when it is neither, when the hand lacks the grasp's mode, or when no
+/// placement within 20 cm of the palm clears the open hand.
 HoldCase make_hold_case(const HandModel& model, const std::string& grasp, const SimObject& object);
 
 /// The support of an object along a unit direction d of its frame O: max over its pieces of p·d (m).

@@ -9,8 +9,9 @@ namespace telegrasp {
 
 SimHandDriver::SimHandDriver(const HandModel& model, const SimOptions& sim, const SimDriverOptions& options)
     : model_(&model), options_(options), world_(std::make_unique<SimWorld>(model, sim)), tactile_(model, options.tactile) {
-  if (!(options.rate_hz > 0) || !(options.real_time_factor >= 0) || !std::isfinite(options.real_time_factor))
-    throw ModelError("sim driver options: rate_hz must be > 0 and real_time_factor >= 0");
+  if (!(options.rate_hz > 0 && options.rate_hz <= 10000) ||
+      !(options.real_time_factor == 0.0 || (options.real_time_factor >= 0.01 && options.real_time_factor <= 1000)))
+    throw ModelError("sim driver options: rate_hz in (0, 10000] and real_time_factor 0 or 0.01 .. 1000 expected");
   const int na = model.num_actuators(), nq = model.num_q(), nf = model.num_fingertips();
   command_ = model.home_actuators();
   for (HandDriverState* s : {&published_, &back_}) {
@@ -30,21 +31,29 @@ SimWorld& SimHandDriver::world() {
 }
 
 void SimHandDriver::start() {
-  if (running_) return;
-  running_ = true;
+  if (running_.exchange(true)) return;
+  if (thread_.joinable()) thread_.join();  // a previous run's thread (stopped)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    refused_commands_ = refused_size_ = 0;  // faults are "since start"
+  }
   thread_ = std::thread([this] { run(); });
 }
 
 void SimHandDriver::stop() noexcept {
-  running_ = false;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    running_ = false;
+  }
+  wake_.notify_all();
   if (thread_.joinable()) thread_.join();
 }
 
 void SimHandDriver::command(const Eigen::Ref<const Eigen::VectorXd>& a) noexcept {
   std::lock_guard<std::mutex> lock(mutex_);
   if (a.size() != command_.size()) {
-    if (faults_.size() < 16)
-      faults_.push_back("command refused: " + std::to_string(a.size()) + " actuator values, expected " + std::to_string(command_.size()));
+    ++refused_commands_;
+    refused_size_ = static_cast<long>(a.size());
     return;
   }
   for (int i = 0; i < a.size(); ++i) {
@@ -67,13 +76,21 @@ bool SimHandDriver::read_state(HandDriverState& out) noexcept {
   out.tactile_seq = published_.tactile_seq;
   out.tactile_t_s = published_.tactile_t_s;
   out.ready = published_.ready;
-  out.fault = !faults_.empty();
+  out.fault = refused_commands_ > 0;
   return true;
 }
 
 std::vector<std::string> SimHandDriver::faults() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return faults_;
+  long n, size;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    n = refused_commands_, size = refused_size_;
+  }
+  std::vector<std::string> out;
+  if (n > 0)
+    out.push_back("command refused " + std::to_string(n) + " time(s): last one had " + std::to_string(size) + " actuator values, expected " +
+                  std::to_string(model_->num_actuators()));
+  return out;
 }
 
 void SimHandDriver::measure(HandDriverState& s) {
@@ -121,7 +138,11 @@ void SimHandDriver::run() {
   using clock = std::chrono::steady_clock;
   const double dt = world_->options().time_step_s;
   const double period = 1.0 / options_.rate_hz;
-  Eigen::VectorXd a = command_;
+  Eigen::VectorXd a;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    a = command_;
+  }
   auto next = clock::now();
   double next_pub = 0.0;
   std::uint64_t seq = 0;
@@ -146,7 +167,8 @@ void SimHandDriver::run() {
       next += std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(dt / options_.real_time_factor));
       const auto now = clock::now();
       if (now - next > std::chrono::milliseconds(100)) next = now;  // fell behind: do not try to catch up
-      std::this_thread::sleep_until(next);
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait_until(lock, next, [this] { return !running_.load(); });
     }
   }
 }

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <atomic>
+#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -21,13 +22,13 @@ namespace telegrasp {
 
 struct SimDriverOptions {
   double rate_hz = 100.0;          ///< state publication rate (the Robotiq over Modbus TCP: 100 Hz)
-  double real_time_factor = 1.0;   ///< simulated s per wall s; 0: as fast as the machine steps
+  double real_time_factor = 1.0;   ///< simulated s per wall s, 0.01 … 1000; 0: as fast as the machine steps
   TactileOptions tactile;
 };
 
 class SimHandDriver final : public HandDriver {
  public:
-  /// Throws ModelError for a non-positive rate or a negative real-time factor.
+  /// Throws ModelError for a rate outside (0, 10 kHz] or a real-time factor other than 0 or 0.01 … 1000.
   SimHandDriver(const HandModel& model, const SimOptions& sim = {}, const SimDriverOptions& options = {});
   ~SimHandDriver() override;
 
@@ -52,11 +53,14 @@ class SimHandDriver final : public HandDriver {
   TactileSim tactile_;
   std::thread thread_;
   std::atomic<bool> running_{false};
-  mutable std::mutex mutex_;  // guards command_, has_command_, published_, faults_
+  mutable std::mutex mutex_;  // guards command_, has_command_, published_, refused_*
+  std::condition_variable wake_;  // stop() interrupts the pacing sleep
   Eigen::VectorXd command_;
   bool has_command_ = false;
   HandDriverState published_, back_;
-  std::vector<std::string> faults_;
+  // Faults as counters (command() must not allocate): refused commands and the last refused size.
+  long refused_commands_ = 0;
+  long refused_size_ = 0;
   Eigen::VectorXd q_scratch_, qd_scratch_;
 };
 

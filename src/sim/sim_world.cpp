@@ -381,8 +381,34 @@ int SimWorld::add_object(const SimObject& object, const Pose& X_WO) {
   Impl& I = *impl_;
   const std::string where = "object '" + object.name + "'";
   if (object.pieces.empty()) throw ModelError(where + ": no collision pieces");
-  if (!(object.mass_kg >= 0) || !std::isfinite(object.mass_kg)) throw ModelError(where + ": mass_kg: expected a finite value >= 0");
+  // Bullet here is single precision: masses outside [1e-4, 1e4] kg lose meaning (1e-300 becomes a
+  // static 0); 0 is a static object.
+  if (!(object.mass_kg == 0.0 || (object.mass_kg >= 1e-4 && object.mass_kg <= 1e4)))
+    throw ModelError(where + ": mass_kg: expected 0 (static) or 1e-4 .. 1e4 kg, got " + std::to_string(object.mass_kg));
   if (!X_WO.p.allFinite() || !X_WO.R.allFinite()) throw ModelError(where + ": pose is not finite");
+  // Sizes: finite, > 0 and at most 10 m (a hand-held object, a table); piece poses finite.
+  auto size_ok = [](double v) { return v > 0.0 && v <= 10.0; };
+  for (size_t k = 0; k < object.pieces.size(); ++k) {
+    const CollisionShape& s = object.pieces[k];
+    const std::string piece = where + ": piece " + std::to_string(k);
+    if (!s.X_LS.p.allFinite() || !s.X_LS.R.allFinite() || s.X_LS.p.norm() > 10.0) throw ModelError(piece + ": pose is not finite (or beyond 10 m)");
+    switch (s.kind) {
+      case CollisionShape::Kind::kBox:
+        if (!size_ok(s.box_size.x()) || !size_ok(s.box_size.y()) || !size_ok(s.box_size.z())) throw ModelError(piece + ": box size: expected three edges in (0, 10] m");
+        break;
+      case CollisionShape::Kind::kSphere:
+        if (!size_ok(s.radius)) throw ModelError(piece + ": sphere radius: expected (0, 10] m");
+        break;
+      case CollisionShape::Kind::kCylinder:
+      case CollisionShape::Kind::kCapsule:
+        if (!size_ok(s.radius) || !size_ok(s.length)) throw ModelError(piece + ": radius and length: expected (0, 10] m");
+        break;
+      case CollisionShape::Kind::kMesh:
+        for (const Eigen::Vector3d& v : s.vertices_S)
+          if (!v.allFinite() || v.norm() > 10.0) throw ModelError(piece + ": a vertex is not finite (or beyond 10 m)");
+        break;
+    }
+  }
   auto compound = std::make_unique<btCompoundShape>();
   std::vector<btScalar> masses;
   double volume = 0.0;
@@ -470,7 +496,7 @@ double SimWorld::object_mass(int id) const { return impl_->live(id).mass; }
 
 void SimWorld::set_object_mass(int id, double mass_kg) {
   auto& o = impl_->live(id);
-  if (!(mass_kg > 0) || !std::isfinite(mass_kg) || o.mass <= 0) throw ModelError("sim: set_object_mass: expected a dynamic object and a mass > 0");
+  if (!(mass_kg >= 1e-4 && mass_kg <= 1e4) || o.mass <= 0) throw ModelError("sim: set_object_mass: expected a dynamic object and a mass in 1e-4 .. 1e4 kg");
   const btVector3 inv = o.body->getInvInertiaDiagLocal();
   btVector3 inertia(inv.x() > 0 ? 1 / inv.x() : 0, inv.y() > 0 ? 1 / inv.y() : 0, inv.z() > 0 ? 1 / inv.z() : 0);
   inertia *= static_cast<btScalar>(mass_kg / o.mass);
@@ -735,6 +761,9 @@ bool SimWorld::object_touches_hand(int id, double depth_m) {
 
 const std::vector<SimContact>& SimWorld::contacts() const { return impl_->contacts; }
 
-double SimWorld::joint_torque_limit(int qi) const { return impl_->torque_limit[qi]; }
+double SimWorld::joint_torque_limit(int qi) const {
+  if (qi < 0 || qi >= model_->num_q()) throw ModelError("sim: joint index " + std::to_string(qi) + " out of range");
+  return impl_->torque_limit[qi];
+}
 
 }  // namespace telegrasp

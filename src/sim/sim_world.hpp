@@ -78,7 +78,8 @@ class SimWorld {
   SimWorld(const SimWorld&) = delete;
   SimWorld& operator=(const SimWorld&) = delete;
 
-  /// Adds an object at X_WO; returns its id. Throws ModelError for an empty or non-finite object.
+  /// Adds an object at X_WO; returns its id. Throws ModelError naming the piece for an empty object, a
+  /// mass outside 0 (static) or 1e-4 … 1e4 kg, non-finite poses or vertices, sizes outside (0, 10] m.
   int add_object(const SimObject& object, const Pose& X_WO);
   /// A static box whose top face is at height z_top (W), 1 m square.
   int add_table(double z_top_m);
@@ -97,7 +98,8 @@ class SimWorld {
 
   void set_gravity(const Eigen::Vector3d& g_W);
 
-  /// Actuator targets (clamped to the actuators' limits; non-finite values keep the previous target).
+  /// Actuator targets (clamped to the actuators' limits; non-finite values keep the previous target; a
+  /// vector of the wrong size is ignored — drivers report it as a fault).
   void command(const Eigen::Ref<const Eigen::VectorXd>& a);
   /// Sets every joint to the coupled configuration of a (no dynamics) and makes it the target.
   void reset_hand(const Eigen::Ref<const Eigen::VectorXd>& a);
@@ -122,7 +124,7 @@ class SimWorld {
   const std::vector<SimContact>& detect_contacts();
   /// Contacts of the last step between the hand and objects (and between objects).
   const std::vector<SimContact>& contacts() const;
-  /// Largest joint torque the motor of q index i may apply (N·m or N).
+  /// Largest joint torque the motor of q index i may apply (N·m or N). Throws ModelError out of range.
   double joint_torque_limit(int qi) const;
 
   const HandModel& model() const { return *model_; }

@@ -69,19 +69,36 @@ TEST(GraspPlanner, PlansACanAndABallThatBulletHolds) {
     EXPECT_TRUE(p.best_report.held);
     // Ranked by epsilon.
     for (size_t k = 1; k < p.ranked.size(); ++k) EXPECT_GE(p.ranked[k - 1].epsilon, p.ranked[k].epsilon);
-    // The reported hand pose in O puts the object where the hold case put it: X_OH · X_HO = X_OP.
-    const Pose X = p.best.X_OH * p.best.hold.X_HO;
-    EXPECT_LT((X.p - p.shape.X_OP.p).norm(), 1e-9);
-    EXPECT_LT((X.R - p.shape.X_OP.R).norm(), 1e-9);
+    // The reported hand pose is in the object's own frame O (the planner works on the object re-framed
+    // in its principal frame): the original object posed by X_OH⁻¹ occupies the same space in the hand
+    // frame as the re-framed one the hold validated.
+    const Pose X_HO_orig = p.best.X_OH.inverse();
+    const SimObject& planned = p.best.hold.object;
+    ASSERT_EQ(planned.pieces.size(), c.o.pieces.size());
+    for (size_t k = 0; k < c.o.pieces.size(); ++k) {
+      const Pose a = X_HO_orig * c.o.pieces[k].X_LS, b = p.best.hold.X_HO * planned.pieces[k].X_LS;
+      EXPECT_LT((a.p - b.p).norm(), 1e-9);
+      // Symmetric primitives may differ by a rotation about their own axis only.
+      EXPECT_LT((a.R.col(2).cross(b.R.col(2))).norm(), 1e-9);
+    }
   }
 }
 
-TEST(GraspPlanner, ObjectsWithoutMassAreRefused) {
+TEST(GraspPlanner, BadRequestsAreRefusedAndValidateZeroSaysSo) {
   const HandModel m = test::bundled("robotiq_3f");
   EXPECT_THROW(plan_grasp(m, make_sphere("s", 0.03, 0.0)), ModelError);
   GraspPlanOptions o;
   o.candidates = 0;
   EXPECT_THROW(plan_grasp(m, make_sphere("s", 0.03, 0.1), o), ModelError);
+  o = GraspPlanOptions{};
+  o.grasps = {"power_spear"};
+  EXPECT_THROW(plan_grasp(m, make_sphere("s", 0.03, 0.1), o), ModelError);
+  o = GraspPlanOptions{};
+  o.validate = 0;
+  const GraspPlan p = plan_grasp(m, make_sphere("s", 0.035, 0.1), o);
+  EXPECT_FALSE(p.found);
+  EXPECT_NE(p.reason.find("validate = 0"), std::string::npos) << p.reason;
+  EXPECT_TRUE(p.validated.empty());
 }
 
 }  // namespace

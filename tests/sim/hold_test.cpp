@@ -27,7 +27,7 @@ TEST(Hold, RobotiqWrapsACanAndHoldsIt) {
   EXPECT_TRUE(r.held) << r.reason;
   EXPECT_EQ(r.phases.size(), 7u);  // six gravity directions and the shake
   for (int f = 0; f < 3; ++f) EXPECT_GT(r.contacts_per_finger[static_cast<size_t>(f)], 0) << r.finger_names[static_cast<size_t>(f)];
-  EXPECT_GT(r.max_payload_kg, 0.3);
+  EXPECT_GT(r.max_payload_kg, 1.0) << "a wrap carries several times the can's 0.3 kg";
   EXPECT_GT(r.max_contact_force_n, 0.3 * 9.81 / 3.0);
   EXPECT_GT(r.sim_time_s, 7 * 2.0);
 }
@@ -67,6 +67,32 @@ TEST(Hold, AFarTooHeavyCanIsNotHeld) {
   EXPECT_FALSE(r.held);
   EXPECT_GT(r.slip_m, o.slip_limit_m);
   EXPECT_NE(r.reason.find("gravity"), std::string::npos) << r.reason;
+}
+
+TEST(Hold, OutOfRangeObjectsAndOptionsAreRefused) {
+  const HandModel m = test::bundled("robotiq_3f");
+  SimWorld sim(m);
+  EXPECT_THROW(sim.add_object(make_sphere("s", -0.03, 0.1), Pose{}), ModelError);
+  EXPECT_THROW(sim.add_object(make_box("b", Eigen::Vector3d(0.05, 0.0, 0.05), 0.1), Pose{}), ModelError);
+  EXPECT_THROW(sim.add_object(make_cylinder("c", 0.03, 1e6, 0.1), Pose{}), ModelError);
+  EXPECT_THROW(sim.add_object(make_sphere("s", 0.03, 1e-300), Pose{}), ModelError);
+  SimObject hull;
+  hull.name = "hull";
+  CollisionShape s;
+  s.kind = CollisionShape::Kind::kMesh;
+  s.vertices_S = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.01, 0, 0), Eigen::Vector3d(0, 0.01, 0), Eigen::Vector3d(0, 0, 1e20)};
+  hull.pieces.push_back(s);
+  EXPECT_THROW(sim.add_object(hull, Pose{}), ModelError);
+  const HoldCase c = make_hold_case(m, "medium_wrap", make_cylinder("can", 0.033, 0.12, 0.3));
+  HoldOptions o;
+  o.g_mps2 = 0.0;  // would never load the object: refused, not a hang
+  EXPECT_THROW(evaluate_hold(m, c, o), ModelError);
+  o = HoldOptions{};
+  o.slip_limit_m = std::nan("");
+  EXPECT_THROW(evaluate_hold(m, c, o), ModelError);
+  o = HoldOptions{};
+  o.sim.X_WB.p = Eigen::Vector3d(0.1, 0, 0);  // the hold works in the hand's base frame
+  EXPECT_THROW(evaluate_hold(m, c, o), ModelError);
 }
 
 TEST(Hold, MalformedCasesAreRefusedWithTheReason) {

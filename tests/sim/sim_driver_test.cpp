@@ -60,11 +60,21 @@ TEST(SimDriver, RunsInRealTimeAtItsRateAndFollowsCommands) {
   EXPECT_TRUE(s.fault);
   ASSERT_EQ(drv.faults().size(), 1u);
   EXPECT_NE(drv.faults()[0].find("expected 4"), std::string::npos) << drv.faults()[0];
+  const auto t_stop = std::chrono::steady_clock::now();
   drv.stop();
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_stop).count(), 0.1) << "stop() returns promptly";
+  ASSERT_TRUE(drv.read_state(s));
   const std::uint64_t seq = s.seq;
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   ASSERT_TRUE(drv.read_state(s));
-  EXPECT_LE(s.seq, seq + 6) << "the thread stops";
+  EXPECT_EQ(s.seq, seq) << "no state after stop()";
+  // Options out of range are refused.
+  SimDriverOptions bad;
+  bad.real_time_factor = 1e-6;
+  EXPECT_THROW(SimHandDriver(m, SimOptions{}, bad), ModelError);
+  bad = SimDriverOptions{};
+  bad.rate_hz = 0.0;
+  EXPECT_THROW(SimHandDriver(m, SimOptions{}, bad), ModelError);
 }
 
 TEST(SimDriver, AFingerStoppedByAnObjectReadsBelowItsCommand) {

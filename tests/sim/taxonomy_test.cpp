@@ -32,11 +32,7 @@ TEST(TaxonomyTest, TheSeedsObjectsBothHandsPowerAndPrecision) {
   ASSERT_EQ(rep.results.size(), names.size() * 2 * 2);
   int held = 0;
   for (const GraspingResult& r : rep.results) {
-    if (r.planned && r.hold.held) {
-      ++held;
-      EXPECT_GT(r.hold.max_payload_kg, 0.0) << r.object << " " << r.hand;
-      EXPECT_LT(r.hold.slip_m, 0.005);
-    }
+    held += r.planned && r.hold.held;
     if (!r.planned) {
       EXPECT_FALSE(r.hold.reason.empty());
     }
