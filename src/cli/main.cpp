@@ -84,7 +84,8 @@ int main(int argc, char** argv) {
       "written as Markdown with the check of the seed's conclusions (docs/sim.md)");
   tt->add_option("--robots", tt_robots, "Comma-separated bundled hands (default robotiq_3f,schunk_svh)");
   tt->add_option("--output", tt_output, "Markdown report file (default taxonomy-test.md)");
-  tt->add_option("--objects", tt_objects, "Object models directory (default ../shared/reference/objects when it exists)");
+  tt->add_option("--objects", tt_objects, "Object models directory (default ../shared/reference/objects when it exists); "
+                                          "'none': primitive stand-ins only");
   tt->add_option("--threads", tt_threads, "Worker threads (default 2)");
   tt->add_flag("--json", json, "Print the results as JSON instead of the Markdown");
 

@@ -195,7 +195,10 @@ int cmd_taxonomy_test(const std::string& robots, const std::string& output, cons
     std::vector<const HandModel*> hands;
     for (const HandModel& m : models) hands.push_back(&m);
     std::filesystem::path dir;
-    if (objects_dir) {
+    const bool primitives_only = objects_dir && *objects_dir == "none";
+    if (primitives_only) {
+      // dir stays empty: every object a primitive stand-in
+    } else if (objects_dir) {
       dir = *objects_dir;
       if (!std::filesystem::is_directory(dir)) throw InputError("--objects: no directory '" + *objects_dir + "'");
     } else {
@@ -208,7 +211,7 @@ int cmd_taxonomy_test(const std::string& robots, const std::string& output, cons
     std::ofstream out(output);  // opened first: a bad path fails before the run, not after it
     if (!out) throw InputError("--output: cannot write '" + output + "'");
     const std::vector<TestObject> objects = cutkosky_test_objects(dir);
-    if (objects_dir && std::all_of(objects.begin(), objects.end(), [](const TestObject& t) { return t.source.rfind("primitive", 0) == 0; }))
+    if (objects_dir && !primitives_only && std::all_of(objects.begin(), objects.end(), [](const TestObject& t) { return t.source.rfind("primitive", 0) == 0; }))
       throw InputError("--objects: no object models under '" + *objects_dir + "' (expected the layout of ../shared/reference/objects)");
     const GraspingReport rep = run_grasping_test(hands, objects, threads);
     const std::string md = rep.markdown();
