@@ -19,3 +19,7 @@ add_executable(sim_bench sim_bench.cpp)
 target_link_libraries(sim_bench PRIVATE telegrasp::sim benchmark::benchmark telegrasp::warnings)
 target_compile_definitions(sim_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}"
                                             TELEGRASP_BENCH_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+
+add_executable(feedback_bench feedback_bench.cpp)
+target_link_libraries(feedback_bench PRIVATE telegrasp::feedback benchmark::benchmark telegrasp::warnings)
+target_compile_definitions(feedback_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")

@@ -80,6 +80,13 @@ add_library(telegrasp_sim
 add_library(telegrasp::sim ALIAS telegrasp_sim)
 target_link_libraries(telegrasp_sim PUBLIC telegrasp::kinematics telegrasp::intent PRIVATE telegrasp::dep_bullet telegrasp::warnings urdfdom::urdfdom_model Qhull::qhull_r)
 
+# ---- telegrasp::feedback: tactile cells to contact forces, forces back to the operator (issue 6) ----
+add_library(telegrasp_feedback
+  feedback/tactile_estimator.cpp
+)
+add_library(telegrasp::feedback ALIAS telegrasp_feedback)
+target_link_libraries(telegrasp_feedback PUBLIC telegrasp::kinematics PRIVATE telegrasp::warnings)
+
 # ---- telegrasp: the command line ----
 add_executable(telegrasp
   cli/main.cpp
