@@ -1,10 +1,11 @@
-// Force-feedback benchmarks (issue 6). So far: one tactile frame through the estimator (Robotiq, three
-// fingertips, one of them in contact) — part of the feedback tick, whose whole target is ≤ 2 µs median.
+// Force-feedback benchmarks (issue 6): one tactile frame through the estimator (Robotiq, three
+// fingertips, two in contact), and the whole feedback tick to the 3-finger master (target ≤ 2 µs median).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <filesystem>
 
+#include "feedback/master_feedback.hpp"
 #include "feedback/tactile_estimator.hpp"
 #include "latency.hpp"
 #include "model/loader.hpp"
@@ -30,6 +31,34 @@ void BM_TactileEstimatorUpdate(benchmark::State& state) {
   });
 }
 BENCHMARK(BM_TactileEstimatorUpdate);
+
+// One feedback tick, Robotiq → 3-finger master (issue 6 target ≤ 2 µs median): a tactile frame through
+// the estimator, the measured configuration's kinematics, J_c^T F_e and the master's forces.
+void BM_FeedbackTick(benchmark::State& state) {
+  const std::filesystem::path dir(TELEGRASP_BENCH_ROBOTS_DIR);
+  const HandModel robot = load_hand(dir / "robotiq_3f" / "actuation.yaml", LoadOptions{});
+  const HandModel master = load_hand(dir / "haptic_3f" / "actuation.yaml", LoadOptions{});
+  TactileEstimator est(robot);
+  MasterFeedback fb(robot, master);
+  std::vector<std::array<int, 4>> raw(3, {800, 800, 800, 800});
+  est.zero(raw);
+  raw[0] = {880, 872, 861, 855};
+  raw[2] = {830, 850, 812, 826};
+  Eigen::VectorXd a = robot.modes[0].ready;
+  a[0] = a[1] = a[2] = 150;
+  std::uint64_t seq = 0;
+  double t = 0.0;
+  Latency lat;
+  timed(state, lat, [&] {
+    t += 0.001;
+    raw[0][seq % 4] ^= 1;
+    a[0] = 150 + static_cast<double>(seq % 8);
+    est.update(t, ++seq, raw);
+    fb.update(a, est.contacts(), 0.001);
+    benchmark::DoNotOptimize(fb.forces_M()[0].x());
+  });
+}
+BENCHMARK(BM_FeedbackTick);
 
 }  // namespace
 }  // namespace telegrasp
