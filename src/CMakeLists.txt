@@ -95,6 +95,7 @@ add_executable(telegrasp
   cli/commands.cpp
   cli/teleop_commands.cpp
   cli/collision_commands.cpp
+  cli/feedback_commands.cpp
   cli/sim_commands.cpp
 )
-target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
+target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)

@@ -60,6 +60,9 @@ struct ObjectArgs {
 };
 int cmd_hold(const RobotArgs& robot, const ObjectArgs& object, const std::string& grasp, bool json);
 int cmd_grasp_plan(const RobotArgs& robot, const ObjectArgs& object, int candidates, int validate, bool json);
+/// Tactile CSV (t, the robot's actuators, <fingertip>_c0..c3 raw counts) → forces for the operator's
+/// device, one line per sample.
+int cmd_feedback(const RobotArgs& robot, const std::string& op, const std::string& input, bool json);
 int cmd_taxonomy_test(const std::string& robots, const std::string& output, const std::optional<std::string>& objects_dir, int threads,
                       bool json);
 

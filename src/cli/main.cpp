@@ -89,6 +89,18 @@ int main(int argc, char** argv) {
   tt->add_option("--threads", tt_threads, "Worker threads (default 2)");
   tt->add_flag("--json", json, "Print the results as JSON instead of the Markdown");
 
+  telegrasp::cli::RobotArgs fb_robot;
+  std::string fb_operator = "haptic_3f", fb_input;
+  auto* fbk = app.add_subcommand(
+      "feedback",
+      "Force feedback from a tactile CSV: header t, the robot's actuators (names as `robots --json` lists them),\n"
+      "<fingertip>_c0 .. <fingertip>_c3 raw TakkTile counts (0-1023); the first row is the zero. One line per\n"
+      "sample: {\"t\", \"forces\": {finger: [fx, fy, fz]}} in N in the master's frame (docs/feedback.md)");
+  add_robot_options(fbk, fb_robot);
+  fbk->add_option("--operator", fb_operator, "haptic_3f (3-finger master; default) or human_hand (data glove: not built yet)");
+  fbk->add_option("--input", fb_input, "Tactile CSV file")->required();
+  fbk->add_flag("--json", json, "One JSON object per sample on stdout");
+
   telegrasp::cli::RobotArgs fk_robot;
   std::optional<std::string> fk_actuators, fk_joints;
   auto* fk = app.add_subcommand("fk", "Forward kinematics: every link frame and fingertip in the base link frame");
@@ -249,6 +261,7 @@ int main(int argc, char** argv) {
     if (robots->parsed()) return telegrasp::cli::cmd_robots(json);
     if (fk->parsed()) return telegrasp::cli::cmd_fk(fk_robot, fk_actuators, fk_joints, json);
     if (ik->parsed()) return telegrasp::cli::cmd_ik(ik_robot, ik_tips, ik_mode, ik_seed, ik_tol, json);
+    if (fbk->parsed()) return telegrasp::cli::cmd_feedback(fb_robot, fb_operator, fb_input, json);
     if (tt->parsed()) return telegrasp::cli::cmd_taxonomy_test(tt_robots, tt_output, tt_objects, tt_threads, json);
     if (gp->parsed()) return telegrasp::cli::cmd_grasp_plan(gp_robot, gp_object, gp_candidates, gp_validate, json);
     if (hold->parsed()) return telegrasp::cli::cmd_hold(hold_robot, hold_object, hold_grasp, json);
