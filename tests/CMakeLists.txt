@@ -85,3 +85,5 @@ target_link_libraries(master_feedback_test PRIVATE telegrasp::feedback telegrasp
 telegrasp_test(feedback_cli_test cli/feedback_cli_test.cpp)
 add_dependencies(feedback_cli_test telegrasp)
 target_link_libraries(feedback_cli_test PRIVATE nlohmann_json::nlohmann_json)
+telegrasp_test(glove_feedback_test feedback/glove_feedback_test.cpp)
+target_link_libraries(glove_feedback_test PRIVATE telegrasp::feedback)

@@ -6,6 +6,7 @@
 
 #include "cli/cli_support.hpp"
 #include "cli/commands.hpp"
+#include "feedback/glove_feedback.hpp"
 #include "feedback/master_feedback.hpp"
 #include "feedback/tactile_estimator.hpp"
 
@@ -14,13 +15,15 @@ namespace telegrasp::cli {
 int cmd_feedback(const RobotArgs& r, const std::string& op, const std::string& input, bool as_json) {
   using nlohmann::json;
   return run_guarded([&] {
-    if (op == "human_hand")
-      throw InputError("--operator human_hand: the data-glove feedback (vibration levels) is not built yet; use haptic_3f");
-    if (op != "haptic_3f") throw InputError("--operator: expected haptic_3f or human_hand, got '" + op + "'");
+    if (op != "haptic_3f" && op != "human_hand") throw InputError("--operator: expected haptic_3f or human_hand, got '" + op + "'");
+    const bool glove = op == "human_hand";
     const HandModel robot = load_hand(r);
     RobotArgs mr;
     mr.robot = "haptic_3f";
-    const HandModel master = load_hand(mr);
+    const HandModel master = load_hand(mr);  // also the glove path's source of J_c^T F_e (MasterFeedback)
+    RobotArgs hr;
+    hr.robot = "human_hand";
+    const HandModel human = load_hand(hr);
     std::ifstream in(input);
     if (!in) throw InputError("--input: cannot read '" + input + "'");
     std::string line;
@@ -42,6 +45,11 @@ int cmd_feedback(const RobotArgs& r, const std::string& op, const std::string& i
     for (const Actuator& a : robot.actuators) ca.push_back(need(a.name));
     for (const Fingertip& f : robot.fingertips)
       for (int k = 0; k < 4; ++k) cc.push_back(need(f.name + "_c" + std::to_string(k)));
+    std::vector<size_t> ch;  // glove: the operator's joint angles by human-hand joint name
+    if (glove)
+      for (int qi = 0; qi < human.num_q(); ++qi) ch.push_back(need(human.joints[static_cast<size_t>(human.q_joint[static_cast<size_t>(qi)])].name));
+    GloveFeedback gf(robot, human);
+    Eigen::VectorXd q_h = Eigen::VectorXd::Zero(human.num_q());
     TactileEstimator est(robot);
     MasterFeedback fb(robot, master);
     Eigen::VectorXd a(robot.num_actuators());
@@ -64,10 +72,23 @@ int cmd_feedback(const RobotArgs& r, const std::string& op, const std::string& i
           if (v != std::floor(v) || v < 0 || v > 1023) throw InputError(where + ": " + header[cc[4 * f + k]] + ": expected raw counts 0..1023");
           raw[f][k] = static_cast<int>(v);
         }
+      for (size_t i = 0; i < ch.size(); ++i) q_h[static_cast<Eigen::Index>(i)] = parse_number(cells[ch[i]], where + ": " + header[ch[i]]);
       if (seq == 0) est.zero(raw);  // the first sample is the zero: taken immediately before the grasp
       est.update(t, ++seq, raw);
-      fb.update(a, est.contacts(), seq == 1 ? 0.0 : t - t_prev);
+      const double dt = seq == 1 ? 0.0 : t - t_prev;
+      fb.update(a, est.contacts(), dt);
       t_prev = t;
+      if (glove) {
+        gf.update(fb.generalized_forces(), q_h, dt);
+        const char* fingers[5] = {"thumb", "index", "middle", "ring", "little"};
+        json vib = json::object();
+        for (int k = 0; k < 5; ++k)
+          if (gf.human_fingertip_of(k) >= 0) vib[fingers[k]] = gf.levels()[static_cast<size_t>(k)];
+        const json row = {{"t", t}, {"vibration", vib}};
+        if (as_json) std::cout << row.dump() << "\n";
+        else std::cout << t << "  " << vib.dump() << "\n";
+        continue;
+      }
       json forces = json::object();
       for (size_t mf = 0; mf < master.fingertips.size(); ++mf) {
         const Eigen::Vector3d& F = fb.forces_M()[mf];

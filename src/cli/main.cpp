@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
       "<fingertip>_c0 .. <fingertip>_c3 raw TakkTile counts (0-1023); the first row is the zero. One line per\n"
       "sample: {\"t\", \"forces\": {finger: [fx, fy, fz]}} in N in the master's frame (docs/feedback.md)");
   add_robot_options(fbk, fb_robot);
-  fbk->add_option("--operator", fb_operator, "haptic_3f (3-finger master; default) or human_hand (data glove: not built yet)");
+  fbk->add_option("--operator", fb_operator, "haptic_3f (3-finger master: forces; default) or human_hand (data glove: vibration levels "
+                                           "per finger; the CSV then also carries the glove's joint angles by human-hand joint name)");
   fbk->add_option("--input", fb_input, "Tactile CSV file")->required();
   fbk->add_flag("--json", json, "One JSON object per sample on stdout");
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "model/hand_model.hpp"
 #include "support/cli_run.hpp"
 #include "support/test_paths.hpp"
 
@@ -53,9 +54,41 @@ TEST(FeedbackCli, MalformedInputIsRefusedWithTheLine) {
   r = test::run_telegrasp("feedback --robot robotiq_3f --input " + (dir / "range.csv").string());
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("range.csv:2: finger_c_c3"), std::string::npos) << r.err;
-  r = test::run_telegrasp("feedback --robot robotiq_3f --operator human_hand --input " + (dir / "range.csv").string());
+  // The glove needs the operator's joint angles too.
+  std::ofstream(dir / "noglove.csv") << kHeader << "0.0,150,150,150,132.3,800,800,800,800,800,800,800,800,800,800,800,800\n";
+  r = test::run_telegrasp("feedback --robot robotiq_3f --operator human_hand --input " + (dir / "noglove.csv").string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("not built yet"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("noglove.csv:1: missing column '"), std::string::npos) << r.err;
+}
+
+TEST(FeedbackCli, TheGloveGetsVibrationLevelsPerFinger) {
+  const HandModel human = test::bundled("human_hand");
+  const auto dir = test::temp_dir("feedback_cli_glove");
+  std::string header = std::string(kHeader);
+  header.pop_back();
+  std::string angles;
+  for (int qi = 0; qi < human.num_q(); ++qi) {
+    const Joint& j = human.joints[static_cast<size_t>(human.q_joint[static_cast<size_t>(qi)])];
+    header.append(",").append(j.name);
+    angles.append(",").append(std::to_string(j.lower + 0.4 * (j.upper - j.lower)));
+  }
+  std::ofstream out(dir / "glove.csv");
+  out << header << "\n" << "0.0,150,150,150,132.3,800,800,800,800,800,800,800,800,800,800,800,800" << angles << "\n";
+  for (int k = 1; k <= 10; ++k) out << 0.0167 * k << ",150,150,150,132.3,1000,1000,1000,1000,800,800,800,800,800,800,800,800" << angles << "\n";
+  out.close();
+  const auto r = test::run_telegrasp("feedback --robot robotiq_3f --operator human_hand --input " + (dir / "glove.csv").string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line, last;
+  int n = 0;
+  while (std::getline(lines, line)) last = line, ++n;
+  EXPECT_EQ(n, 11);
+  const auto j = nlohmann::json::parse(last);
+  // Finger A (the thumb) presses 200 counts per cell (≈ 8.8 N); the index and middle fingers are free.
+  EXPECT_GT(j["vibration"]["thumb"].get<int>(), 0);
+  EXPECT_EQ(j["vibration"]["index"].get<int>(), 0);
+  EXPECT_EQ(j["vibration"]["middle"].get<int>(), 0);
+  EXPECT_FALSE(j["vibration"].contains("ring")) << "the Robotiq maps no ring finger";
 }
 
 }  // namespace
