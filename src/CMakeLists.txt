@@ -83,6 +83,7 @@ target_link_libraries(telegrasp_sim PUBLIC telegrasp::kinematics telegrasp::inte
 # ---- telegrasp::feedback: tactile cells to contact forces, forces back to the operator (issue 6) ----
 add_library(telegrasp_feedback
   feedback/glove_feedback.cpp
+  feedback/grasp_force_limiter.cpp
   feedback/master_feedback.cpp
   feedback/tactile_estimator.cpp
 )
