@@ -84,6 +84,7 @@ target_link_libraries(telegrasp_sim PUBLIC telegrasp::kinematics telegrasp::inte
 add_library(telegrasp_feedback
   feedback/glove_feedback.cpp
   feedback/grasp_force_limiter.cpp
+  feedback/grasp_type.cpp
   feedback/master_feedback.cpp
   feedback/tactile_estimator.cpp
 )
