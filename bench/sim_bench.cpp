@@ -22,19 +22,13 @@ const HandModel& robotiq() {
   return m;
 }
 
-void BM_HoldPrimitive(benchmark::State& state) {
-  const HandModel& m = robotiq();
-  SimWorld sim(m);
+// Closes from a_open towards a_close over 1 s (gravity off), settles 0.5 s, turns gravity on (−z) and
+// times one simulated second per iteration.
+void close_then_time(benchmark::State& state, SimWorld& sim, const Eigen::VectorXd& a_open, const Eigen::VectorXd& a_close) {
   sim.set_gravity(Eigen::Vector3d::Zero());
-  Pose X;
-  X.p = Eigen::Vector3d(0.0, 0.115, 0.0);
-  sim.add_object(make_cylinder("can", 0.033, 0.10, 0.3), X);
-  Eigen::VectorXd a = m.modes[static_cast<size_t>(m.find_mode("basic"))].ready;
-  for (int i = 0; i < 3; ++i) a[i] = 255;
   const int per_s = static_cast<int>(std::lround(1.0 / sim.options().time_step_s));
-  const Eigen::VectorXd a0 = m.modes[static_cast<size_t>(m.find_mode("basic"))].ready;
   for (int k = 1; k <= per_s; ++k) {
-    sim.command(a0 + (a - a0) * (static_cast<double>(k) / per_s));
+    sim.command(a_open + (a_close - a_open) * (static_cast<double>(k) / per_s));
     sim.step();
   }
   sim.step(per_s / 2);
@@ -43,9 +37,21 @@ void BM_HoldPrimitive(benchmark::State& state) {
   timed(state, lat, [&] { sim.step(per_s); });
   state.counters["contacts"] = static_cast<double>(sim.contacts().size());
 }
+
+void BM_HoldPrimitive(benchmark::State& state) {
+  const HandModel& m = robotiq();
+  SimWorld sim(m);
+  Pose X;
+  X.p = Eigen::Vector3d(0.0, 0.115, 0.0);
+  sim.add_object(make_cylinder("can", 0.033, 0.10, 0.3), X);
+  const Eigen::VectorXd a0 = m.modes[static_cast<size_t>(m.find_mode("basic"))].ready;
+  Eigen::VectorXd a = a0;
+  for (int i = 0; i < 3; ++i) a[i] = 255;
+  close_then_time(state, sim, a0, a);
+}
 BENCHMARK(BM_HoldPrimitive)->Unit(benchmark::kMillisecond)->Iterations(10);
 
-// The hand alone in free space, one 2 ms step: the floor under every hold (motor and joint-limit
+// The hand alone in free space, one physics step (4 ms): the floor under every hold (motor and joint-limit
 // constraint rows, articulated-body dynamics).
 void BM_FreeHandStep(benchmark::State& state) {
   const HandModel& m = robotiq();
@@ -76,19 +82,9 @@ void BM_HoldMesh(benchmark::State& state) {
   can.pieces.push_back(s);
   const HoldCase c = make_hold_case(m, "medium_wrap", can);
   SimWorld sim(m);
-  sim.set_gravity(Eigen::Vector3d::Zero());
   sim.reset_hand(c.a_open);
   sim.add_object(c.object, c.X_HO);
-  const int per_s = static_cast<int>(std::lround(1.0 / sim.options().time_step_s));
-  for (int k = 1; k <= per_s; ++k) {
-    sim.command(c.a_open + (c.a_close - c.a_open) * (static_cast<double>(k) / per_s));
-    sim.step();
-  }
-  sim.step(per_s / 2);
-  sim.set_gravity(Eigen::Vector3d(0.0, 0.0, -9.81));
-  Latency lat;
-  timed(state, lat, [&] { sim.step(per_s); });
-  state.counters["contacts"] = static_cast<double>(sim.contacts().size());
+  close_then_time(state, sim, c.a_open, c.a_close);
 }
 BENCHMARK(BM_HoldMesh)->Unit(benchmark::kMillisecond)->Iterations(10);
 

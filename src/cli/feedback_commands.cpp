@@ -2,6 +2,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_support.hpp"
@@ -19,11 +20,10 @@ int cmd_feedback(const RobotArgs& r, const std::string& op, const std::string& i
     const bool glove = op == "human_hand";
     const HandModel robot = load_hand(r);
     RobotArgs mr;
-    mr.robot = "haptic_3f";
-    const HandModel master = load_hand(mr);  // also the glove path's source of J_c^T F_e (MasterFeedback)
-    RobotArgs hr;
-    hr.robot = "human_hand";
-    const HandModel human = load_hand(hr);
+    mr.robot = glove ? "human_hand" : "haptic_3f";
+    const HandModel op_model = load_hand(mr);
+    const HandModel& master = op_model;
+    const HandModel& human = op_model;
     std::ifstream in(input);
     if (!in) throw InputError("--input: cannot read '" + input + "'");
     std::string line;
@@ -48,10 +48,15 @@ int cmd_feedback(const RobotArgs& r, const std::string& op, const std::string& i
     std::vector<size_t> ch;  // glove: the operator's joint angles by human-hand joint name
     if (glove)
       for (int qi = 0; qi < human.num_q(); ++qi) ch.push_back(need(human.joints[static_cast<size_t>(human.q_joint[static_cast<size_t>(qi)])].name));
-    GloveFeedback gf(robot, human);
     Eigen::VectorXd q_h = Eigen::VectorXd::Zero(human.num_q());
     TactileEstimator est(robot);
-    MasterFeedback fb(robot, master);
+    std::unique_ptr<MasterFeedback> fb;
+    std::unique_ptr<GloveFeedback> gf;
+    if (glove) gf = std::make_unique<GloveFeedback>(robot, human);
+    else fb = std::make_unique<MasterFeedback>(robot, master);
+    KinematicsData kin(robot);  // glove: the robot's configuration for J_c^T F_e
+    std::vector<Eigen::Vector3d> F_e(robot.fingertips.size()), p_c(robot.fingertips.size());
+    Eigen::VectorXd F_q = Eigen::VectorXd::Zero(robot.num_q());
     Eigen::VectorXd a(robot.num_actuators());
     std::vector<std::array<int, 4>> raw(robot.fingertips.size());
     double t_prev = 0.0;
@@ -76,22 +81,24 @@ int cmd_feedback(const RobotArgs& r, const std::string& op, const std::string& i
       if (seq == 0) est.zero(raw);  // the first sample is the zero: taken immediately before the grasp
       est.update(t, ++seq, raw);
       const double dt = seq == 1 ? 0.0 : t - t_prev;
-      fb.update(a, est.contacts(), dt);
       t_prev = t;
       if (glove) {
-        gf.update(fb.generalized_forces(), q_h, dt);
+        update_kinematics(robot, a, kin);
+        contact_generalized_forces(robot, kin, est.contacts(), F_e, p_c, F_q);
+        gf->update(F_q, q_h, dt);
         const char* fingers[5] = {"thumb", "index", "middle", "ring", "little"};
         json vib = json::object();
         for (int k = 0; k < 5; ++k)
-          if (gf.human_fingertip_of(k) >= 0) vib[fingers[k]] = gf.levels()[static_cast<size_t>(k)];
+          if (gf->human_fingertip_of(k) >= 0) vib[fingers[k]] = gf->levels()[static_cast<size_t>(k)];
         const json row = {{"t", t}, {"vibration", vib}};
         if (as_json) std::cout << row.dump() << "\n";
         else std::cout << t << "  " << vib.dump() << "\n";
         continue;
       }
+      fb->update(a, est.contacts(), dt);
       json forces = json::object();
       for (size_t mf = 0; mf < master.fingertips.size(); ++mf) {
-        const Eigen::Vector3d& F = fb.forces_M()[mf];
+        const Eigen::Vector3d& F = fb->forces_M()[mf];
         forces[master.fingertips[mf].name] = {F.x(), F.y(), F.z()};
       }
       const json row = {{"t", t}, {"forces", forces}};
@@ -100,7 +107,7 @@ int cmd_feedback(const RobotArgs& r, const std::string& op, const std::string& i
       } else {
         std::cout << t;
         for (size_t mf = 0; mf < master.fingertips.size(); ++mf)
-          std::cout << "  " << master.fingertips[mf].name << " " << fb.forces_M()[mf].transpose();
+          std::cout << "  " << master.fingertips[mf].name << " " << fb->forces_M()[mf].transpose();
         std::cout << "\n";
       }
     }

@@ -5,6 +5,28 @@
 
 namespace telegrasp {
 
+void contact_generalized_forces(const HandModel& m, const KinematicsData& data, const std::vector<FingertipContact>& contacts,
+                                std::vector<Eigen::Vector3d>& F_e_B, std::vector<Eigen::Vector3d>& p_B, Eigen::VectorXd& F_q) {
+  F_q.setZero();
+  const size_t nf = m.fingertips.size();
+  for (size_t f = 0; f < nf; ++f) {
+    const Fingertip& tip = m.fingertips[f];
+    const Pose& X_BL = data.X_BL[static_cast<size_t>(tip.link)];
+    const bool have = contacts.size() == nf && contacts[f].normal_force_n > 0 && std::isfinite(contacts[f].normal_force_n);
+    p_B[f] = X_BL * (have ? contacts[f].p_L : tip.p_LF);
+    F_e_B[f] = have ? (contacts[f].normal_force_n * (X_BL.R * tip.n_L.normalized())).eval() : Eigen::Vector3d::Zero();
+    if (!have) continue;
+    // F_q += J_c^T F_e, column by column of the chain (J_c's columns: axis × (p − o) or the axis).
+    for (int ji : tip.chain_joints) {
+      const Joint& j = m.joints[static_cast<size_t>(ji)];
+      const Pose& X_BC = data.X_BL[static_cast<size_t>(j.child_link)];
+      const Eigen::Vector3d axis_B = X_BC.R * j.axis_J;
+      const Eigen::Vector3d col = j.type == JointType::kPrismatic ? axis_B : axis_B.cross(p_B[f] - X_BC.p);
+      F_q[j.q_index] += col.dot(F_e_B[f]);
+    }
+  }
+}
+
 MasterFeedback::MasterFeedback(const HandModel& robot, const HandModel& master, const MasterFeedbackOptions& o)
     : robot_(&robot), master_(&master), options_(o), data_(robot) {
   if (!(o.max_rate_n_per_s > 0)) throw ModelError("master feedback options: max_rate_n_per_s must be > 0");
@@ -45,24 +67,10 @@ void MasterFeedback::update(const Eigen::Ref<const Eigen::VectorXd>& a, const st
     forward_kinematics(m, data_);
   }
   if (!(dt >= 0) || !std::isfinite(dt)) dt = 0.0;
-  F_q_.setZero();
+  contact_generalized_forces(m, data_, contacts, F_e_, p_B_, F_q_);
   const size_t nf = m.fingertips.size();
   const double step = options_.max_rate_n_per_s * dt;
   for (size_t f = 0; f < nf; ++f) {
-    const Fingertip& tip = m.fingertips[f];
-    const Pose& X_BL = data_.X_BL[static_cast<size_t>(tip.link)];
-    const bool have = contacts.size() == nf && contacts[f].normal_force_n > 0 && std::isfinite(contacts[f].normal_force_n);
-    p_B_[f] = X_BL * (have ? contacts[f].p_L : tip.p_LF);
-    F_e_[f] = have ? (contacts[f].normal_force_n * (X_BL.R * tip.n_L.normalized())).eval() : Eigen::Vector3d::Zero();
-    // F_q += J_c^T F_e, column by column of the chain (J_c's columns: axis × (p − o) or the axis).
-    if (have)
-      for (int ji : tip.chain_joints) {
-        const Joint& j = m.joints[static_cast<size_t>(ji)];
-        const Pose& X_BC = data_.X_BL[static_cast<size_t>(j.child_link)];
-        const Eigen::Vector3d axis_B = X_BC.R * j.axis_J;
-        const Eigen::Vector3d col = j.type == JointType::kPrismatic ? axis_B : axis_B.cross(p_B_[f] - X_BC.p);
-        F_q_[j.q_index] += col.dot(F_e_[f]);
-      }
     const int mf = master_of_[f];
     if (mf < 0) continue;
     Eigen::Vector3d target = -scale_[f] * (options_.R_MB * F_e_[f]);

@@ -24,6 +24,13 @@
 
 namespace telegrasp {
 
+/// The contact forces of the estimator's contacts at the configuration in data (FK done): per robot
+/// fingertip F_e = λn · n_B and the contact point p_B (zero force without a finite positive contact),
+/// and the generalised forces F_q = Σ J_c^T F_e (HandModel q order). Sizes must already match (nf,
+/// nf, nq); allocation-free; a contact list of the wrong size counts as no contact.
+void contact_generalized_forces(const HandModel& model, const KinematicsData& data, const std::vector<FingertipContact>& contacts,
+                                std::vector<Eigen::Vector3d>& F_e_B, std::vector<Eigen::Vector3d>& p_B, Eigen::VectorXd& F_q);
+
 struct MasterFeedbackOptions {
   double scale = -1.0;                 ///< < 0: master max_force_n / robot max_force_n per finger
   Eigen::Matrix3d R_MB = Eigen::Matrix3d::Identity();

@@ -14,13 +14,7 @@ TactileEstimator::TactileEstimator(const HandModel& model, const TactileCalibrat
   const size_t nf = model.fingertips.size();
   t1_.resize(nf);
   t2_.resize(nf);
-  for (size_t f = 0; f < nf; ++f) {
-    const Eigen::Vector3d n = model.fingertips[f].n_L.normalized();
-    Eigen::Vector3d t1 = n.cross(Eigen::Vector3d::UnitZ());
-    if (t1.norm() < 1e-6) t1 = n.cross(Eigen::Vector3d::UnitX());
-    t1_[f] = t1.normalized();
-    t2_[f] = n.cross(t1_[f]);
-  }
+  for (size_t f = 0; f < nf; ++f) pad_axes(model.fingertips[f], t1_[f], t2_[f]);
   zero_.assign(nf, {0.0, 0.0, 0.0, 0.0});
   last_raw_.assign(nf, {-1, -1, -1, -1});
   same_count_.assign(nf, {0, 0, 0, 0});
@@ -30,9 +24,7 @@ TactileEstimator::TactileEstimator(const HandModel& model, const TactileCalibrat
 }
 
 Eigen::Vector3d TactileEstimator::cell_position_L(int f, int k) const {
-  const double h = 0.5 * cal_.pitch_m;
-  return model_->fingertips[static_cast<size_t>(f)].p_LF + ((k & 1) ? h : -h) * t1_[static_cast<size_t>(f)] +
-         ((k & 2) ? h : -h) * t2_[static_cast<size_t>(f)];
+  return pad_cell_position(model_->fingertips[static_cast<size_t>(f)], cal_.pitch_m, k);
 }
 
 void TactileEstimator::zero(const std::vector<std::array<int, 4>>& raw) {

@@ -48,4 +48,19 @@ Eigen::VectorXd HandModel::home_actuators() const {
   return a;
 }
 
+void pad_axes(const Fingertip& tip, Eigen::Vector3d& t1_L, Eigen::Vector3d& t2_L) {
+  const Eigen::Vector3d n = tip.n_L.normalized();
+  Eigen::Vector3d t1 = n.cross(Eigen::Vector3d::UnitZ());
+  if (t1.norm() < 1e-6) t1 = n.cross(Eigen::Vector3d::UnitX());
+  t1_L = t1.normalized();
+  t2_L = n.cross(t1_L);
+}
+
+Eigen::Vector3d pad_cell_position(const Fingertip& tip, double pitch_m, int cell) {
+  Eigen::Vector3d t1, t2;
+  pad_axes(tip, t1, t2);
+  const double h = 0.5 * pitch_m;
+  return tip.p_LF + ((cell & 1) ? h : -h) * t1 + ((cell & 2) ? h : -h) * t2;
+}
+
 }  // namespace telegrasp

@@ -100,6 +100,13 @@ struct Fingertip {
   std::vector<int> chain_joints;  ///< movable joints from the base to this tip's link, root first
 };
 
+/// A fingertip pad's in-plane axes in the link frame (unit): t1 = n × z_L (n × x_L when n ∥ z_L),
+/// t2 = n × t1, n the pad normal. The tactile cells (simulated and estimated) are laid out on them.
+void pad_axes(const Fingertip& tip, Eigen::Vector3d& t1_L, Eigen::Vector3d& t2_L);
+/// Centre of tactile cell k (0…3) of a 2 × 2 grid of the given pitch centred on the pad, in the link
+/// frame: c0 (−,−), c1 (+,−), c2 (−,+), c3 (+,+) in (t1, t2).
+Eigen::Vector3d pad_cell_position(const Fingertip& tip, double pitch_m, int cell);
+
 /// A control mode: a ready configuration (hand open, scissor/spread at the mode's angle) and the
 /// actuator-space direction in which the mode closes (unit norm, zero for actuators the mode holds).
 struct Mode {

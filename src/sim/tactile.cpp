@@ -20,11 +20,7 @@ TactileSim::TactileSim(const HandModel& model, const TactileOptions& o) : model_
   calibration_.resize(nf);
   frame_.raw.assign(nf, {0, 0, 0, 0});
   for (size_t f = 0; f < nf; ++f) {
-    const Eigen::Vector3d n = model.fingertips[f].n_L.normalized();
-    Eigen::Vector3d t1 = n.cross(Eigen::Vector3d::UnitZ());
-    if (t1.norm() < 1e-6) t1 = n.cross(Eigen::Vector3d::UnitX());
-    t1_[f] = t1.normalized();
-    t2_[f] = n.cross(t1_[f]);
+    pad_axes(model.fingertips[f], t1_[f], t2_[f]);
     for (int k = 0; k < kTactileCells; ++k) {
       baseline_[f][static_cast<size_t>(k)] = o.baseline_counts + o.baseline_spread_counts * std::clamp(gauss_(rng_), -1.0, 1.0);
       calibration_[f][static_cast<size_t>(k)] = -static_cast<int>(std::lround(baseline_[f][static_cast<size_t>(k)]));
@@ -33,10 +29,7 @@ TactileSim::TactileSim(const HandModel& model, const TactileOptions& o) : model_
 }
 
 Eigen::Vector3d TactileSim::cell_position_L(int f, int k) const {
-  const Fingertip& tip = model_->fingertips[static_cast<size_t>(f)];
-  const double h = 0.5 * options_.pitch_m;
-  const double s1 = (k & 1) ? h : -h, s2 = (k & 2) ? h : -h;
-  return tip.p_LF + s1 * t1_[static_cast<size_t>(f)] + s2 * t2_[static_cast<size_t>(f)];
+  return pad_cell_position(model_->fingertips[static_cast<size_t>(f)], options_.pitch_m, k);
 }
 
 bool TactileSim::update(const SimWorld& world) {

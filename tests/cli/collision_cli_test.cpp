@@ -5,29 +5,14 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "support/cli_run.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-CliRun run_cli(const std::string& args) {
-  const auto dir = test::temp_dir("collision_cli");
-  const std::string cmd = test::telegrasp_binary().string() + " " + args + " >" + (dir / "out").string() + " 2>" +
-                          (dir / "err").string();
-  const int status = std::system(cmd.c_str());
-  auto slurp = [](const std::filesystem::path& p) {
-    std::ifstream in(p);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
-  CliRun r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "out"), slurp(dir / "err")};
-  std::filesystem::remove_all(dir);
-  return r;
-}
+using test::CliRun;
+CliRun run_cli(const std::string& args) { return test::run_telegrasp(args); }
 
 TEST(CollisionCli, CheckReportsCollisionDistanceAndPairs) {
   CliRun r = run_cli("check --robot robotiq_3f --actuators 0,0,0,132.3 --json");

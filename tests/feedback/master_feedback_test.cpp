@@ -19,13 +19,11 @@ std::vector<FingertipContact> random_contacts(const HandModel& m, std::mt19937& 
   std::vector<FingertipContact> c(m.fingertips.size());
   for (size_t f = 0; f < c.size(); ++f) {
     const Fingertip& tip = m.fingertips[f];
-    const Eigen::Vector3d n = tip.n_L.normalized();
-    Eigen::Vector3d t1 = n.cross(Eigen::Vector3d::UnitZ());
-    if (t1.norm() < 1e-6) t1 = n.cross(Eigen::Vector3d::UnitX());
-    t1.normalize();
+    Eigen::Vector3d t1, t2;
+    pad_axes(tip, t1, t2);
     c[f].contact = true;
     c[f].normal_force_n = F(rng);
-    c[f].p_L = tip.p_LF + U(rng) * t1 + U(rng) * n.cross(t1);
+    c[f].p_L = tip.p_LF + U(rng) * t1 + U(rng) * t2;
   }
   return c;
 }

@@ -59,35 +59,11 @@ TEST(TactileEstimator, InvertsTheCellModelInClosedForm) {
   EXPECT_EQ(est.contacts()[0].normal_force_n, 0.0);
 }
 
-HandModel flat_pad_hand() {
-  const auto dir = test::temp_dir("flat_pad_est");
-  std::ofstream(dir / "pad.urdf") << R"(<?xml version="1.0"?>
-<robot name="pad">
-  <link name="base"><collision><geometry><box size="0.04 0.01 0.04"/></geometry></collision></link>
-  <link name="tip"><collision><origin xyz="0 0.025 0"/><geometry><box size="0.02 0.01 0.02"/></geometry></collision></link>
-  <joint name="slide" type="prismatic"><parent link="base"/><child link="tip"/><axis xyz="0 1 0"/>
-    <limit lower="0" upper="0.01" effort="100" velocity="1"/></joint>
-</robot>)";
-  std::ofstream(dir / "actuation.yaml") << R"(format: telegrasp-actuation/1
-name: flat_pad
-urdf: pad.urdf
-actuators:
-  - {name: m, unit: m, min: 0, max: 0.01, max_speed: 0.05, home: 0}
-couplings:
-  - {joint: slide, actuator: m, multiplier: 1.0, offset: 0}
-fingertips:
-  - {name: tip, link: tip, position: [0, 0.03, 0], normal: [0, 1, 0], max_force_n: 100}
-modes:
-  - {name: basic, ready: {m: 0}, closing: {m: 1}}
-)";
-  return load_hand(dir / "actuation.yaml", LoadOptions{});
-}
-
 // The issue's validation: a ball in a guide pushed with F onto the pad at (u1, u2); the simulated
 // TakkTile frames (noise, drift, baseline offsets included) go through the estimator with the fixed
 // default calibration.
 TEST(TactileEstimator, AForcePressedOnAPadInBulletComesBackWithinTenPercent) {
-  const HandModel m = flat_pad_hand();
+  const HandModel m = test::flat_pad_hand();
   // Pressed at the pad centre. (Off the centre — e.g. 2 N at (2, −1.5) mm — Bullet's manifold keeps a
   // second anchored point and reports 4.6 N on the pad for the 2 N applied, so the applied force is no
   // longer what the pad carries; the estimator then reads 2.57 N between the two.)

@@ -3,6 +3,7 @@
 // obstacle, and a grasped cylinder stays still under gravity.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <random>
 
 #include "kinematics/kinematics.hpp"
@@ -109,6 +110,36 @@ TEST(SimRobotiq, ABlockedProximalPhalanxHandsItsTravelToTheNextJoints) {
   EXPECT_NEAR(q[q2], free.q[q2], 0.03);
 }
 
+// The can (r 33 mm, 0.3 kg, friction as given; < 0: the sim's) placed by make_hold_case for medium wrap
+// and closed on with gravity off: the command ramps over 1 s (the actuators' 255 counts/s), then 0.5 s
+// to settle.
+struct CanInHand {
+  HandModel model = test::bundled("robotiq_3f");
+  HoldCase hold;
+  std::unique_ptr<SimWorld> sim;
+  int can = -1;
+  int per_s = 0;
+};
+std::unique_ptr<CanInHand> close_on_can(double friction) {
+  auto h = std::make_unique<CanInHand>();
+  SimObject can = make_cylinder("can", 0.033, 0.12, 0.3);
+  can.friction = friction;
+  h->hold = make_hold_case(h->model, "medium_wrap", can);
+  h->sim = std::make_unique<SimWorld>(h->model);
+  SimWorld& sim = *h->sim;
+  const HoldCase& c = h->hold;
+  sim.set_gravity(Eigen::Vector3d::Zero());
+  sim.reset_hand(c.a_open);
+  h->can = sim.add_object(c.object, c.X_HO);
+  h->per_s = static_cast<int>(std::lround(1.0 / sim.options().time_step_s));
+  for (int k = 1; k <= h->per_s; ++k) {
+    sim.command(c.a_open + (c.a_close - c.a_open) * (static_cast<double>(k) / h->per_s));
+    sim.step();
+  }
+  sim.step(h->per_s / 2);
+  return h;
+}
+
 // A can (r 33 mm, 0.3 kg) closed on in medium wrap (placed by make_hold_case: axis across the fingers'
 // closing plane, touching the palm), then gravity along its axis (friction alone holds it) for 2 s.
 struct HoldRun {
@@ -116,21 +147,10 @@ struct HoldRun {
   int contacts = 0;
 };
 HoldRun hold_cylinder(double friction = -1.0) {
-  const HandModel m = test::bundled("robotiq_3f");
-  SimObject can = make_cylinder("can", 0.033, 0.12, 0.3);
-  can.friction = friction;
-  const HoldCase c = make_hold_case(m, "medium_wrap", can);
-  SimWorld sim(m);
-  sim.set_gravity(Eigen::Vector3d::Zero());
-  sim.reset_hand(c.a_open);
-  const int cyl = sim.add_object(c.object, c.X_HO);
-  const int per_s = static_cast<int>(std::lround(1.0 / sim.options().time_step_s));
-  // Close at the actuators' speed limit (255 counts/s), then settle.
-  for (int k = 1; k <= per_s; ++k) {
-    sim.command(c.a_open + (c.a_close - c.a_open) * (static_cast<double>(k) / per_s));
-    sim.step();
-  }
-  sim.step(per_s / 2);
+  const auto h = close_on_can(friction);
+  SimWorld& sim = *h->sim;
+  const HoldCase& c = h->hold;
+  const int cyl = h->can, per_s = h->per_s;
   HoldRun r;
   for (const SimContact& k : sim.contacts()) r.contacts += k.object == cyl && k.link >= 0;
   sim.set_gravity(-9.81 * c.X_HO.R.col(2));
@@ -181,20 +201,10 @@ TEST(SimRobotiq, AWellHeldCylinderDoesNotJitter) {
 // load of the rubber-on-plastic one (1.0). (The anchors keep sticking contacts still; they add no
 // friction beyond the Coulomb cone.)
 double axial_capacity_n(double friction) {
-  const HandModel m = test::bundled("robotiq_3f");
-  SimObject can = make_cylinder("can", 0.033, 0.12, 0.3);
-  can.friction = friction;
-  const HoldCase c = make_hold_case(m, "medium_wrap", can);
-  SimWorld sim(m);
-  sim.set_gravity(Eigen::Vector3d::Zero());
-  sim.reset_hand(c.a_open);
-  const int cyl = sim.add_object(c.object, c.X_HO);
-  const int per_s = static_cast<int>(std::lround(1.0 / sim.options().time_step_s));
-  for (int k = 1; k <= per_s; ++k) {
-    sim.command(c.a_open + (c.a_close - c.a_open) * (static_cast<double>(k) / per_s));
-    sim.step();
-  }
-  sim.step(per_s / 2);
+  const auto h = close_on_can(friction);
+  SimWorld& sim = *h->sim;
+  const HoldCase& c = h->hold;
+  const int cyl = h->can, per_s = h->per_s;
   const Eigen::Vector3d axis = c.X_HO.R.col(2);
   const Eigen::Vector3d p0 = sim.object_com(cyl);
   double F = 0.0;
