@@ -10,7 +10,7 @@
      Base frame: palm. Units: m, rad. -->
 <robot name="robotiq_3f">
   <link name="palm">
-    <inertial><mass value="1.3"/><inertia ixx="0.006012" ixy="0.000079" ixz="-0.00024" iyy="0.012892" iyz="0" izz="0.002435"/></inertial>
+    <inertial><origin xyz="-0.00378 -0.00159 0.00000"/><mass value="1.3"/><inertia ixx="0.006012" ixy="0.000079" ixz="-0.00024" iyy="0.012892" iyz="0" izz="0.002435"/></inertial>
     <!-- palm: 1 box(es), volume 0.00182 m^3 = 1.00 x its vertex AABB -->
     <collision name="box">
       <origin xyz="-0.00378 -0.00159 0.00000" rpy="0.00000 -0.00000 0.00000"/>
@@ -19,7 +19,7 @@
   </link>
   <link name="tool0"/>
   <link name="finger_1_link_0">
-    <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.00471 0.00794 0.00000"/><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <!-- finger_1_link_0: 1 box(es), volume 5.89e-05 m^3 = 1.00 x its vertex AABB -->
     <collision name="box">
       <origin xyz="0.00471 0.00794 0.00000" rpy="0.00000 -0.00000 0.00000"/>
@@ -27,7 +27,7 @@
     </collision>
   </link>
   <link name="finger_1_link_1">
-    <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.01878 -0.02434 0.00000"/><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <!-- finger_1_link_1: 2 box(es), volume 0.000136 m^3 = 0.68 x its vertex AABB -->
     <collision name="box">
       <origin xyz="-0.00207 -0.01145 0.00000" rpy="3.14159 -3.14159 2.53945"/>
@@ -39,7 +39,7 @@
     </collision>
   </link>
   <link name="finger_1_link_2">
-    <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.01262 -0.00905 -0.00055"/><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <!-- finger_1_link_2: 4 box(es), volume 6.47e-05 m^3 = 0.83 x its vertex AABB -->
     <collision name="box">
       <origin xyz="-0.01394 -0.01623 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
@@ -59,7 +59,7 @@
     </collision>
   </link>
   <link name="finger_1_link_3">
-    <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.00895 0.00295 0.00000"/><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <!-- finger_1_link_3: 4 box(es), volume 3.04e-05 m^3 = 0.49 x its vertex AABB -->
     <collision name="box">
       <origin xyz="-0.00222 -0.01161 0.00000" rpy="3.14159 -3.14159 2.53945"/>
@@ -79,7 +79,7 @@
     </collision>
   </link>
   <link name="finger_2_link_0">
-    <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.00471 0.00794 0.00000"/><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <!-- finger_2_link_0: 1 box(es), volume 5.89e-05 m^3 = 1.00 x its vertex AABB -->
     <collision name="box">
       <origin xyz="0.00471 0.00794 0.00000" rpy="0.00000 -0.00000 0.00000"/>
@@ -87,7 +87,7 @@
     </collision>
   </link>
   <link name="finger_2_link_1">
-    <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.01878 -0.02434 0.00000"/><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <!-- finger_2_link_1: 2 box(es), volume 0.000136 m^3 = 0.68 x its vertex AABB -->
     <collision name="box">
       <origin xyz="-0.00207 -0.01145 0.00000" rpy="3.14159 -3.14159 2.53945"/>
@@ -99,7 +99,7 @@
     </collision>
   </link>
   <link name="finger_2_link_2">
-    <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.01262 -0.00905 -0.00055"/><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <!-- finger_2_link_2: 4 box(es), volume 6.47e-05 m^3 = 0.83 x its vertex AABB -->
     <collision name="box">
       <origin xyz="-0.01394 -0.01623 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
@@ -119,7 +119,7 @@
     </collision>
   </link>
   <link name="finger_2_link_3">
-    <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.00895 0.00295 0.00000"/><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <!-- finger_2_link_3: 4 box(es), volume 3.04e-05 m^3 = 0.49 x its vertex AABB -->
     <collision name="box">
       <origin xyz="-0.00222 -0.01161 0.00000" rpy="3.14159 -3.14159 2.53945"/>
@@ -139,7 +139,7 @@
     </collision>
   </link>
   <link name="finger_middle_link_0">
-    <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.00471 0.00794 0.00000"/><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <!-- finger_middle_link_0: 1 box(es), volume 5.89e-05 m^3 = 1.00 x its vertex AABB -->
     <collision name="box">
       <origin xyz="0.00471 0.00794 0.00000" rpy="0.00000 -0.00000 0.00000"/>
@@ -147,7 +147,7 @@
     </collision>
   </link>
   <link name="finger_middle_link_1">
-    <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.01878 -0.02434 0.00000"/><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <!-- finger_middle_link_1: 2 box(es), volume 0.000136 m^3 = 0.68 x its vertex AABB -->
     <collision name="box">
       <origin xyz="-0.00207 -0.01145 0.00000" rpy="3.14159 -3.14159 2.53945"/>
@@ -159,7 +159,7 @@
     </collision>
   </link>
   <link name="finger_middle_link_2">
-    <inertial><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.01262 -0.00905 -0.00055"/><mass value="0.15"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <!-- finger_middle_link_2: 4 box(es), volume 6.47e-05 m^3 = 0.83 x its vertex AABB -->
     <collision name="box">
       <origin xyz="-0.01394 -0.01623 -0.00055" rpy="0.00000 -0.00000 0.26180"/>
@@ -179,7 +179,7 @@
     </collision>
   </link>
   <link name="finger_middle_link_3">
-    <inertial><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.00895 0.00295 0.00000"/><mass value="0.05"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <!-- finger_middle_link_3: 4 box(es), volume 3.04e-05 m^3 = 0.49 x its vertex AABB -->
     <collision name="box">
       <origin xyz="-0.00222 -0.01161 0.00000" rpy="3.14159 -3.14159 2.53945"/>

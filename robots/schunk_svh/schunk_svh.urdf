@@ -7,7 +7,7 @@
      boxes fitted to cover the upstream meshes. Base frame: right_hand_base_link. Units: m, rad. -->
 <robot name="schunk_svh">
   <link name="right_hand_base_link">
-    <inertial><mass value="0.57743"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.00000 0.00000 0.02280"/><mass value="0.57743"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="box">
       <origin xyz="-0.00000 -0.00000 0.02280" rpy="0.00000 -0.00000 0.68740"/>
       <geometry><box size="0.09000 0.09000 0.04600"/></geometry>
@@ -28,7 +28,7 @@
     </collision>
   </link>
   <link name="right_hand_e2">
-    <inertial><mass value="0.46184"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.01242 -0.00106 0.02571"/><mass value="0.46184"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="box">
       <origin xyz="0.01110 -0.01570 0.03220" rpy="0.03190 0.12260 -0.00780"/>
       <geometry><box size="0.04580 0.01070 0.08790"/></geometry>
@@ -53,7 +53,7 @@
   <link name="right_hand_d2">
   </link>
   <link name="right_hand_z">
-    <inertial><mass value="0.0739"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.00000 0.00090 0.04210"/><mass value="0.0739"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="box">
       <origin xyz="0.00000 0.00090 0.04210" rpy="0.09660 -0.00000 0.00000"/>
       <geometry><box size="0.03080 0.02350 0.03610"/></geometry>
@@ -62,133 +62,133 @@
   <link name="right_hand_virtual_a">
   </link>
   <link name="right_hand_a">
-    <inertial><mass value="0.41222"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.02340 0.00075 0.00000"/><mass value="0.41222"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.02340 0.00075 0.00000" rpy="0.00000 1.57080 -0.03177"/>
       <geometry><cylinder radius="0.01700" length="0.04722"/></geometry>
     </collision>
   </link>
   <link name="right_hand_b">
-    <inertial><mass value="0.08224"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.01150 0.00000 0.00000"/><mass value="0.08224"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.01150 0.00000 -0.00000" rpy="0.00000 1.57080 0.00000"/>
       <geometry><cylinder radius="0.01610" length="0.02300"/></geometry>
     </collision>
   </link>
   <link name="right_hand_c">
-    <inertial><mass value="0.06198"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.00965 0.00065 0.00000"/><mass value="0.06198"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.00965 0.00065 0.00000" rpy="0.00000 1.57080 -3.12173"/>
       <geometry><cylinder radius="0.01100" length="0.01510"/></geometry>
     </collision>
   </link>
   <link name="right_hand_virtual_l">
-    <inertial><mass value="0.02383"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="-0.00055 0.00000 0.00060"/><mass value="0.02383"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="-0.00055 0.00000 0.00060" rpy="0.00000 2.92504 3.14159"/>
       <geometry><cylinder radius="0.01270" length="0.00512"/></geometry>
     </collision>
   </link>
   <link name="right_hand_l">
-    <inertial><mass value="0.13003"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.02395 0.00080 0.00000"/><mass value="0.13003"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.02395 0.00080 0.00000" rpy="0.00000 1.57080 0.00000"/>
       <geometry><cylinder radius="0.01070" length="0.04690"/></geometry>
     </collision>
   </link>
   <link name="right_hand_p">
-    <inertial><mass value="0.03264"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.01185 0.00005 0.00000"/><mass value="0.03264"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.01185 0.00005 0.00000" rpy="0.00000 1.57080 -3.13737"/>
       <geometry><cylinder radius="0.01130" length="0.02370"/></geometry>
     </collision>
   </link>
   <link name="right_hand_t">
-    <inertial><mass value="0.0324"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.00750 0.00010 0.00000"/><mass value="0.0324"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.00750 0.00010 0.00000" rpy="0.00000 1.57080 3.14159"/>
       <geometry><cylinder radius="0.00880" length="0.01280"/></geometry>
     </collision>
   </link>
   <link name="right_hand_virtual_k">
-    <inertial><mass value="0.02377"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="-0.00055 0.00000 0.00060"/><mass value="0.02377"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="-0.00055 -0.00000 0.00060" rpy="0.00000 0.21655 0.00000"/>
       <geometry><cylinder radius="0.01270" length="0.00512"/></geometry>
     </collision>
   </link>
   <link name="right_hand_k">
-    <inertial><mass value="0.13474"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.02505 0.00090 0.00000"/><mass value="0.13474"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.02505 0.00090 -0.00000" rpy="0.00000 1.57080 -3.13351"/>
       <geometry><cylinder radius="0.01060" length="0.04950"/></geometry>
     </collision>
   </link>
   <link name="right_hand_o">
-    <inertial><mass value="0.0422"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.01485 0.00005 0.00000"/><mass value="0.0422"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.01485 0.00005 0.00000" rpy="0.00000 1.57080 0.00337"/>
       <geometry><cylinder radius="0.01130" length="0.02970"/></geometry>
     </collision>
   </link>
   <link name="right_hand_s">
-    <inertial><mass value="0.03239"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.00750 0.00005 0.00000"/><mass value="0.03239"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.00750 0.00005 0.00000" rpy="0.00000 1.57080 -3.13378"/>
       <geometry><cylinder radius="0.00890" length="0.01280"/></geometry>
     </collision>
   </link>
   <link name="right_hand_virtual_j">
-    <inertial><mass value="0.02377"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="-0.00055 0.00000 -0.00055"/><mass value="0.02377"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="-0.00055 0.00000 -0.00055" rpy="0.00000 0.22083 3.14159"/>
       <geometry><cylinder radius="0.01270" length="0.00502"/></geometry>
     </collision>
   </link>
   <link name="right_hand_j">
-    <inertial><mass value="0.1377"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.02395 0.00005 0.00000"/><mass value="0.1377"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.02395 0.00005 0.00000" rpy="0.00000 1.57080 -0.04624"/>
       <geometry><cylinder radius="0.01080" length="0.04975"/></geometry>
     </collision>
   </link>
   <link name="right_hand_n">
-    <inertial><mass value="0.04207"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.01485 0.00005 0.00000"/><mass value="0.04207"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.01485 0.00005 0.00000" rpy="0.00000 1.57080 0.00337"/>
       <geometry><cylinder radius="0.01130" length="0.02970"/></geometry>
     </collision>
   </link>
   <link name="right_hand_r">
-    <inertial><mass value="0.03229"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.00750 0.00010 0.00000"/><mass value="0.03229"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.00750 0.00010 0.00000" rpy="0.00000 1.57080 0.00000"/>
       <geometry><cylinder radius="0.00880" length="0.01280"/></geometry>
     </collision>
   </link>
   <link name="right_hand_virtual_i">
-    <inertial><mass value="0.02377"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="-0.00060 0.00000 -0.00050"/><mass value="0.02377"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="-0.00060 0.00000 -0.00050" rpy="0.00000 0.23554 3.14159"/>
       <geometry><cylinder radius="0.01270" length="0.00514"/></geometry>
     </collision>
   </link>
   <link name="right_hand_i">
-    <inertial><mass value="0.12544"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.02135 0.00075 0.00000"/><mass value="0.12544"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.02135 0.00075 0.00000" rpy="0.00000 1.57080 3.11185"/>
       <geometry><cylinder radius="0.01080" length="0.04372"/></geometry>
     </collision>
   </link>
   <link name="right_hand_m">
-    <inertial><mass value="0.02488"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.01080 -0.00100 0.00000"/><mass value="0.02488"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="box">
       <origin xyz="0.01080 -0.00100 -0.00000" rpy="0.00000 0.00000 0.00190"/>
       <geometry><box size="0.03400 0.01450 0.02040"/></geometry>
     </collision>
   </link>
   <link name="right_hand_q">
-    <inertial><mass value="0.03234"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
+    <inertial><origin xyz="0.00750 0.00010 0.00000"/><mass value="0.03234"/><inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="1e-5"/></inertial>
     <collision name="capsule">
       <origin xyz="0.00750 0.00010 0.00000" rpy="0.00000 1.57080 3.14159"/>
       <geometry><cylinder radius="0.00880" length="0.01280"/></geometry>

@@ -165,4 +165,28 @@ void fingertip_jacobians(const HandModel& model, KinematicsData& data) {
   }
 }
 
+void gravity_generalized_forces(const HandModel& model, const KinematicsData& data, const std::vector<LinkInertia>& inertia,
+                                const Eigen::Vector3d& g_B, Eigen::VectorXd& G) {
+  G.setZero();
+  const size_t nl = std::min(inertia.size(), model.links.size());
+  for (size_t l = 1; l < nl; ++l) {
+    const double m = inertia[l].mass_kg;
+    if (!(m > 0)) continue;
+    const Eigen::Vector3d p_B = data.X_BL[l] * inertia[l].com_L;
+    const Eigen::Vector3d w_B = -m * g_B;  // −m g: ∂V_g/∂q = Jᵀ(−m g)
+    // Up the tree from the link: each movable joint contributes its column of J_l.
+    for (int li = static_cast<int>(l); li > 0;) {
+      const Link& link = model.links[static_cast<size_t>(li)];
+      const Joint& j = model.joints[static_cast<size_t>(link.parent_joint)];
+      if (j.movable()) {
+        const Pose& X_BC = data.X_BL[static_cast<size_t>(j.child_link)];
+        const Eigen::Vector3d axis_B = X_BC.R * j.axis_J;
+        const Eigen::Vector3d col = j.type == JointType::kPrismatic ? axis_B : axis_B.cross(p_B - X_BC.p);
+        G[j.q_index] += col.dot(w_B);
+      }
+      li = link.parent_link;
+    }
+  }
+}
+
 }  // namespace telegrasp

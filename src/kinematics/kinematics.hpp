@@ -49,6 +49,15 @@ inline void update_kinematics(const HandModel& model, const Eigen::Ref<const Eig
   fingertip_jacobians(model, data);
 }
 
+/// The gravity term of seed eqs. 12–13: G(q) = ∂V_g/∂q with V_g = −Σ_l m_l p_l(q)·g (p_l the centre
+/// of mass of link l in B), i.e. G = −Σ_l m_l J_lᵀ g, J_l the positional Jacobian of p_l. N·m per
+/// revolute joint, N per prismatic one, HandModel q order. At rest the joints carry
+/// τ = G(q) − J_cᵀ λ (eq. 12; λ the contact forces on the fingers). g_B: gravity in the base frame
+/// (m/s²; the hand's mounting turns it). Uses data.X_BL (call forward_kinematics first); inertia has one
+/// entry per link (a short list counts as massless links); G must have size num_q(). Allocation-free.
+void gravity_generalized_forces(const HandModel& model, const KinematicsData& data, const std::vector<LinkInertia>& inertia,
+                                const Eigen::Vector3d& g_B, Eigen::VectorXd& G);
+
 /// Pose of the child frame of joint j relative to its parent link at joint position q: X_PC.
 Pose joint_motion(const Joint& j, double q);
 

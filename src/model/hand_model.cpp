@@ -13,6 +13,45 @@ int find_by_name(const Container& items, std::string_view name) {
 }
 }  // namespace
 
+double shape_volume(const CollisionShape& s) {
+  switch (s.kind) {
+    case CollisionShape::Kind::kBox: return s.box_size.prod();
+    case CollisionShape::Kind::kSphere: return 4.0 / 3.0 * M_PI * std::pow(s.radius, 3);
+    case CollisionShape::Kind::kCylinder: return M_PI * s.radius * s.radius * s.length;
+    case CollisionShape::Kind::kCapsule: return M_PI * s.radius * s.radius * (s.length + 4.0 / 3.0 * s.radius);
+    case CollisionShape::Kind::kMesh: {
+      if (s.vertices_S.empty()) return 0.0;
+      Eigen::Vector3d lo = s.vertices_S[0], hi = lo;
+      for (const auto& v : s.vertices_S) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+      return 0.5 * (hi - lo).prod();
+    }
+  }
+  return 0.0;
+}
+
+std::vector<LinkInertia> collision_volume_inertia(const HandModel& model, double density_kg_per_m3, double min_mass_kg) {
+  std::vector<LinkInertia> out(model.links.size());
+  std::vector<double> volume(model.links.size(), 0.0);
+  for (const CollisionShape& s : model.collision) {
+    const size_t l = static_cast<size_t>(s.link);
+    const double v = shape_volume(s);
+    volume[l] += v;
+    out[l].com_L += v * s.X_LS.p;
+  }
+  for (size_t l = 0; l < out.size(); ++l) {
+    if (volume[l] > 0) out[l].com_L /= volume[l];
+    out[l].mass_kg = std::max(min_mass_kg, volume[l] * density_kg_per_m3);
+  }
+  return out;
+}
+
+std::vector<LinkInertia> urdf_inertia(const HandModel& model) {
+  std::vector<LinkInertia> out;
+  out.reserve(model.links.size());
+  for (const Link& l : model.links) out.push_back(l.inertia);
+  return out;
+}
+
 int HandModel::find_link(std::string_view n) const { return find_by_name(links, n); }
 int HandModel::find_joint(std::string_view n) const { return find_by_name(joints, n); }
 int HandModel::find_actuator(std::string_view n) const { return find_by_name(actuators, n); }

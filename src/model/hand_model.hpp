@@ -61,10 +61,17 @@ struct CollisionShape {
   std::vector<std::array<int, 3>> triangles;   ///< mesh triangles (indices into vertices_S)
 };
 
+/// Mass and centre of mass of one link (the gravity term G(q), seed eqs. 12–13).
+struct LinkInertia {
+  double mass_kg = 0.0;
+  Eigen::Vector3d com_L = Eigen::Vector3d::Zero();  ///< centre of mass in the link frame (m)
+};
+
 struct Link {
   std::string name;
   int parent_joint = -1;  ///< index into HandModel::joints, -1 for the base link
   int parent_link = -1;
+  LinkInertia inertia;    ///< the URDF's <inertial> (mass 0 when the link has none)
 };
 
 struct Actuator {
@@ -99,6 +106,10 @@ struct Fingertip {
   std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> workspace_B;  ///< AABB (min, max) in B, m
   std::vector<int> chain_joints;  ///< movable joints from the base to this tip's link, root first
 };
+
+/// Volume of a collision shape (m³): exact for primitives; half the bounding box for a mesh (used
+/// only to share a mass among pieces).
+double shape_volume(const CollisionShape& s);
 
 /// A fingertip pad's in-plane axes in the link frame (unit): t1 = n × z_L (n × x_L when n ∥ z_L),
 /// t2 = n × t1, n the pad normal. The tactile cells (simulated and estimated) are laid out on them.
@@ -188,5 +199,13 @@ class HandModel {
   /// Actuator home values.
   Eigen::VectorXd home_actuators() const;
 };
+
+/// Per link: mass = density × the volume of its collision shapes (at least min_mass_kg), centre of
+/// mass at their volume-weighted centre. The Bullet world builds its links from this; the feedback's
+/// gravity term uses the same numbers so that the two agree.
+std::vector<LinkInertia> collision_volume_inertia(const HandModel& model, double density_kg_per_m3, double min_mass_kg);
+
+/// Per link: the URDF's <inertial> values (Link::inertia).
+std::vector<LinkInertia> urdf_inertia(const HandModel& model);
 
 }  // namespace telegrasp

@@ -200,7 +200,17 @@ void load_urdf(const fs::path& urdf_path, const LoadOptions& options, double sca
   std::function<void(const urdf::LinkConstSharedPtr&, int, int)> visit = [&](const urdf::LinkConstSharedPtr& link,
                                                                             int parent_link, int parent_joint) {
     const int li = static_cast<int>(model.links.size());
-    model.links.push_back({link->name, parent_joint, parent_link});
+    model.links.push_back({link->name, parent_joint, parent_link, {}});
+    if (link->inertial) {
+      const double mass = link->inertial->mass;
+      const auto& c = link->inertial->origin.position;
+      if (!std::isfinite(mass) || mass < 0)
+        fail(urdf_path.string() + ": link '" + link->name + "' <inertial><mass>: expected a finite value >= 0 kg, got " + std::to_string(mass));
+      if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
+        fail(urdf_path.string() + ": link '" + link->name + "' <inertial><origin>: expected finite xyz");
+      model.links.back().inertia.mass_kg = mass;
+      model.links.back().inertia.com_L = scale * Eigen::Vector3d(c.x, c.y, c.z);
+    }
 
     for (const auto& col : link->collision_array) {
       if (!col || !col->geometry) continue;

@@ -37,23 +37,6 @@ Pose from_bt(const btTransform& T) {
   return X;
 }
 
-double shape_volume(const CollisionShape& s) {
-  switch (s.kind) {
-    case CollisionShape::Kind::kBox: return s.box_size.prod();
-    case CollisionShape::Kind::kSphere: return 4.0 / 3.0 * M_PI * std::pow(s.radius, 3);
-    case CollisionShape::Kind::kCylinder: return M_PI * s.radius * s.radius * s.length;
-    case CollisionShape::Kind::kCapsule: return M_PI * s.radius * s.radius * (s.length + 4.0 / 3.0 * s.radius);
-    case CollisionShape::Kind::kMesh: {
-      // Half the bounding box: only used to share a mass among pieces.
-      if (s.vertices_S.empty()) return 0.0;
-      Eigen::Vector3d lo = s.vertices_S[0], hi = lo;
-      for (const auto& v : s.vertices_S) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-      return 0.5 * (hi - lo).prod();
-    }
-  }
-  return 0.0;
-}
-
 std::unique_ptr<btCollisionShape> make_bt_shape(const CollisionShape& s, const std::string& where) {
   std::unique_ptr<btCollisionShape> out;
   switch (s.kind) {
@@ -168,6 +151,8 @@ struct SimWorld::Impl {
     bool engaged = false;
   };
   std::vector<Ratchet> ratchets;  // per q index (limit null: not ratcheted)
+  std::vector<btMultiBodyJointLimitConstraint*> limits;  // per q index (null: unlimited joint)
+  std::vector<LinkInertia> inertia;                      // per hand link, as built
 };
 
 // The hand–object (and object–object) contact points of the dispatcher's manifolds, nearer than 0.5 mm;
@@ -221,17 +206,14 @@ SimWorld::SimWorld(const HandModel& model, const SimOptions& options)
 
   const HandModel& m = model;
   const int nl = static_cast<int>(m.links.size());
-  // Mass properties per link from its collision shapes.
+  // Mass properties per link from its collision shapes (shared with the feedback's gravity term).
+  I.inertia = collision_volume_inertia(m, options.link_density, 0.005);
+  const std::vector<LinkInertia>& inertia = I.inertia;
   std::vector<double> mass(static_cast<size_t>(nl), 0.0);
   I.com_L.assign(static_cast<size_t>(nl), Eigen::Vector3d::Zero());
-  for (const CollisionShape& s : m.collision) {
-    const double v = shape_volume(s);
-    mass[static_cast<size_t>(s.link)] += v;
-    I.com_L[static_cast<size_t>(s.link)] += v * s.X_LS.p;
-  }
   for (int l = 0; l < nl; ++l) {
-    if (mass[static_cast<size_t>(l)] > 0) I.com_L[static_cast<size_t>(l)] /= mass[static_cast<size_t>(l)];
-    mass[static_cast<size_t>(l)] = std::max(0.005, mass[static_cast<size_t>(l)] * options.link_density);
+    mass[static_cast<size_t>(l)] = inertia[static_cast<size_t>(l)].mass_kg;
+    I.com_L[static_cast<size_t>(l)] = inertia[static_cast<size_t>(l)].com_L;
   }
   // Compound collider per link, in the link's centre-of-mass frame (axes of the link frame).
   std::vector<btCompoundShape*> compound(static_cast<size_t>(nl), nullptr);
@@ -326,7 +308,8 @@ SimWorld::SimWorld(const HandModel& model, const SimOptions& options)
   }
   // Motors and limits.
   I.motors.assign(static_cast<size_t>(nq), nullptr);
-  std::vector<btMultiBodyJointLimitConstraint*> limits(static_cast<size_t>(nq), nullptr);
+  I.limits.assign(static_cast<size_t>(nq), nullptr);
+  std::vector<btMultiBodyJointLimitConstraint*>& limits = I.limits;
   for (int qi = 0; qi < nq; ++qi) {
     const int link = I.q_mb_link[static_cast<size_t>(qi)];
     const Joint& j = m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])];
@@ -685,6 +668,21 @@ void SimWorld::step(int steps) {
   }
   collect_contacts(dt);
 }
+
+double SimWorld::joint_torque(int qi) const {
+  Impl& I = *impl_;
+  if (qi < 0 || qi >= model_->num_q()) throw ModelError("sim: joint_torque: q index " + std::to_string(qi) + " out of range");
+  const double dt = options_.time_step_s;
+  const size_t i = static_cast<size_t>(qi);
+  double impulse = 0.0;
+  if (I.ratchets[i].engaged) impulse += I.ratchets[i].dir * I.torque_limit[qi] * dt;
+  else impulse += I.motors[i]->getAppliedImpulse(0);
+  if (I.limits[i])
+    for (int r = 0; r < I.limits[i]->getNumRows(); ++r) impulse += I.limits[i]->getAppliedImpulse(r);
+  return impulse / dt;
+}
+
+const std::vector<LinkInertia>& SimWorld::link_inertia() const { return impl_->inertia; }
 
 double SimWorld::link_pair_distance(int link_a, int link_b, double max_m) {
   Impl& I = *impl_;

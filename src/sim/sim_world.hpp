@@ -127,6 +127,14 @@ class SimWorld {
   /// Largest joint torque the motor of q index i may apply (N·m or N). Throws ModelError out of range.
   double joint_torque_limit(int qi) const;
 
+  /// Torque (N·m, or N for a prismatic joint) the last step applied at joint qi (HandModel q order)
+  /// through its motor, its limit stops and, on a ratcheted joint, its pressing torque — the hand's side
+  /// of seed eq. 12 (τ = G(q) − J_cᵀ λ at rest). Throws ModelError out of range.
+  double joint_torque(int qi) const;
+  /// The mass and centre of mass of every hand link as built (collision_volume_inertia at
+  /// SimOptions::link_density).
+  const std::vector<LinkInertia>& link_inertia() const;
+
   const HandModel& model() const { return *model_; }
   const SimOptions& options() const { return options_; }
 
