@@ -57,6 +57,13 @@ MasterFeedback::MasterFeedback(const HandModel& robot, const HandModel& master, 
   F_e_.assign(nf, Eigen::Vector3d::Zero());
   p_B_.assign(nf, Eigen::Vector3d::Zero());
   F_q_ = Eigen::VectorXd::Zero(robot.num_q());
+  G_ = Eigen::VectorXd::Zero(robot.num_q());
+  tau_ = Eigen::VectorXd::Zero(robot.num_q());
+  if (!o.gravity_B.allFinite()) throw ModelError("master feedback options: gravity_B must be finite");
+  if (options_.inertia.empty()) options_.inertia = urdf_inertia(robot);
+  if (options_.inertia.size() != robot.links.size())
+    throw ModelError("master feedback options: inertia: expected one entry per link of '" + robot.name + "' (" +
+                     std::to_string(robot.links.size()) + "), got " + std::to_string(options_.inertia.size()));
 }
 
 void MasterFeedback::update(const Eigen::Ref<const Eigen::VectorXd>& a, const std::vector<FingertipContact>& contacts, double dt) {
@@ -68,6 +75,8 @@ void MasterFeedback::update(const Eigen::Ref<const Eigen::VectorXd>& a, const st
   }
   if (!(dt >= 0) || !std::isfinite(dt)) dt = 0.0;
   contact_generalized_forces(m, data_, contacts, F_e_, p_B_, F_q_);
+  gravity_generalized_forces(m, data_, options_.inertia, options_.gravity_B, G_);
+  tau_ = G_ + F_q_;
   const size_t nf = m.fingertips.size();
   const double step = options_.max_rate_n_per_s * dt;
   for (size_t f = 0; f < nf; ++f) {

@@ -35,6 +35,11 @@ struct MasterFeedbackOptions {
   double scale = -1.0;                 ///< < 0: master max_force_n / robot max_force_n per finger
   Eigen::Matrix3d R_MB = Eigen::Matrix3d::Identity();
   double max_rate_n_per_s = 100.0;
+  /// Gravity in the robot's base frame (m/s²) and the robot's link masses for the gravity term G(q)
+  /// (seed eqs. 12–13); empty inertia: the URDF's <inertial> values. G is reported, not rendered: the
+  /// operator feels the contact, not the fingers' weight.
+  Eigen::Vector3d gravity_B = Eigen::Vector3d(0.0, 0.0, -9.81);
+  std::vector<LinkInertia> inertia;
 };
 
 class MasterFeedback {
@@ -54,6 +59,11 @@ class MasterFeedback {
   const std::vector<Eigen::Vector3d>& contact_points_B() const { return p_B_; }
   /// The robot's generalised forces J_c^T F_e (HandModel q order; N·m or N).
   const Eigen::VectorXd& generalized_forces() const { return F_q_; }
+  /// The gravity term G(q) at the measured configuration (seed eq. 13; HandModel q order).
+  const Eigen::VectorXd& gravity_forces() const { return G_; }
+  /// What the robot's joints carry at rest, seed eq. 12: τ = G(q) − J_cᵀ λ with λ = −F_e the contact
+  /// forces on the fingers, i.e. G + J_cᵀ F_e (for comparing with measured joint torques or currents).
+  const Eigen::VectorXd& joint_torques() const { return tau_; }
   /// The master fingertip each robot fingertip drives (−1: none).
   int master_finger_of(int robot_fingertip) const { return master_of_[static_cast<size_t>(robot_fingertip)]; }
 
@@ -66,7 +76,7 @@ class MasterFeedback {
   std::vector<int> master_of_;     // per robot fingertip
   std::vector<double> scale_;      // per robot fingertip
   std::vector<Eigen::Vector3d> forces_M_, F_e_, p_B_;
-  Eigen::VectorXd F_q_;
+  Eigen::VectorXd F_q_, G_, tau_;
 };
 
 }  // namespace telegrasp

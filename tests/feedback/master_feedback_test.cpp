@@ -99,7 +99,38 @@ TEST(MasterFeedback, TheMasterFeelsTheScaledSaturatedRateLimitedReaction) {
   EXPECT_EQ(fresh.forces_M()[static_cast<size_t>(fresh.master_finger_of(0))].norm(), 0.0);
   fresh.update(a, std::vector<FingertipContact>(1), 0.01);
   for (const auto& F : fresh.forces_M()) EXPECT_EQ(F.norm(), 0.0);
-  EXPECT_THROW(MasterFeedback(robot, master, MasterFeedbackOptions{-1.0, 2.0 * Eigen::Matrix3d::Identity(), 100.0}), ModelError);
+  MasterFeedbackOptions not_rotation;
+  not_rotation.R_MB = 2.0 * Eigen::Matrix3d::Identity();
+  EXPECT_THROW(MasterFeedback(robot, master, not_rotation), ModelError);
+  MasterFeedbackOptions short_inertia;
+  short_inertia.inertia.resize(2);
+  EXPECT_THROW(MasterFeedback(robot, master, short_inertia), ModelError);
+}
+
+// Seed eq. 12: the joints carry τ = G(q) − J_cᵀλ, λ = −F_e the force on the fingers; G from the URDF's
+// inertials by default (or the given masses) for the configured gravity.
+TEST(MasterFeedback, ReportsTheGravityTermAndTheJointLoad) {
+  const HandModel robot = test::bundled("robotiq_3f"), master = test::bundled("haptic_3f");
+  MasterFeedbackOptions o;
+  o.gravity_B = Eigen::Vector3d(0, -9.81, 0);
+  MasterFeedback fb(robot, master, o);
+  std::mt19937 rng(4);
+  const auto contacts = random_contacts(robot, rng, 20.0);
+  const Eigen::VectorXd a = robot.modes[0].ready;
+  fb.update(a, contacts, 0.01);
+  KinematicsData d(robot);
+  update_kinematics(robot, a, d);
+  Eigen::VectorXd G(robot.num_q());
+  gravity_generalized_forces(robot, d, urdf_inertia(robot), o.gravity_B, G);
+  EXPECT_GT(G.norm(), 0.0);
+  EXPECT_LT((fb.gravity_forces() - G).norm(), 1e-12);
+  EXPECT_LT((fb.joint_torques() - (G + fb.generalized_forces())).norm(), 1e-12);
+  EXPECT_GT(fb.generalized_forces().norm(), 0.0);
+  o.inertia = collision_volume_inertia(robot, 1500.0, 0.005);
+  MasterFeedback dense(robot, master, o);
+  dense.update(a, contacts, 0.01);
+  gravity_generalized_forces(robot, d, o.inertia, o.gravity_B, G);
+  EXPECT_LT((dense.gravity_forces() - G).norm(), 1e-12);
 }
 
 TEST(MasterFeedback, ATickAllocatesNothing) {
