@@ -1,6 +1,7 @@
 #include "feedback/grasp_type.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace telegrasp {
 
@@ -13,31 +14,33 @@ const char* to_string(ContactGrasp g) {
   return "none";
 }
 
-GraspTypeClassifier::GraspTypeClassifier(const HandModel& m, double split_m) : model_(&m), split_(split_m) {
-  if (!std::isfinite(split_m) || std::abs(split_m) > 0.02) throw ModelError("grasp type classifier: split_m expected within ±0.02 m");
-  for (const Fingertip& tip : m.fingertips) {
-    // The fingertip link's joint is at its frame origin: the axis runs from there to the pad centre,
-    // with the pad-normal part removed.
-    const Eigen::Vector3d n = tip.n_L.normalized();
-    Eigen::Vector3d a = tip.p_LF - tip.p_LF.dot(n) * n;
-    if (a.norm() < 1e-6) a = n.unitOrthogonal();
-    axis_.push_back(a.normalized());
-  }
+GraspTypeClassifier::GraspTypeClassifier(const HandModel& m, const GraspTypeOptions& o) : model_(&m), options_(o) {
+  if (!m.palm.declared)
+    throw ModelError("grasp type classifier: hand '" + m.name + "' declares no palm (actuation file: `palm: {point, normal}`)");
+  if (!(o.press_cos > -1.0 && o.press_cos < 1.0)) throw ModelError("grasp type classifier: press_cos expected in (-1, 1)");
+  if (!(o.min_force_n >= 0.0) || !std::isfinite(o.min_force_n)) throw ModelError("grasp type classifier: min_force_n expected >= 0 N");
 }
 
-double GraspTypeClassifier::along(int f, const FingertipContact& c) const {
-  const Fingertip& tip = model_->fingertips[static_cast<size_t>(f)];
-  return (c.p_L - tip.p_LF).dot(axis_[static_cast<size_t>(f)]);
+double GraspTypeClassifier::palm_press(const KinematicsData& data, const std::vector<FingertipContact>& contacts) const {
+  const HandModel& m = *model_;
+  const Eigen::Vector3d n_P = m.palm.n_B.normalized();
+  double sum_f = 0.0, sum_fn = 0.0;
+  for (size_t f = 0; f < contacts.size() && f < m.fingertips.size(); ++f) {
+    const FingertipContact& c = contacts[f];
+    if (!c.contact || !std::isfinite(c.normal_force_n) || !(c.normal_force_n >= options_.min_force_n) || !(c.normal_force_n > 0)) continue;
+    const Fingertip& tip = m.fingertips[f];
+    const Eigen::Vector3d n_B = data.X_BL[static_cast<size_t>(tip.link)].R * tip.n_L.normalized();
+    if (!n_B.allFinite()) continue;
+    sum_f += c.normal_force_n;
+    sum_fn += c.normal_force_n * n_B.dot(n_P);
+  }
+  return sum_f > 0 ? sum_fn / sum_f : std::numeric_limits<double>::quiet_NaN();
 }
 
-ContactGrasp GraspTypeClassifier::classify(const std::vector<FingertipContact>& contacts) const {
-  bool any = false, power = false;
-  for (size_t f = 0; f < contacts.size() && f < axis_.size(); ++f) {
-    if (!contacts[f].contact || !(contacts[f].normal_force_n > 0)) continue;
-    any = true;
-    if (along(static_cast<int>(f), contacts[f]) < -split_) power = true;
-  }
-  return !any ? ContactGrasp::kNone : power ? ContactGrasp::kPower : ContactGrasp::kPrecision;
+ContactGrasp GraspTypeClassifier::classify(const KinematicsData& data, const std::vector<FingertipContact>& contacts) const {
+  const double press = palm_press(data, contacts);
+  if (std::isnan(press)) return ContactGrasp::kNone;
+  return press <= options_.press_cos ? ContactGrasp::kPower : ContactGrasp::kPrecision;
 }
 
 }  // namespace telegrasp
