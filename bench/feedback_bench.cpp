@@ -1,10 +1,12 @@
 // Force-feedback benchmarks (issue 6): one tactile frame through the estimator (Robotiq, three
-// fingertips, two in contact), and the whole feedback tick to the 3-finger master (target ≤ 2 µs median).
+// fingertips, two in contact), and the whole feedback tick to the 3-finger master (target ≤ 2 µs median)
+// and to a data glove.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <filesystem>
 
+#include "feedback/glove_feedback.hpp"
 #include "feedback/master_feedback.hpp"
 #include "feedback/tactile_estimator.hpp"
 #include "latency.hpp"
@@ -59,6 +61,42 @@ void BM_FeedbackTick(benchmark::State& state) {
   });
 }
 BENCHMARK(BM_FeedbackTick);
+
+// One feedback tick, Robotiq → data glove: a tactile frame through the estimator, the measured
+// configuration's kinematics, J_c^T F_e, and seed eq. 16 through the human hand's Jacobian at the
+// glove's angles (damped pseudo-inverse) to vibration levels.
+void BM_GloveFeedbackTick(benchmark::State& state) {
+  const std::filesystem::path dir(TELEGRASP_BENCH_ROBOTS_DIR);
+  const HandModel robot = load_hand(dir / "robotiq_3f" / "actuation.yaml", LoadOptions{});
+  const HandModel human = load_hand(dir / "human_hand" / "actuation.yaml", LoadOptions{});
+  TactileEstimator est(robot);
+  GloveFeedback glove(robot, human);
+  KinematicsData kin(robot);
+  std::vector<Eigen::Vector3d> F_e(robot.fingertips.size()), p_c(robot.fingertips.size());
+  Eigen::VectorXd F_q(robot.num_q());
+  Eigen::VectorXd q_h = Eigen::VectorXd::Constant(human.num_q(), 0.4);
+  std::vector<std::array<int, 4>> raw(3, {800, 800, 800, 800});
+  est.zero(raw);
+  raw[0] = {880, 872, 861, 855};
+  raw[2] = {830, 850, 812, 826};
+  Eigen::VectorXd a = robot.modes[0].ready;
+  a[0] = a[1] = a[2] = 150;
+  std::uint64_t seq = 0;
+  double t = 0.0;
+  Latency lat;
+  timed(state, lat, [&] {
+    t += 0.001;
+    raw[0][seq % 4] ^= 1;
+    a[0] = 150 + static_cast<double>(seq % 8);
+    q_h[3] = 0.4 + 0.001 * static_cast<double>(seq % 8);
+    est.update(t, ++seq, raw);
+    update_kinematics(robot, a, kin);
+    contact_generalized_forces(robot, kin, est.contacts(), F_e, p_c, F_q);
+    glove.update(F_q, q_h, 0.001);
+    benchmark::DoNotOptimize(glove.levels()[0]);
+  });
+}
+BENCHMARK(BM_GloveFeedbackTick);
 
 }  // namespace
 }  // namespace telegrasp

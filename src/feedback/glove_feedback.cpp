@@ -62,8 +62,10 @@ void GloveFeedback::update(const Eigen::Ref<const Eigen::VectorXd>& F_q, const E
       for (const auto& [rq, hq] : pairs_[k]) tau_h_[hq] = options_.scale * F_q[rq];
     // F = (J J^T + λ² I)^{-1} J τ over this finger's rows of the human fingertip Jacobian.
     const auto J = data_.J_q.block(3 * hf, 0, 3, h.num_q());
-    const Eigen::Matrix3d A = J * J.transpose() + lam2 * Eigen::Matrix3d::Identity();
-    Eigen::Vector3d target = A.ldlt().solve(J * tau_h_);
+    // Coefficient-wise products: the inner dimension is dynamic, and GEMM/GEMV would take heap temporaries.
+    const Eigen::Matrix3d A = J.lazyProduct(J.transpose()) + lam2 * Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d b = J.lazyProduct(tau_h_);
+    Eigen::Vector3d target = A.ldlt().solve(b);
     if (!target.allFinite()) target.setZero();
     // Rate limit on the magnitude (the direction follows the target).
     Eigen::Vector3d& out = forces_[k];

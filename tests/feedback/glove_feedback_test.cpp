@@ -8,6 +8,8 @@
 #include <random>
 
 #include "feedback/glove_feedback.hpp"
+#include "feedback/master_feedback.hpp"
+#include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {
@@ -123,6 +125,35 @@ TEST(GloveFeedback, AStraightFingerStaysBoundedAndLevelsFollowTheThresholds) {
   GloveFeedbackOptions bad;
   bad.levels_n = {1.0, 0.5};
   EXPECT_THROW(GloveFeedback(robot, human, bad), ModelError);
+}
+
+// The glove path per tick: the robot's J_c^T F_e at the measured configuration, then eq. 16 through the
+// human-hand Jacobian — no heap allocation (operator new or malloc).
+TEST(GloveFeedback, ATickAllocatesNothing) {
+  const HandModel robot = test::bundled("robotiq_3f"), human = test::bundled("human_hand");
+  GloveFeedback g(robot, human);
+  KinematicsData kin(robot);
+  std::vector<FingertipContact> contacts(robot.fingertips.size());
+  for (size_t f = 0; f < contacts.size(); ++f) {
+    contacts[f].contact = true;
+    contacts[f].normal_force_n = 5.0 + static_cast<double>(f);
+    contacts[f].p_L = robot.fingertips[f].p_LF;
+  }
+  std::vector<Eigen::Vector3d> F_e(contacts.size()), p_c(contacts.size());
+  Eigen::VectorXd F_q(robot.num_q()), a = robot.modes[0].ready, q_h = Eigen::VectorXd::Constant(human.num_q(), 0.4);
+  update_kinematics(robot, a, kin);
+  contact_generalized_forces(robot, kin, contacts, F_e, p_c, F_q);
+  g.update(F_q, q_h, 0.001);
+  test::CountAllocations count;
+  for (int k = 0; k < 100; ++k) {
+    a[0] = 100 + k;
+    q_h[3] = 0.3 + 0.002 * k;
+    update_kinematics(robot, a, kin);
+    contact_generalized_forces(robot, kin, contacts, F_e, p_c, F_q);
+    g.update(F_q, q_h, 0.001);
+  }
+  EXPECT_EQ(count.count(), 0);
+  EXPECT_GT(g.levels()[1], 0);
 }
 
 }  // namespace

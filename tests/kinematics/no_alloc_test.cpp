@@ -1,4 +1,5 @@
-// FK, Jacobians and IK allocate nothing after set-up: counted by replacing global operator new.
+// FK, Jacobians and IK allocate nothing after set-up: counted by replacing global operator new and
+// malloc (Eigen's storage).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -22,6 +23,9 @@ TEST(KinematicsNoAlloc, CountingWorks) {
   const long seen = guard.count();
   EXPECT_EQ(seen, 1);
   EXPECT_EQ(v[99], 1.0);
+  Eigen::VectorXd e = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(v.size()), 2.0);  // std::malloc
+  EXPECT_EQ(guard.count(), 2);
+  EXPECT_EQ(e[99], 2.0);
 }
 
 class KinematicsNoAlloc : public ::testing::TestWithParam<std::string> {};

@@ -1,6 +1,6 @@
-// Counts heap allocations through operator new while a CountAllocations is alive (the replacement
-// operator new/delete live in alloc_counter.cpp; link telegrasp_alloc_counter only into the tests that
-// count). Eigen's aligned allocations go through malloc and are not counted here.
+// Counts heap allocations — operator new, and malloc/calloc/realloc (Eigen's storage) — while a
+// CountAllocations is alive (the replacements live in alloc_counter.cpp; link telegrasp_alloc_counter
+// only into the tests that count).
 #pragma once
 
 namespace telegrasp::test {
