@@ -36,6 +36,11 @@ find_library(TELEGRASP_OMPL_LIBRARY NAMES ompl REQUIRED)
 # Bullet: CMake's own FindBullet module (Bullet's CONFIG file is broken on Debian).
 find_package(Bullet REQUIRED MODULE)
 find_package(Qhull REQUIRED)  # Debian libqhull-dev: the reentrant C library Qhull::qhull_r
+# Device links: libmodbus (Robotiq Modbus TCP/RTU) and libsodium (the operator station's UDP link).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus>=3.1)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium>=1.0.18)
+find_package(Threads REQUIRED)
 
 # Interface targets for the heavy geometry/planning/physics libraries, used by later stages.
 add_library(telegrasp_dep_fcl INTERFACE)

@@ -23,3 +23,4 @@ target_compile_definitions(sim_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEG
 add_executable(feedback_bench feedback_bench.cpp)
 target_link_libraries(feedback_bench PRIVATE telegrasp::feedback benchmark::benchmark telegrasp::warnings)
 target_compile_definitions(feedback_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
+

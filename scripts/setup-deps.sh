@@ -13,6 +13,8 @@ packages=(
   libompl-dev                        # motion planning (OMPL 1.5)
   libbullet-dev                      # physics (Bullet 3.24)
   libqhull-dev                       # convex hulls for the grasp-quality metric (qhull 2020.2)
+  libmodbus-dev                      # Robotiq 3F over Modbus TCP and RTU
+  libsodium-dev                      # authenticated UDP link to a remote operator station
   libgtest-dev libgmock-dev libbenchmark-dev               # tests and benchmarks
 )
 

@@ -91,6 +91,15 @@ add_library(telegrasp_feedback
 add_library(telegrasp::feedback ALIAS telegrasp_feedback)
 target_link_libraries(telegrasp_feedback PUBLIC telegrasp::kinematics PRIVATE telegrasp::warnings)
 
+# ---- telegrasp::driver: hand drivers (issue 7): Robotiq 3F over Modbus TCP/RTU, Schunk SVH serial ----
+add_library(telegrasp_driver
+  driver/robotiq_registers.cpp
+  driver/robotiq_driver.cpp
+)
+add_library(telegrasp::driver ALIAS telegrasp_driver)
+target_include_directories(telegrasp_driver PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+target_link_libraries(telegrasp_driver PUBLIC telegrasp::model Threads::Threads PRIVATE PkgConfig::MODBUS telegrasp::warnings)
+
 # ---- telegrasp: the command line ----
 add_executable(telegrasp
   cli/main.cpp

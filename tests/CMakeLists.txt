@@ -93,3 +93,8 @@ telegrasp_test(grasp_type_test feedback/grasp_type_test.cpp)
 target_link_libraries(grasp_type_test PRIVATE telegrasp::feedback telegrasp::sim)
 telegrasp_test(gravity_test kinematics/gravity_test.cpp)
 target_link_libraries(gravity_test PRIVATE telegrasp::sim)
+# Drivers (issue 7): real peers started by the tests on loopback (Modbus TCP server, pseudo-terminals).
+telegrasp_test(robotiq_registers_test driver/robotiq_registers_test.cpp)
+target_link_libraries(robotiq_registers_test PRIVATE telegrasp::driver)
+telegrasp_test(robotiq_driver_test driver/robotiq_driver_test.cpp support/robotiq_peer.cpp)
+target_link_libraries(robotiq_driver_test PRIVATE telegrasp::driver PkgConfig::MODBUS)
