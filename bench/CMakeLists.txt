@@ -24,3 +24,10 @@ add_executable(feedback_bench feedback_bench.cpp)
 target_link_libraries(feedback_bench PRIVATE telegrasp::feedback benchmark::benchmark telegrasp::warnings)
 target_compile_definitions(feedback_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
 
+add_executable(robotiq_bench robotiq_bench.cpp ../tests/support/robotiq_peer.cpp)
+target_include_directories(robotiq_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(robotiq_bench PRIVATE telegrasp::driver PkgConfig::MODBUS benchmark::benchmark telegrasp::warnings)
+target_compile_definitions(robotiq_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
+
+add_executable(operator_link_bench operator_link_bench.cpp)
+target_link_libraries(operator_link_bench PRIVATE telegrasp::operator benchmark::benchmark telegrasp::warnings)

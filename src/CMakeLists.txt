@@ -100,6 +100,14 @@ add_library(telegrasp::driver ALIAS telegrasp_driver)
 target_include_directories(telegrasp_driver PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(telegrasp_driver PUBLIC telegrasp::model Threads::Threads PRIVATE PkgConfig::MODBUS telegrasp::warnings)
 
+# ---- telegrasp::operator: operator devices both ways, the authenticated UDP operator-station link ----
+add_library(telegrasp_operator
+  operator/udp_link.cpp
+  operator/operator_device.cpp
+)
+add_library(telegrasp::operator ALIAS telegrasp_operator)
+target_link_libraries(telegrasp_operator PUBLIC telegrasp::intent Threads::Threads PRIVATE PkgConfig::SODIUM telegrasp::warnings)
+
 # ---- telegrasp: the command line ----
 add_executable(telegrasp
   cli/main.cpp

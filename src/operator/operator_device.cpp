@@ -1,0 +1,299 @@
+#include "operator/operator_device.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace telegrasp {
+namespace {
+
+// ---- shared CSV reading (the tactile reader; operator recordings use read_operator_csv) ----
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split_fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      out.push_back(trim(cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(trim(cur));
+  return out;
+}
+
+/// Reads lines, skipping blank lines and '#' comments, keeping the 1-based line number.
+class CsvLines {
+ public:
+  explicit CsvLines(const std::filesystem::path& path) : file_(path.string()) {
+    if (std::filesystem::is_directory(path)) throw CsvError(file_ + ": is a directory, expected a CSV file");
+    in_.open(path);
+    if (!in_) throw CsvError(file_ + ": cannot open");
+  }
+  bool next(std::vector<std::string>& fields) {
+    std::string line;
+    while (std::getline(in_, line)) {
+      ++line_;
+      std::string t = trim(line);
+      if (line_ == 1 && t.rfind("\xEF\xBB\xBF", 0) == 0) t = trim(t.substr(3));  // UTF-8 byte order mark
+      if (t.empty() || t[0] == '#') continue;
+      fields = split_fields(t);
+      return true;
+    }
+    return false;
+  }
+  int line() const { return line_; }
+  const std::string& file() const { return file_; }
+  std::string where() const { return file_ + ":" + std::to_string(line_); }
+  [[noreturn]] void fail(const std::string& what) const { throw CsvError(where() + ": " + what); }
+  double number(const std::string& text, const std::string& column) const {
+    double v = 0.0;
+    const char* first = text.data();
+    const char* last = text.data() + text.size();
+    if (!text.empty() && *first == '+') ++first;
+    const auto [end, ec] = std::from_chars(first, last, v, std::chars_format::general);
+    if (text.empty() || ec != std::errc() || end != last || !std::isfinite(v))
+      fail("column '" + column + "': '" + text + "' is not a finite number");
+    return v;
+  }
+
+ private:
+  std::string file_;
+  std::ifstream in_;
+  int line_ = 0;
+};
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() > suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string describe_options(const ReplayOptions& o, const std::string& what) {
+  if (o.clock == ReplayOptions::Clock::kRealTime && !(o.speed >= 0.01 && o.speed <= 100.0)) {
+    std::ostringstream m;
+    m << what << ": replay speed " << o.speed << " is outside 0.01 … 100 (recording s per wall s)";
+    return m.str();
+  }
+  return {};
+}
+
+}  // namespace
+
+// ================================ feedback recorder ================================
+
+void FeedbackRecorder::record(const OperatorFeedback& fb) noexcept {
+  std::lock_guard<std::mutex> lock(mutex_);
+  last_ = fb;
+  ++count_;
+}
+
+bool FeedbackRecorder::last(OperatorFeedback& out) const noexcept {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (count_ == 0) return false;
+  out = last_;
+  return true;
+}
+
+std::uint64_t FeedbackRecorder::count() const noexcept {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return count_;
+}
+
+// ================================ sample timeline ================================
+
+SampleTimeline::SampleTimeline(std::vector<OperatorSample> samples, const ReplayOptions& options, const std::string& what)
+    : samples_(std::move(samples)), options_(options) {
+  if (samples_.empty()) throw OperatorDeviceError(what + ": no samples to play");
+  for (size_t i = 1; i < samples_.size(); ++i)
+    if (!(samples_[i].t > samples_[i - 1].t)) {
+      std::ostringstream m;
+      m << what << ": sample " << i << " time " << samples_[i].t << " s is not after " << samples_[i - 1].t << " s";
+      throw OperatorDeviceError(m.str());
+    }
+  if (!std::isfinite(samples_.front().t) || !std::isfinite(samples_.back().t))
+    throw OperatorDeviceError(what + ": sample times must be finite");
+  if (const std::string e = describe_options(options_, what); !e.empty()) throw OperatorDeviceError(e);
+  const double d = duration();
+  period_ = samples_.size() > 1 ? d + d / static_cast<double>(samples_.size() - 1) : 0.0;
+  if (options_.loop && samples_.size() < 2) options_.loop = false;
+}
+
+void SampleTimeline::start() noexcept {
+  next_ = returned_ = skipped_ = delivered_ = 0;
+  stepped_.store(0.0);
+  t_start_ = std::chrono::steady_clock::now();
+  running_.store(true);
+}
+
+void SampleTimeline::stop() noexcept { running_.store(false); }
+
+void SampleTimeline::advance(double dt_s) noexcept {
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
+  double cur = stepped_.load();
+  while (!stepped_.compare_exchange_weak(cur, cur + dt_s)) {
+  }
+}
+
+void SampleTimeline::set_time(double elapsed_s) noexcept {
+  if (!std::isfinite(elapsed_s)) return;
+  double cur = stepped_.load();
+  while (elapsed_s > cur && !stepped_.compare_exchange_weak(cur, elapsed_s)) {
+  }
+}
+
+double SampleTimeline::time() const noexcept {
+  if (options_.clock == ReplayOptions::Clock::kStepped) return stepped_.load();
+  if (!running_.load()) return 0.0;
+  return options_.speed * std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start_).count();
+}
+
+bool SampleTimeline::finished() const noexcept { return !options_.loop && time() >= duration() && next_ >= samples_.size(); }
+
+bool SampleTimeline::poll(OperatorSample& out) noexcept {
+  if (!running_.load()) return false;
+  const double e = time();
+  const std::uint64_t n = samples_.size();
+  const double t0 = samples_.front().t;
+  auto rel = [&](std::uint64_t k) { return samples_[k % n].t - t0 + static_cast<double>(k / n) * period_; };
+  while ((options_.loop || next_ < n) && rel(next_) <= e) ++next_;
+  if (next_ == 0 || next_ == returned_) return false;
+  const std::uint64_t k = next_ - 1;
+  skipped_ += k - returned_;  // passed over between the previous return and this one
+  out = samples_[k % n];
+  out.t = t0 + rel(k);
+  returned_ = next_;
+  ++delivered_;
+  return true;
+}
+
+// ================================ devices ================================
+
+CsvReplayDevice::CsvReplayDevice(const std::filesystem::path& csv, const ReplayOptions& options)
+    : CsvReplayDevice(read_operator_csv(csv), "csv:" + csv.string(), options) {}
+
+CsvReplayDevice::CsvReplayDevice(OperatorRecording recording, std::string name, const ReplayOptions& options)
+    : name_(std::move(name)), recording_(std::move(recording)), timeline_(recording_.samples, options, name_) {}
+
+SimulatedOperatorDevice::SimulatedOperatorDevice(const HandModel& human_hand, const OperatorProfile& profile,
+                                                 std::span<const ControlMode> script, const ReplayOptions& options)
+    : SimulatedOperatorDevice(SimulatedOperator(human_hand, profile, script), options) {}
+
+namespace {
+std::vector<OperatorSample> generate_from(SimulatedOperator& op) {
+  std::vector<OperatorSample> s = op.generate();
+  if (s.empty()) throw OperatorDeviceError("simulated operator: the script produced no samples");
+  return s;
+}
+}  // namespace
+
+SimulatedOperatorDevice::SimulatedOperatorDevice(SimulatedOperator op, const ReplayOptions& options)
+    : name_("sim-operator:seed " + std::to_string(op.profile().seed)),
+      labels_(op.labels()),
+      timeline_(generate_from(op), options, name_) {}
+
+// ================================ tactile CSV ================================
+
+TactileCsvSource::TactileCsvSource(const std::filesystem::path& csv, std::span<const std::string> fingertips,
+                                   std::span<const std::string> actuators) {
+  CsvLines in(csv);
+  std::vector<std::string> header;
+  if (!in.next(header)) throw CsvError(in.file() + ": empty file (expected a header line: t, actuators, <fingertip>_c0..c3)");
+  std::map<std::string, size_t> col;
+  for (size_t i = 0; i < header.size(); ++i) {
+    if (header[i].empty()) in.fail("column " + std::to_string(i + 1) + " has an empty name");
+    if (col.count(header[i])) in.fail("column '" + header[i] + "' appears twice");
+    col[header[i]] = i;
+  }
+  const int header_line = in.line();
+  auto need = [&](const std::string& name, const std::string& why) {
+    const auto it = col.find(name);
+    if (it == col.end()) throw CsvError(in.file() + ":" + std::to_string(header_line) + ": missing column '" + name + "' (" + why + ")");
+    return it->second;
+  };
+  const size_t ct = need("t", "time in s");
+  std::vector<bool> used(header.size(), false);
+  used[ct] = true;
+  if (!fingertips.empty()) {
+    fingertips_.assign(fingertips.begin(), fingertips.end());
+  } else {
+    for (const std::string& h : header)
+      if (ends_with(h, "_c0")) fingertips_.push_back(h.substr(0, h.size() - 3));
+  }
+  std::vector<size_t> cc;
+  for (const std::string& f : fingertips_)
+    for (int k = 0; k < 4; ++k) {
+      const size_t c = need(f + "_c" + std::to_string(k), "raw counts of fingertip '" + f + "', cells c0..c3");
+      cc.push_back(c);
+      used[c] = true;
+    }
+  std::vector<size_t> ca;
+  if (!actuators.empty()) {
+    actuators_.assign(actuators.begin(), actuators.end());
+    for (const std::string& a : actuators_) {
+      const size_t c = need(a, "actuator");
+      ca.push_back(c);
+      used[c] = true;
+    }
+    for (size_t i = 0; i < header.size(); ++i)
+      if (!used[i])
+        throw CsvError(in.file() + ":" + std::to_string(header_line) + ": unknown column '" + header[i] +
+                       "' (expected t, the hand's actuators and <fingertip>_c0..c3)");
+  } else {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (!used[i]) {
+        if (ends_with(header[i], "_c1") || ends_with(header[i], "_c2") || ends_with(header[i], "_c3"))
+          throw CsvError(in.file() + ":" + std::to_string(header_line) + ": column '" + header[i] +
+                         "' without its fingertip's _c0 column (expected all of _c0.._c3)");
+        actuators_.push_back(header[i]);
+        ca.push_back(i);
+      }
+  }
+  if (fingertips_.empty())
+    throw CsvError(in.file() + ":" + std::to_string(header_line) + ": no tactile columns (expected <fingertip>_c0 … _c3)");
+
+  std::vector<std::string> fields;
+  double last_t = -INFINITY;
+  while (in.next(fields)) {
+    if (fields.size() != header.size())
+      in.fail(std::to_string(fields.size()) + " fields, expected " + std::to_string(header.size()) + " as in the header");
+    TactileFrame fr;
+    fr.line = in.line();
+    fr.t_s = in.number(fields[ct], "t");
+    if (!(fr.t_s > last_t)) {
+      std::ostringstream m;
+      m << "t " << fr.t_s << " s is not after the previous row's " << last_t << " s (times must increase)";
+      in.fail(m.str());
+    }
+    last_t = fr.t_s;
+    fr.actuators.reserve(ca.size());
+    for (size_t c : ca) fr.actuators.push_back(in.number(fields[c], header[c]));
+    fr.raw.resize(fingertips_.size());
+    for (size_t f = 0; f < fingertips_.size(); ++f)
+      for (size_t k = 0; k < 4; ++k) {
+        const size_t c = cc[4 * f + k];
+        const double v = in.number(fields[c], header[c]);
+        if (v != std::floor(v) || v < 0 || v > 1023)
+          in.fail("column '" + header[c] + "': '" + fields[c] + "' is not a raw count (expected an integer 0..1023)");
+        fr.raw[f][k] = static_cast<int>(v);
+      }
+    frames_.push_back(std::move(fr));
+  }
+  if (frames_.empty()) throw CsvError(in.file() + ": no data rows after the header");
+}
+
+long TactileCsvSource::frame_at(double t_s) const noexcept {
+  const auto it = std::upper_bound(frames_.begin(), frames_.end(), t_s, [](double t, const TactileFrame& f) { return t < f.t_s; });
+  return static_cast<long>(it - frames_.begin()) - 1;
+}
+
+}  // namespace telegrasp
