@@ -41,6 +41,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MODBUS REQUIRED IMPORTED_TARGET libmodbus>=3.1)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium>=1.0.18)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC-32 of the session log's records
 
 # Interface targets for the heavy geometry/planning/physics libraries, used by later stages.
 add_library(telegrasp_dep_fcl INTERFACE)

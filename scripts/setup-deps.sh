@@ -15,6 +15,7 @@ packages=(
   libqhull-dev                       # convex hulls for the grasp-quality metric (qhull 2020.2)
   libmodbus-dev                      # Robotiq 3F over Modbus TCP and RTU
   libsodium-dev                      # authenticated UDP link to a remote operator station
+  zlib1g-dev                         # CRC-32 of the session log's records
   libgtest-dev libgmock-dev libbenchmark-dev               # tests and benchmarks
 )
 

@@ -62,6 +62,7 @@ add_library(telegrasp_planning
   planning/transition_planner.cpp
   planning/mode_roadmap.cpp
   planning/supervisor.cpp
+  planning/async_planner.cpp
 )
 add_library(telegrasp::planning ALIAS telegrasp_planning)
 target_link_libraries(telegrasp_planning PUBLIC telegrasp::collision PRIVATE telegrasp::dep_ompl telegrasp::warnings)
@@ -118,4 +119,4 @@ add_executable(telegrasp
   cli/feedback_commands.cpp
   cli/sim_commands.cpp
 )
-target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
+target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback telegrasp::driver telegrasp::operator CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)

@@ -41,6 +41,8 @@ telegrasp_test(collision_checker_test collision/collision_checker_test.cpp)
 target_link_libraries(collision_checker_test PRIVATE telegrasp::dep_fcl)
 telegrasp_test(planner_test planning/planner_test.cpp)
 telegrasp_test(supervisor_test planning/supervisor_test.cpp)
+telegrasp_test(async_supervisor_test planning/async_supervisor_test.cpp)
+target_link_libraries(async_supervisor_test PRIVATE telegrasp_alloc_counter)
 # The full 100,000-target property run: ctest -L full (scripts/test.sh runs the 10,000 subset).
 add_test(NAME supervisor_property_full COMMAND supervisor_test --gtest_filter=Hands/SupervisorProperty.*)
 set_tests_properties(supervisor_property_full PROPERTIES LABELS full ENVIRONMENT TELEGRASP_PROPERTY_TARGETS=100000 TIMEOUT 3000)
@@ -102,3 +104,4 @@ telegrasp_test(udp_link_test operator/udp_link_test.cpp)
 target_link_libraries(udp_link_test PRIVATE telegrasp::operator telegrasp_alloc_counter)
 telegrasp_test(operator_device_test operator/operator_device_test.cpp)
 target_link_libraries(operator_device_test PRIVATE telegrasp::operator)
+# The service (issue 8): session log, validation, regression suite.

@@ -1,5 +1,7 @@
 #include "planning/supervisor.hpp"
 
+#include "planning/async_planner.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -28,6 +30,7 @@ TransitionSupervisor::TransitionSupervisor(ModeRoadmap& roadmap, TransitionPlann
   proposal_ = command_;
   step_ = Eigen::VectorXd::Zero(na);
   target_ = command_;
+  goal_ = command_;
 }
 
 bool TransitionSupervisor::reset(const Eigen::VectorXd& a, int mode, double t) {
@@ -104,6 +107,44 @@ void TransitionSupervisor::track(const Eigen::VectorXd& target, double dt) {
     out_.held = true;
     out_.reason = "holding: the step is blocked";
   }
+}
+
+bool TransitionSupervisor::request_transition(const Eigen::VectorXd& target, int mode) {
+  // The same goal as start_transition, posted to the planning thread; the command is held meanwhile.
+  goal_ = target;
+  for (int i = 0; i < goal_.size(); ++i)
+    goal_[i] = std::isfinite(goal_[i]) ? std::clamp(goal_[i], model_->actuators[static_cast<size_t>(i)].min,
+                                                    model_->actuators[static_cast<size_t>(i)].max)
+                                       : roadmap_->ready(mode)[i];
+  if (!cc_->valid(goal_, options_.margin_m)) goal_ = roadmap_->ready(mode);
+  if (!async_->request(request_id_ + 1, command_, goal_)) return false;  // busy this tick: ask again next tick
+  awaiting_id_ = ++request_id_;
+  awaiting_mode_ = mode;
+  out_.planned = true;
+  return true;
+}
+
+void TransitionSupervisor::poll_transition(double t) {
+  std::uint64_t id = 0;
+  if (awaiting_mode_ < 0 || !async_->poll(id, async_result_) || id != awaiting_id_) return;
+  const int mode = awaiting_mode_;
+  awaiting_mode_ = -1;
+  // The command was held since the request, so the plan starts where the hand is.
+  if (async_result_.status != PlanResult::Status::kSolved || async_result_.trajectory.waypoints.empty() ||
+      (async_result_.trajectory.waypoints.front() - command_).cwiseAbs().maxCoeff() > 1e-9 * (1.0 + command_.cwiseAbs().maxCoeff())) {
+    out_.plan_failed = true;
+    out_.reason = "transition refused by the planner";
+    out_.plan_detail.swap(async_result_.reason);
+    failed_mode_ = mode;
+    failed_t_ = t;
+    return;
+  }
+  trajectory_.waypoints.swap(async_result_.trajectory.waypoints);
+  trajectory_.times_s.swap(async_result_.trajectory.times_s);
+  trajectory_.min_clearance_m = async_result_.trajectory.min_clearance_m;
+  t_transition_ = t;
+  mode_ = mode;
+  out_.state = SupervisorState::kTransition;
 }
 
 bool TransitionSupervisor::start_transition(const Eigen::VectorXd& target, int mode, double t) {
@@ -194,6 +235,17 @@ const SupervisorOutput& TransitionSupervisor::tick(double t, const Eigen::Vector
   }
   const double dt = std::clamp(t - t_last_, 0.0, 0.05);
   t_last_ = t;
+  out_.awaiting_plan = false;
+  if (async_) {
+    poll_transition(t);
+    if (awaiting_mode_ >= 0 && mode == mode_) awaiting_mode_ = -1;  // the operator went back: drop the request
+    if (awaiting_mode_ >= 0 && mode == awaiting_mode_) {
+      out_.awaiting_plan = out_.held = true;
+      out_.reason = "waiting for the transition plan";
+      out_.mode = mode_;
+      return out_;
+    }
+  }
   if (mode != mode_ && mode >= 0 && mode < static_cast<int>(model_->modes.size())) {
     bool refused = false;
     if (holding_) {
@@ -208,6 +260,13 @@ const SupervisorOutput& TransitionSupervisor::tick(double t, const Eigen::Vector
       out_.plan_failed = true;
       out_.reason = "transition to this mode was refused recently; retrying shortly";
       refused = true;
+    } else if (async_) {
+      // Posted (or the slot was busy: posted next tick); the command is held until the plan arrives.
+      request_transition(target, mode);
+      out_.awaiting_plan = out_.held = true;
+      out_.reason = "waiting for the transition plan";
+      out_.mode = mode_;
+      return out_;
     } else if (!start_transition(target, mode, t)) {
       failed_mode_ = mode;
       failed_t_ = t;

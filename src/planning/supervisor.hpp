@@ -11,8 +11,9 @@
 //
 // Invariant: every command emitted is within the actuator limits, moves no actuator faster than its
 // max_speed, and every step between consecutive commands has passed the step check with the margin.
-// tick() allocates only when it plans (a mode change); tracking ticks allocate nothing. Planning runs
-// inline here; the service (issue 8) moves it to its own thread.
+// tick() allocates only when it plans inline (a mode change); tracking ticks allocate nothing. With an
+// AsyncTransitionPlanner (use_async_planner; the service does this) a mode change posts a request to
+// the planning thread and holds the last command until the plan arrives — no tick allocates or plans.
 #pragma once
 
 #include <Eigen/Core>
@@ -40,6 +41,7 @@ struct SupervisorOutput {
   bool planned = false;      ///< a transition was planned this tick
   bool plan_failed = false;  ///< the new mode could not be reached (holding in the old one)
   bool refused_holding = false;  ///< a mode change was refused because an object is held
+  bool awaiting_plan = false;    ///< holding while the planning thread plans the mode change
   const char* reason = "";   ///< why limited/held/failed ("" when tracking freely); static text, no allocation
   int blocking_a = -1, blocking_b = -1;  ///< the pair that blocked a step (CollisionChecker::body_name)
   std::string plan_detail;   ///< planner's reason when a transition was refused (set only when planning)
@@ -67,6 +69,8 @@ class TransitionSupervisor {
   /// shrunk by the allowance.
   bool hold_contacts(const std::vector<Eigen::Vector3d>& contacts_B, double contact_allowance_m = 0.002);
   void release_object();
+  /// Plan mode changes on this planner's thread instead of inline (null: inline). Set before start.
+  void use_async_planner(class AsyncTransitionPlanner* planner) { async_ = planner; }
   bool holding() const { return holding_; }
 
   const Eigen::VectorXd& command() const { return command_; }
@@ -93,6 +97,14 @@ class TransitionSupervisor {
   int failed_mode_ = -1;        // last mode whose transition was refused …
   double failed_t_ = -1e9;      // … and when (re-planned only after kRetryAfter_s)
   static constexpr double kRetryAfter_s = 0.25;
+  // Asynchronous planning (the service's planning thread).
+  class AsyncTransitionPlanner* async_ = nullptr;
+  int awaiting_mode_ = -1;
+  std::uint64_t request_id_ = 0, awaiting_id_ = 0;
+  PlanResult async_result_;
+  Eigen::VectorXd goal_;
+  bool request_transition(const Eigen::VectorXd& target, int mode);
+  void poll_transition(double t);
   // Transition in progress.
   Trajectory trajectory_;
   double t_transition_ = 0.0, t_blend_ = 0.0;
