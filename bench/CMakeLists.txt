@@ -29,5 +29,10 @@ target_include_directories(robotiq_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(robotiq_bench PRIVATE telegrasp::driver PkgConfig::MODBUS benchmark::benchmark telegrasp::warnings)
 target_compile_definitions(robotiq_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
 
+add_executable(svh_bench svh_bench.cpp ../tests/support/svh_peer.cpp)
+target_include_directories(svh_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(svh_bench PRIVATE telegrasp::driver benchmark::benchmark telegrasp::warnings)
+target_compile_definitions(svh_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
+
 add_executable(operator_link_bench operator_link_bench.cpp)
 target_link_libraries(operator_link_bench PRIVATE telegrasp::operator benchmark::benchmark telegrasp::warnings)

@@ -96,6 +96,9 @@ target_link_libraries(telegrasp_feedback PUBLIC telegrasp::kinematics PRIVATE te
 add_library(telegrasp_driver
   driver/robotiq_registers.cpp
   driver/robotiq_driver.cpp
+  driver/serial_port.cpp
+  driver/svh_protocol.cpp
+  driver/svh_driver.cpp
 )
 add_library(telegrasp::driver ALIAS telegrasp_driver)
 target_include_directories(telegrasp_driver PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
@@ -118,5 +121,6 @@ add_executable(telegrasp
   cli/collision_commands.cpp
   cli/feedback_commands.cpp
   cli/sim_commands.cpp
+  cli/driver_commands.cpp
 )
 target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback telegrasp::driver telegrasp::operator CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)

@@ -66,4 +66,15 @@ int cmd_feedback(const RobotArgs& robot, const std::string& op, const std::strin
 int cmd_taxonomy_test(const std::string& robots, const std::string& output, const std::optional<std::string>& objects_dir, int threads,
                       bool json);
 
+/// `telegrasp driver`: bring-up and diagnostics of one gripper (docs/drivers.md).
+struct DriverArgs {
+  std::string gripper;                    ///< robotiq_3f_tcp://HOST[:PORT] | robotiq_3f_rtu:///dev/X | schunk_svh:///dev/X | sim
+  bool activate = false;                  ///< Robotiq activation sequence
+  bool home = false;                      ///< SVH homing
+  std::optional<std::string> mode;        ///< Robotiq firmware mode (the hand must be open)
+  std::optional<std::string> actuators;   ///< a position in the hand's actuator units, hardware order
+  double timeout_s = 20.0;
+};
+int cmd_driver(const DriverArgs& args, bool json);
+
 }  // namespace telegrasp::cli

@@ -102,6 +102,28 @@ int main(int argc, char** argv) {
   fbk->add_option("--input", fb_input, "Tactile CSV file")->required();
   fbk->add_flag("--json", json, "One JSON object per sample on stdout");
 
+  telegrasp::cli::DriverArgs drv;
+  auto* driver = app.add_subcommand(
+      "driver",
+      "Bring-up and diagnostics of one gripper: connect, optionally activate (Robotiq) or home (SVH), change the\n"
+      "firmware mode, command a position and wait until the device reports it reached (Robotiq gDTx = 3 or stopped\n"
+      "on contact; SVH within 0.02 rad or stopped); prints status, faults and the measured cycle rate. Exits 0 when\n"
+      "the position was reached (the hand keeps holding it: no release, no deactivation), 1 on a device fault,\n"
+      "a lost link or a timeout, 2 on bad input (docs/drivers.md)");
+  driver->add_option("--gripper", drv.gripper,
+                     "robotiq_3f_tcp://HOST[:PORT] (Modbus TCP, port 502, unit 2), robotiq_3f_rtu:///dev/ttyUSB0 (Modbus RTU "
+                     "115200 8N1, slave 9), schunk_svh:///dev/ttyUSB0 (921600 8N1) or sim (the Bullet-simulated Robotiq; "
+                     "sim://schunk_svh for the SVH)")
+      ->required();
+  driver->add_flag("--activate", drv.activate, "Robotiq: run the activation sequence (rACT = 1, wait for gIMC = 3)");
+  driver->add_flag("--home", drv.home, "SVH: home every channel to its hard stops (moves every finger: clear the hand first)");
+  driver->add_option("--mode", drv.mode, "Robotiq firmware mode: basic, pinch, wide or scissor (only with the hand open)");
+  driver->add_option("--actuators", drv.actuators,
+                     "Position to command, comma-separated in the hand's actuator units and hardware order: Robotiq counts "
+                     "A,B,C,scissor (0-255); SVH 9 channels in rad");
+  driver->add_option("--timeout", drv.timeout_s, "Seconds to wait for activation, homing, a mode change or the position (default 20)");
+  driver->add_flag("--json", json, "Print only a JSON document on stdout");
+
   telegrasp::cli::RobotArgs fk_robot;
   std::optional<std::string> fk_actuators, fk_joints;
   auto* fk = app.add_subcommand("fk", "Forward kinematics: every link frame and fingertip in the base link frame");
@@ -260,6 +282,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (robots->parsed()) return telegrasp::cli::cmd_robots(json);
+    if (driver->parsed()) return telegrasp::cli::cmd_driver(drv, json);
     if (fk->parsed()) return telegrasp::cli::cmd_fk(fk_robot, fk_actuators, fk_joints, json);
     if (ik->parsed()) return telegrasp::cli::cmd_ik(ik_robot, ik_tips, ik_mode, ik_seed, ik_tol, json);
     if (fbk->parsed()) return telegrasp::cli::cmd_feedback(fb_robot, fb_operator, fb_input, json);

@@ -87,6 +87,10 @@ std::vector<std::string> SimHandDriver::faults() const {
     n = refused_commands_, size = refused_size_;
   }
   std::vector<std::string> out;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!task_error_.empty()) out.push_back("simulation task failed: " + task_error_);
+  }
   if (n > 0)
     out.push_back("command refused " + std::to_string(n) + " time(s): last one had " + std::to_string(size) + " actuator values, expected " +
                   std::to_string(model_->num_actuators()));
@@ -134,6 +138,15 @@ void SimHandDriver::measure(HandDriverState& s) {
   s.ready = true;
 }
 
+void SimHandDriver::post(std::function<void(SimWorld&)> task) {
+  if (!running_) {
+    task(*world_);
+    return;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  tasks_.push_back(std::move(task));
+}
+
 void SimHandDriver::run() {
   using clock = std::chrono::steady_clock;
   const double dt = world_->options().time_step_s;
@@ -146,11 +159,22 @@ void SimHandDriver::run() {
   auto next = clock::now();
   double next_pub = 0.0;
   std::uint64_t seq = 0;
+  std::vector<std::function<void(SimWorld&)>> tasks;
   while (running_) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (has_command_) a = command_, has_command_ = false;
+      if (!tasks_.empty()) tasks.swap(tasks_);
     }
+    for (auto& task : tasks) {
+      try {
+        task(*world_);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        task_error_ = e.what();
+      }
+    }
+    tasks.clear();
     world_->command(a);
     world_->step();
     tactile_.update(*world_);

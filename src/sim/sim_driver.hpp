@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -34,6 +35,9 @@ class SimHandDriver final : public HandDriver {
 
   /// The world, for set-up before start() (objects, table, gravity). Throws DriverError once started.
   SimWorld& world();
+  /// Runs a task on the simulation thread between two physics steps (add or remove an object while the
+  /// world runs); before start() it runs at once. Set-up use only: it allocates (not for the tick).
+  void post(std::function<void(SimWorld&)> task);
 
   std::string name() const override { return "sim:" + model_->name; }
   double rate_hz() const override { return options_.rate_hz; }
@@ -62,6 +66,8 @@ class SimHandDriver final : public HandDriver {
   long refused_commands_ = 0;
   long refused_size_ = 0;
   Eigen::VectorXd q_scratch_, qd_scratch_;
+  std::vector<std::function<void(SimWorld&)>> tasks_;  // guarded by mutex_
+  std::string task_error_;                              // guarded by mutex_
 };
 
 }  // namespace telegrasp

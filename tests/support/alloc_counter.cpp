@@ -10,8 +10,9 @@
 namespace {
 std::atomic<long> g_allocations{0};
 std::atomic<bool> g_counting{false};
+thread_local bool t_counting = false;
 void note() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (g_counting.load(std::memory_order_relaxed) || t_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
 }
 }  // namespace
 
@@ -48,11 +49,15 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace telegrasp::test {
 
-CountAllocations::CountAllocations() {
+CountAllocations::CountAllocations(Scope scope) : scope_(scope) {
   g_allocations = 0;
-  g_counting = true;
+  if (scope == Scope::kProcess) g_counting = true;
+  else t_counting = true;
 }
-CountAllocations::~CountAllocations() { g_counting = false; }
+CountAllocations::~CountAllocations() {
+  if (scope_ == Scope::kProcess) g_counting = false;
+  else t_counting = false;
+}
 long CountAllocations::count() const { return g_allocations.load(); }
 
 }  // namespace telegrasp::test

@@ -7,11 +7,17 @@ namespace telegrasp::test {
 
 class CountAllocations {
  public:
-  CountAllocations();
+  /// kProcess: every thread's allocations; kThisThread: only the constructing thread's (a test whose
+  /// peer or emulator threads allocate checks the caller's side only).
+  enum class Scope { kProcess, kThisThread };
+  explicit CountAllocations(Scope scope = Scope::kProcess);
   ~CountAllocations();
   CountAllocations(const CountAllocations&) = delete;
   CountAllocations& operator=(const CountAllocations&) = delete;
   long count() const;
+
+ private:
+  Scope scope_;
 };
 
 }  // namespace telegrasp::test
