@@ -146,7 +146,7 @@ void RobotiqDriver::start() {
     throw DriverError(name() + ": no status from the gripper: " + error);
   }
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     status_ = robotiq::decode_status(st);
     ++status_seq_;
     // Keep the device's own activation state; hold the measured positions until commanded.
@@ -170,7 +170,7 @@ void RobotiqDriver::stop() noexcept {
 }
 
 void RobotiqDriver::command(const Eigen::Ref<const Eigen::VectorXd>& a) noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   if (a.size() != 4) {
     ++faults_["command refused: expected 4 actuator values (finger_a, finger_b, finger_c, scissor)"];
     return;
@@ -181,7 +181,7 @@ void RobotiqDriver::command(const Eigen::Ref<const Eigen::VectorXd>& a) noexcept
 }
 
 bool RobotiqDriver::read_state(HandDriverState& out) noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   if (published_.seq == 0) return false;
   out.t_s = published_.t_s;
   out.seq = published_.seq;
@@ -195,7 +195,7 @@ bool RobotiqDriver::read_state(HandDriverState& out) noexcept {
 }
 
 std::vector<std::string> RobotiqDriver::faults() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   std::vector<std::string> out;
   for (const auto& [reason, n] : faults_) out.push_back(n > 1 ? reason + " (" + std::to_string(n) + "×)" : reason);
   return out;
@@ -204,17 +204,17 @@ std::vector<std::string> RobotiqDriver::faults() const {
 void RobotiqDriver::note_fault(const std::string& reason) { ++faults_[reason]; }
 
 robotiq::Status RobotiqDriver::status() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   return status_;
 }
 
 double RobotiqDriver::measured_rate_hz() const {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   return rate_measured_;
 }
 
 void RobotiqDriver::set_force_limit(double force_n) noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   desired_.force.fill(robotiq::force_request_from_newtons(force_n));
 }
 
@@ -233,7 +233,7 @@ void RobotiqDriver::run() {
       std::string error;
       link_->ctx = open_link(options_, error);
       if (!link_->ctx) {
-        std::unique_lock<std::mutex> lock(mutex_);
+        std::unique_lock<PiMutex> lock(mutex_);
         wake_.wait_for(lock, std::chrono::duration<double>(backoff), [this] { return !running_.load(); });
         backoff = std::min(2.0 * backoff, options_.reconnect_max_s);
         continue;
@@ -249,7 +249,7 @@ void RobotiqDriver::run() {
         link_->close();
         continue;
       }
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<PiMutex> lock(mutex_);
       status_ = robotiq::decode_status(st);
       for (int i = 0; i < 4; ++i) command_[i] = status_.position[static_cast<size_t>(i)];
       desired_.go = false;
@@ -257,7 +257,7 @@ void RobotiqDriver::run() {
       link_up_ = true;
     }
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<PiMutex> lock(mutex_);
       Command c = desired_;
       if (want_mode_change_) {
         // Firmware mode change: simplified control, hand kept open (the change was allowed only open).
@@ -273,7 +273,7 @@ void RobotiqDriver::run() {
     const bool ok = exchange(cmd, st);
     if (!ok) {
       const int err = errno;
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<PiMutex> lock(mutex_);
       // A lost or corrupt reply is counted and the exchange retried next cycle; three in a row, or a
       // connection error, is a lost link.
       const bool corrupt = err == EMBBADCRC || err == EMBBADDATA || err == EMBBADEXC || err == EMBMDATA || err == EMBBADSLAVE;
@@ -294,7 +294,7 @@ void RobotiqDriver::run() {
     } else {
       timeouts = 0;
       const Status s = robotiq::decode_status(st);
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<PiMutex> lock(mutex_);
       status_ = s;
       ++status_seq_;
       if (s.fault != last_gflt_ && s.fault != 0) note_fault("gripper: " + robotiq::fault_name(s.fault));
@@ -317,13 +317,13 @@ void RobotiqDriver::run() {
     next += period;
     const auto now = Clock::now();
     if (next < now) next = now;  // overran: do not try to catch up with a burst
-    std::unique_lock<std::mutex> lock(mutex_);
+    std::unique_lock<PiMutex> lock(mutex_);
     wake_.wait_until(lock, next, [this] { return !running_.load(); });
   }
 }
 
 void RobotiqDriver::wait_for(const char* what, double timeout_s, const std::function<bool(const Status&)>& done, bool fault_aborts) {
-  std::unique_lock<std::mutex> lock(mutex_);
+  std::unique_lock<PiMutex> lock(mutex_);
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   std::uint64_t seen = status_seq_;
   while (true) {
@@ -341,24 +341,24 @@ void RobotiqDriver::wait_for(const char* what, double timeout_s, const std::func
 
 void RobotiqDriver::activate(double timeout_s) {
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     if (status_.activated && status_.init == robotiq::InitStatus::kReady && status_.fault == 0) return;
     desired_.activate = false;  // a reset first clears a latched fault
     desired_.go = false;
   }
   wait_for("activation (reset)", timeout_s, [](const Status& s) { return !s.activated && s.init == robotiq::InitStatus::kReset; }, false);
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     desired_.activate = true;
   }
   wait_for("activation", timeout_s, [](const Status& s) { return s.activated && s.init == robotiq::InitStatus::kReady; });
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   for (int i = 0; i < 4; ++i) command_[i] = status_.position[static_cast<size_t>(i)];
 }
 
 void RobotiqDriver::change_mode(robotiq::Mode mode, double timeout_s) {
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     if (!status_.activated || status_.init != robotiq::InitStatus::kReady)
       throw DriverError(name() + ": mode change refused: the gripper is not activated");
     const auto& p = status_.position;
@@ -375,12 +375,12 @@ void RobotiqDriver::change_mode(robotiq::Mode mode, double timeout_s) {
     // The change starts (gIMC = 2) and completes (gIMC = 3 with gMOD = mode).
     wait_for("mode change", timeout_s, [mode](const Status& s) { return s.mode == mode && s.init == robotiq::InitStatus::kReady; });
   } catch (...) {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     want_mode_change_ = false;
     desired_.go = false;
     throw;
   }
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   want_mode_change_ = false;
   for (int i = 0; i < 4; ++i) command_[i] = status_.position[static_cast<size_t>(i)];
 }

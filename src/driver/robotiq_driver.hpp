@@ -32,6 +32,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
+
+#include "driver/pi_mutex.hpp"
 #include <string>
 #include <thread>
 
@@ -107,8 +109,8 @@ class RobotiqDriver final : public HandDriver {
   std::atomic<bool> running_{false}, link_up_{false};
   std::atomic<std::uint64_t> cycles_{0};
 
-  mutable std::mutex mutex_;  // guards everything below
-  std::condition_variable wake_, status_cv_;
+  mutable PiMutex mutex_;  // guards everything below
+  std::condition_variable_any wake_, status_cv_;
   Eigen::VectorXd command_;   // counts, clamped
   robotiq::Command desired_;  // activation, go, mode, control flags, speed, force
   bool want_mode_change_ = false;

@@ -164,7 +164,7 @@ const char* SvhDriver::bring_up(int& failed_channel) noexcept {
   {
     SvhFirmwareInfo fw;
     if (svh_parse_firmware_info(reply_.data(), reply_len_, fw)) {
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<PiMutex> lock(mutex_);
       firmware_ = fw;
     }
   }
@@ -197,7 +197,7 @@ void SvhDriver::start() {
   measured_rate_hz_ = 0.0;
   homed_ = false;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     homed_mask_ = 0;
     calibration_ = {};
     homing_requested_ = false;
@@ -232,7 +232,7 @@ void SvhDriver::start() {
 
 void SvhDriver::stop() noexcept {
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     stop_requested_ = true;
   }
   wake_.notify_all();
@@ -246,7 +246,7 @@ void SvhDriver::stop() noexcept {
 
 void SvhDriver::home() {
   if (!running_ || stop_requested_) throw DriverError(name() + ": home() needs a started driver");
-  std::unique_lock<std::mutex> lock(mutex_);
+  std::unique_lock<PiMutex> lock(mutex_);
   homing_requested_ = true;
   homing_result_ = 0;
   homing_error_.clear();
@@ -261,7 +261,7 @@ void SvhDriver::home() {
 // ---- the control tick's side ----
 
 void SvhDriver::command(const Eigen::Ref<const Eigen::VectorXd>& a) noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   if (a.size() != kSvhChannels) {
     refused_wrong_size_.fetch_add(1, std::memory_order_relaxed);
     refused_size_ = static_cast<long>(a.size());
@@ -283,7 +283,7 @@ bool SvhDriver::read_state(HandDriverState& out) noexcept {
   bool any_fault = refused_wrong_size_ > 0 || refused_unhomed_ > 0 || reply_timeouts_ > 0 || checksum_errors_ > 0 || length_errors_ > 0 ||
                    garbage_bytes_ > 0 || link_losses_ > 0;
   for (const auto& c : over_current_) any_fault = any_fault || c > 0;
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   if (published_.seq == 0) return false;
   out.t_s = published_.t_s;
   out.seq = published_.seq;
@@ -298,19 +298,19 @@ bool SvhDriver::read_state(HandDriverState& out) noexcept {
 }
 
 bool SvhDriver::read_feedback(SvhFeedbackAll& out) const noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   if (!have_published_feedback_) return false;
   out = published_feedback_;
   return true;
 }
 
 std::array<SvhChannelCalibration, kSvhChannels> SvhDriver::calibration() const noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   return calibration_;
 }
 
 SvhFirmwareInfo SvhDriver::firmware() const noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   return firmware_;
 }
 
@@ -347,7 +347,7 @@ std::vector<std::string> SvhDriver::faults() const {
   std::string link_error, homing_error;
   long refused_size = 0;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     link_error = link_error_;
     if (homing_result_ == -1) homing_error = homing_error_;
     refused_size = refused_size_;
@@ -372,7 +372,7 @@ std::vector<std::string> SvhDriver::faults() const {
 // ---- the I/O thread ----
 
 bool SvhDriver::wait_or_stop(clock_type::time_point until) noexcept {
-  std::unique_lock<std::mutex> lock(mutex_);
+  std::unique_lock<PiMutex> lock(mutex_);
   wake_.wait_until(lock, until, [this] { return stop_requested_.load(); });
   return !stop_requested_;
 }
@@ -400,7 +400,7 @@ void SvhDriver::run() noexcept {
   port_.close();
   link_up_ = false;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     if (homing_requested_ || homing_result_ == 0) homing_cv_.notify_all();
   }
 }
@@ -408,7 +408,7 @@ void SvhDriver::run() noexcept {
 void SvhDriver::cycle(clock_type::time_point now) noexcept {
   bool start_homing = false;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     if (homing_requested_ && have_feedback_) {
       homing_requested_ = false;
       start_homing = true;
@@ -421,7 +421,7 @@ void SvhDriver::cycle(clock_type::time_point now) noexcept {
   if (start_homing) {
     homed_ = false;
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<PiMutex> lock(mutex_);
       homed_mask_ = 0;
     }
     target_ticks_ = feedback_.position_ticks;  // everything holds where it is
@@ -437,7 +437,7 @@ void SvhDriver::cycle(clock_type::time_point now) noexcept {
   } else if (mode_ == Mode::kCommand) {
     std::array<SvhChannelCalibration, kSvhChannels> cal;
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<PiMutex> lock(mutex_);
       cal = calibration_;
     }
     for (size_t i = 0; i < kSvhChannels; ++i) target_ticks_[i] = cal[i].clamp(cal[i].to_ticks(command_local_[i]));
@@ -500,7 +500,7 @@ void SvhDriver::homing_step(clock_type::time_point now) noexcept {
   if (homing_hits_ >= kSvhHardStopSamples) {
     const SvhChannelCalibration cal = svh_calibrate(h, feedback_.position_ticks[c]);
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<PiMutex> lock(mutex_);
       calibration_[c] = cal;
       homed_mask_ = static_cast<std::uint16_t>(homed_mask_ | (1u << ch));
     }
@@ -535,7 +535,7 @@ void SvhDriver::finish_homing(bool ok, int channel) noexcept {
       }
     } catch (...) {
     }
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     homing_error_ = std::move(why);
     homing_result_ = -1;
     homing_cv_.notify_all();
@@ -548,7 +548,7 @@ void SvhDriver::finish_homing(bool ok, int channel) noexcept {
     exchange_retry(SvhCommand::kSetPositionSettings, ch, buf, kSvhSettingsBytes);
   }
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     for (int i = 0; i < kSvhChannels; ++i) {
       const auto c = static_cast<size_t>(i);
       const Actuator& act = model_->actuators[c];
@@ -567,7 +567,7 @@ void SvhDriver::publish(clock_type::time_point now) noexcept {
   std::uint16_t mask;
   std::array<SvhChannelCalibration, kSvhChannels> cal;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     mask = homed_mask_;
     cal = calibration_;
   }
@@ -579,7 +579,7 @@ void SvhDriver::publish(clock_type::time_point now) noexcept {
   back_.t_s = elapsed_s(start_time_, now);
   back_.seq += 1;
   back_.ready = homed_ && mode_ == Mode::kCommand;
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   std::swap(published_.actuators, back_.actuators);
   std::swap(published_.q, back_.q);
   published_.t_s = back_.t_s;
@@ -624,7 +624,7 @@ void SvhDriver::link_lost(bool from_timeouts) noexcept {
   link_losses_.fetch_add(1, std::memory_order_relaxed);
   try {
     std::string why = from_timeouts ? std::to_string(consecutive_timeouts_) + " replies in a row missing" : port_.last_error();
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     link_error_ = std::move(why);
   } catch (...) {
   }
@@ -646,7 +646,7 @@ bool SvhDriver::reconnect() noexcept {
     } catch (const std::exception& e) {
       try {
         std::string why = std::string("reopen: ") + e.what();
-        std::lock_guard<std::mutex> lock(mutex_);
+        std::lock_guard<PiMutex> lock(mutex_);
         link_error_ = std::move(why);
       } catch (...) {
       }
@@ -658,7 +658,7 @@ bool SvhDriver::reconnect() noexcept {
       if (stop_requested_) return false;
       try {
         std::string why = std::string("reopened, but no reply to ") + failed;
-        std::lock_guard<std::mutex> lock(mutex_);
+        std::lock_guard<PiMutex> lock(mutex_);
         link_error_ = std::move(why);
       } catch (...) {
       }

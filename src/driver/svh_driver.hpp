@@ -52,6 +52,8 @@
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
+
+#include "driver/pi_mutex.hpp"
 #include <string>
 #include <thread>
 
@@ -175,9 +177,9 @@ class SvhDriver final : public HandDriver {
   HandDriverState back_;
 
   // ---- shared (mutex_) ----
-  mutable std::mutex mutex_;
-  std::condition_variable wake_;   // stop() interrupts the pacing sleep and the backoff
-  std::condition_variable homing_cv_;
+  mutable PiMutex mutex_;
+  std::condition_variable_any wake_;   // stop() interrupts the pacing sleep and the backoff
+  std::condition_variable_any homing_cv_;
   Eigen::VectorXd command_rad_;
   bool has_command_ = false;
   HandDriverState published_;

@@ -92,20 +92,20 @@ std::string describe_options(const ReplayOptions& o, const std::string& what) {
 // ================================ feedback recorder ================================
 
 void FeedbackRecorder::record(const OperatorFeedback& fb) noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   last_ = fb;
   ++count_;
 }
 
 bool FeedbackRecorder::last(OperatorFeedback& out) const noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   if (count_ == 0) return false;
   out = last_;
   return true;
 }
 
 std::uint64_t FeedbackRecorder::count() const noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   return count_;
 }
 
@@ -266,7 +266,7 @@ TactileCsvSource::TactileCsvSource(const std::filesystem::path& csv, std::span<c
   while (in.next(fields)) {
     if (fields.size() != header.size())
       in.fail(std::to_string(fields.size()) + " fields, expected " + std::to_string(header.size()) + " as in the header");
-    TactileFrame fr;
+    TactileCsvFrame fr;
     fr.line = in.line();
     fr.t_s = in.number(fields[ct], "t");
     if (!(fr.t_s > last_t)) {
@@ -292,7 +292,7 @@ TactileCsvSource::TactileCsvSource(const std::filesystem::path& csv, std::span<c
 }
 
 long TactileCsvSource::frame_at(double t_s) const noexcept {
-  const auto it = std::upper_bound(frames_.begin(), frames_.end(), t_s, [](double t, const TactileFrame& f) { return t < f.t_s; });
+  const auto it = std::upper_bound(frames_.begin(), frames_.end(), t_s, [](double t, const TactileCsvFrame& f) { return t < f.t_s; });
   return static_cast<long>(it - frames_.begin()) - 1;
 }
 

@@ -23,6 +23,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <mutex>
+
+#include "driver/pi_mutex.hpp"
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -110,7 +112,7 @@ class FeedbackRecorder {
   std::uint64_t count() const noexcept;
 
  private:
-  mutable std::mutex mutex_;
+  mutable PiMutex mutex_;
   OperatorFeedback last_{};
   std::uint64_t count_ = 0;
 };
@@ -211,7 +213,7 @@ class SimulatedOperatorDevice final : public OperatorDevice {
 };
 
 /// One row of the feedback issue's tactile CSV: the robot's measured actuators and the TakkTile cells.
-struct TactileFrame {
+struct TactileCsvFrame {
   double t_s = 0.0;                          ///< s, strictly increasing
   int line = 0;                              ///< the CSV line it came from (1-based)
   std::vector<double> actuators;             ///< in actuator_names() order, the actuation file's unit
@@ -231,13 +233,13 @@ class TactileCsvSource {
 
   const std::vector<std::string>& fingertip_names() const { return fingertips_; }
   const std::vector<std::string>& actuator_names() const { return actuators_; }
-  const std::vector<TactileFrame>& frames() const { return frames_; }
+  const std::vector<TactileCsvFrame>& frames() const { return frames_; }
   /// Index of the latest frame with t_s ≤ t (−1 before the first). O(log n), allocation-free.
   long frame_at(double t_s) const noexcept;
 
  private:
   std::vector<std::string> fingertips_, actuators_;
-  std::vector<TactileFrame> frames_;
+  std::vector<TactileCsvFrame> frames_;
 };
 
 }  // namespace telegrasp

@@ -399,7 +399,7 @@ void UdpOperatorLink::start() {
     throw LinkError("udp link: eventfd: " + os_error(err));
   }
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     fresh_ = false;
     have_sample_ = heard_ = false;
     last_seq_ = latest_seq_ = latest_sender_ns_ = 0;
@@ -407,7 +407,7 @@ void UdpOperatorLink::start() {
     counters_ = {};
   }
   {
-    std::lock_guard<std::mutex> lock(send_mutex_);
+    std::lock_guard<PiMutex> lock(send_mutex_);
     send_seq_ = realtime_ns();  // see StationClientOptions::first_sequence
   }
   running_ = true;
@@ -449,7 +449,7 @@ void UdpOperatorLink::handle(std::size_t n, const void* from, unsigned from_len)
   const DecodeStatus st =
       n > recv_buf_.size() ? DecodeStatus::kTooShort : codec_.decode({recv_buf_.data(), n}, h, &rx_sample_, nullptr);
   const auto now = std::chrono::steady_clock::now();
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   ++counters_.received;
   if (st == DecodeStatus::kAuthFailed) {
     ++counters_.auth_failed;
@@ -493,7 +493,7 @@ void UdpOperatorLink::handle(std::size_t n, const void* from, unsigned from_len)
 }
 
 bool UdpOperatorLink::poll(OperatorSample& out) noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   if (!fresh_) return false;
   out = latest_;
   fresh_ = false;
@@ -507,7 +507,7 @@ bool UdpOperatorLink::send_datagram(std::size_t n, const LinkBuffer& buf) noexce
     to = load(peer_sa_);
     have = true;
   } else {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     if (has_learned_) {
       to = load(learned_sa_);
       have = true;
@@ -517,48 +517,48 @@ bool UdpOperatorLink::send_datagram(std::size_t n, const LinkBuffer& buf) noexce
   if (have && fd_ >= 0 && running_.load(std::memory_order_relaxed))
     ok = ::sendto(fd_, buf.data(), n, MSG_DONTWAIT | MSG_NOSIGNAL, reinterpret_cast<const sockaddr*>(&to), sizeof to) ==
          static_cast<ssize_t>(n);
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   if (ok) ++counters_.sent;
   else ++counters_.send_failed;
   return ok;
 }
 
 void UdpOperatorLink::send_feedback(const OperatorFeedback& fb) noexcept {
-  std::lock_guard<std::mutex> lock(send_mutex_);
+  std::lock_guard<PiMutex> lock(send_mutex_);
   const std::size_t n = codec_.encode_feedback(++send_seq_, realtime_ns(), fb, send_buf_);
   send_datagram(n, send_buf_);
 }
 
 void UdpOperatorLink::send_heartbeat() noexcept {
-  std::lock_guard<std::mutex> lock(send_mutex_);
+  std::lock_guard<PiMutex> lock(send_mutex_);
   const std::size_t n = codec_.encode_heartbeat(LinkKind::kServiceHeartbeat, ++send_seq_, realtime_ns(), send_buf_);
   send_datagram(n, send_buf_);
 }
 
 LinkCounters UdpOperatorLink::counters() const noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   return counters_;
 }
 
 double UdpOperatorLink::latest_sample_age_s() const noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   if (!have_sample_) return std::numeric_limits<double>::infinity();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - latest_rx_).count();
 }
 
 double UdpOperatorLink::last_heard_age_s() const noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   if (!heard_) return std::numeric_limits<double>::infinity();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - heard_rx_).count();
 }
 
 std::uint64_t UdpOperatorLink::latest_sequence() const noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   return latest_seq_;
 }
 
 std::uint64_t UdpOperatorLink::latest_sender_time_ns() const noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   return latest_sender_ns_;
 }
 

@@ -31,6 +31,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <mutex>
+
+#include "driver/pi_mutex.hpp"
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -213,7 +215,7 @@ class UdpOperatorLink final : public OperatorDevice {
   std::thread thread_;
   std::atomic<bool> running_{false};
 
-  mutable std::mutex mutex_;  // guards everything below
+  mutable PiMutex mutex_;  // guards everything below
   OperatorSample latest_{};
   bool fresh_ = false;
   std::uint64_t last_seq_ = 0;  // last accepted sequence from the station
@@ -224,7 +226,7 @@ class UdpOperatorLink final : public OperatorDevice {
   bool has_learned_ = false;
   LinkCounters counters_{};
 
-  std::mutex send_mutex_;  // guards send_buf_, send_seq_ (feedback and heartbeats keep their order)
+  PiMutex send_mutex_;  // guards send_buf_, send_seq_ (feedback and heartbeats keep their order)
   LinkBuffer send_buf_{};
   std::uint64_t send_seq_ = 0;
   LinkBuffer recv_buf_{};  // receive thread only (one byte larger datagrams are detected by MSG_TRUNC)

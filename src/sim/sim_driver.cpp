@@ -34,7 +34,7 @@ void SimHandDriver::start() {
   if (running_.exchange(true)) return;
   if (thread_.joinable()) thread_.join();  // a previous run's thread (stopped)
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     refused_commands_ = refused_size_ = 0;  // faults are "since start"
   }
   thread_ = std::thread([this] { run(); });
@@ -42,7 +42,7 @@ void SimHandDriver::start() {
 
 void SimHandDriver::stop() noexcept {
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     running_ = false;
   }
   wake_.notify_all();
@@ -50,7 +50,7 @@ void SimHandDriver::stop() noexcept {
 }
 
 void SimHandDriver::command(const Eigen::Ref<const Eigen::VectorXd>& a) noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   if (a.size() != command_.size()) {
     ++refused_commands_;
     refused_size_ = static_cast<long>(a.size());
@@ -65,7 +65,7 @@ void SimHandDriver::command(const Eigen::Ref<const Eigen::VectorXd>& a) noexcept
 }
 
 bool SimHandDriver::read_state(HandDriverState& out) noexcept {
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   if (published_.seq == 0) return false;
   out.t_s = published_.t_s;
   out.seq = published_.seq;
@@ -83,12 +83,12 @@ bool SimHandDriver::read_state(HandDriverState& out) noexcept {
 std::vector<std::string> SimHandDriver::faults() const {
   long n, size;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     n = refused_commands_, size = refused_size_;
   }
   std::vector<std::string> out;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     if (!task_error_.empty()) out.push_back("simulation task failed: " + task_error_);
   }
   if (n > 0)
@@ -143,7 +143,7 @@ void SimHandDriver::post(std::function<void(SimWorld&)> task) {
     task(*world_);
     return;
   }
-  std::lock_guard<std::mutex> lock(mutex_);
+  std::lock_guard<PiMutex> lock(mutex_);
   tasks_.push_back(std::move(task));
 }
 
@@ -153,7 +153,7 @@ void SimHandDriver::run() {
   const double period = 1.0 / options_.rate_hz;
   Eigen::VectorXd a;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::lock_guard<PiMutex> lock(mutex_);
     a = command_;
   }
   auto next = clock::now();
@@ -162,7 +162,7 @@ void SimHandDriver::run() {
   std::vector<std::function<void(SimWorld&)>> tasks;
   while (running_) {
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<PiMutex> lock(mutex_);
       if (has_command_) a = command_, has_command_ = false;
       if (!tasks_.empty()) tasks.swap(tasks_);
     }
@@ -170,7 +170,7 @@ void SimHandDriver::run() {
       try {
         task(*world_);
       } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mutex_);
+        std::lock_guard<PiMutex> lock(mutex_);
         task_error_ = e.what();
       }
     }
@@ -184,14 +184,14 @@ void SimHandDriver::run() {
       next_pub = std::max(next_pub + period, world_->time_s());
       measure(back_);
       back_.seq = ++seq;
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<PiMutex> lock(mutex_);
       std::swap(published_, back_);
     }
     if (options_.real_time_factor > 0) {
       next += std::chrono::duration_cast<clock::duration>(std::chrono::duration<double>(dt / options_.real_time_factor));
       const auto now = clock::now();
       if (now - next > std::chrono::milliseconds(100)) next = now;  // fell behind: do not try to catch up
-      std::unique_lock<std::mutex> lock(mutex_);
+      std::unique_lock<PiMutex> lock(mutex_);
       wake_.wait_until(lock, next, [this] { return !running_.load(); });
     }
   }

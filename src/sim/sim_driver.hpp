@@ -13,6 +13,8 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+
+#include "driver/pi_mutex.hpp"
 #include <thread>
 
 #include "driver/hand_driver.hpp"
@@ -57,8 +59,8 @@ class SimHandDriver final : public HandDriver {
   TactileSim tactile_;
   std::thread thread_;
   std::atomic<bool> running_{false};
-  mutable std::mutex mutex_;  // guards command_, has_command_, published_, refused_*
-  std::condition_variable wake_;  // stop() interrupts the pacing sleep
+  mutable PiMutex mutex_;  // guards command_, has_command_, published_, refused_*
+  std::condition_variable_any wake_;  // stop() interrupts the pacing sleep
   Eigen::VectorXd command_;
   bool has_command_ = false;
   HandDriverState published_, back_;
