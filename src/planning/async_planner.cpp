@@ -24,13 +24,14 @@ AsyncTransitionPlanner::~AsyncTransitionPlanner() {
   if (thread_.joinable()) thread_.join();
 }
 
-bool AsyncTransitionPlanner::request(std::uint64_t id, const Eigen::VectorXd& from, const Eigen::VectorXd& goal) noexcept {
+bool AsyncTransitionPlanner::request(std::uint64_t id, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, int tag) noexcept {
   if (from.size() != from_.size() || goal.size() != goal_.size()) return false;
   std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
   if (!lock.owns_lock()) return false;
   from_ = from;
   goal_ = goal;
   pending_id_ = id;
+  pending_tag_ = tag;
   pending_ = true;
   lock.unlock();
   wake_.notify_one();
@@ -56,6 +57,7 @@ void AsyncTransitionPlanner::run() {
   Eigen::VectorXd from, goal;
   while (true) {
     std::uint64_t id = 0;
+    int tag = -1;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [this] { return pending_ || !running_; });
@@ -63,6 +65,7 @@ void AsyncTransitionPlanner::run() {
       from = from_;
       goal = goal_;
       id = pending_id_;
+      tag = pending_tag_;
       pending_ = false;
     }
     PlanResult r;
@@ -72,7 +75,7 @@ void AsyncTransitionPlanner::run() {
       r = PlanResult{};
       r.reason = std::string("planner error: ") + e.what();
     }
-    if (hook_) hook_(id, from, goal, r);
+    if (hook_) hook_(id, tag, from, goal, r);
     ++plans_;
     std::lock_guard<std::mutex> lock(mutex_);
     if (pending_) continue;  // superseded while planning: the newer request is planned next

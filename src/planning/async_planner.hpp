@@ -23,7 +23,7 @@ class AsyncTransitionPlanner {
  public:
   /// Called on the planning thread with every finished plan (for the session log): request id, from,
   /// goal and the result. May allocate; must not block long.
-  using ResultHook = std::function<void(std::uint64_t id, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, const PlanResult& result)>;
+  using ResultHook = std::function<void(std::uint64_t id, int tag, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, const PlanResult& result)>;
 
   /// Builds the thread's planner and roadmap (≈ 0.1 s per hand) and starts the thread.
   AsyncTransitionPlanner(const HandModel& model, const AllowedCollisions& allowed, const PlanOptions& plan = {},
@@ -32,8 +32,9 @@ class AsyncTransitionPlanner {
   AsyncTransitionPlanner(const AsyncTransitionPlanner&) = delete;
   AsyncTransitionPlanner& operator=(const AsyncTransitionPlanner&) = delete;
 
-  /// Posts a request (latest wins). False when the slot is momentarily busy or sizes are wrong: retry.
-  bool request(std::uint64_t id, const Eigen::VectorXd& from, const Eigen::VectorXd& goal) noexcept;
+  /// Posts a request (latest wins); tag is handed back to the hook (the supervisor: the target mode).
+  /// False when the slot is momentarily busy or sizes are wrong: retry.
+  bool request(std::uint64_t id, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, int tag = -1) noexcept;
   /// The finished result, if any, swapped into out (out's previous buffers go back to the thread).
   bool poll(std::uint64_t& id, PlanResult& out) noexcept;
   std::uint64_t plans() const { return plans_.load(); }
@@ -53,6 +54,7 @@ class AsyncTransitionPlanner {
   std::condition_variable wake_;
   bool pending_ = false, done_ = false;
   std::uint64_t pending_id_ = 0, done_id_ = 0;
+  int pending_tag_ = -1;
   Eigen::VectorXd from_, goal_;
   PlanResult result_;
 };

@@ -31,6 +31,7 @@ TransitionSupervisor::TransitionSupervisor(ModeRoadmap& roadmap, TransitionPlann
   step_ = Eigen::VectorXd::Zero(na);
   target_ = command_;
   goal_ = command_;
+  blocked_goal_ = command_;
 }
 
 bool TransitionSupervisor::reset(const Eigen::VectorXd& a, int mode, double t) {
@@ -39,6 +40,7 @@ bool TransitionSupervisor::reset(const Eigen::VectorXd& a, int mode, double t) {
   mode_ = mode;
   t_last_ = t;
   started_ = true;
+  blocked_ = false;
   out_ = SupervisorOutput{};
   out_.mode = mode;
   return true;
@@ -79,8 +81,27 @@ void TransitionSupervisor::track(const Eigen::VectorXd& target, double dt) {
   }
   if (step_.cwiseAbs().maxCoeff() == 0.0) {
     out_.clearance_m = 0.0;
+    blocked_ = false;
     return;
   }
+  // A step held as blocked is re-proven at most every kBlockedRetry_s while the goal stays put (within
+  // 0.5 % of each actuator's range): holding is safe, and re-proving the same blocked step (one check
+  // and the bisections, each up to step_advances advances) every tick is the supervisor's costliest case.
+  if (blocked_ && t_last_ - blocked_t_ < kBlockedRetry_s) {
+    bool same = true;
+    for (int i = 0; i < m.num_actuators() && same; ++i) {
+      const Actuator& act = m.actuators[static_cast<size_t>(i)];
+      same = std::abs((command_[i] + step_[i]) - blocked_goal_[i]) <= 0.005 * (act.max - act.min);
+    }
+    if (same) {
+      out_.limited = out_.held = true;
+      out_.reason = "holding: the step is blocked";
+      out_.blocking_a = blocked_a_;
+      out_.blocking_b = blocked_b_;
+      return;
+    }
+  }
+  blocked_ = false;
   proposal_ = command_ + step_;
   StepCheck s = cc_->check_step(command_, proposal_, options_.margin_m, options_.step_advances);
   if (s.safe) {
@@ -106,6 +127,11 @@ void TransitionSupervisor::track(const Eigen::VectorXd& target, double dt) {
   } else {
     out_.held = true;
     out_.reason = "holding: the step is blocked";
+    blocked_ = true;
+    blocked_t_ = t_last_;
+    blocked_goal_ = command_ + step_;  // sized like command_: no allocation
+    blocked_a_ = s.blocking_a;
+    blocked_b_ = s.blocking_b;
   }
 }
 
@@ -117,7 +143,7 @@ bool TransitionSupervisor::request_transition(const Eigen::VectorXd& target, int
                                                     model_->actuators[static_cast<size_t>(i)].max)
                                        : roadmap_->ready(mode)[i];
   if (!cc_->valid(goal_, options_.margin_m)) goal_ = roadmap_->ready(mode);
-  if (!async_->request(request_id_ + 1, command_, goal_)) return false;  // busy this tick: ask again next tick
+  if (!async_->request(request_id_ + 1, command_, goal_, mode)) return false;  // busy this tick: ask again next tick
   awaiting_id_ = ++request_id_;
   awaiting_mode_ = mode;
   out_.planned = true;
@@ -182,6 +208,7 @@ bool TransitionSupervisor::hold_object(const CollisionShape& shape, const Pose& 
   }
   // Replace only the previous held object (environment obstacles stay); a refused object leaves the
   // previous one in place.
+  blocked_ = false;  // the obstacles change: re-prove every step
   const int id = cc_->add_object("held object", inner, X_BO);
   cc_->set_configuration(command_);
   if (cc_->in_collision(options_.margin_m)) {  // within the margin already: every step would be refused
@@ -220,6 +247,7 @@ void TransitionSupervisor::release_object() {
   if (held_id_ >= 0) cc_->remove_object(held_id_);
   held_id_ = -1;
   holding_ = false;
+  blocked_ = false;
 }
 
 const SupervisorOutput& TransitionSupervisor::tick(double t, const Eigen::VectorXd& target, int mode) {

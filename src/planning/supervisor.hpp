@@ -97,6 +97,12 @@ class TransitionSupervisor {
   int failed_mode_ = -1;        // last mode whose transition was refused …
   double failed_t_ = -1e9;      // … and when (re-planned only after kRetryAfter_s)
   static constexpr double kRetryAfter_s = 0.25;
+  // The last fully blocked step (re-proven at most every kBlockedRetry_s while its goal stays put).
+  bool blocked_ = false;
+  double blocked_t_ = 0.0;
+  Eigen::VectorXd blocked_goal_;
+  int blocked_a_ = -1, blocked_b_ = -1;
+  static constexpr double kBlockedRetry_s = 0.02;
   // Asynchronous planning (the service's planning thread).
   class AsyncTransitionPlanner* async_ = nullptr;
   int awaiting_mode_ = -1;

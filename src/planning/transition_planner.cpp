@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -48,7 +49,10 @@ TransitionPlanner::TransitionPlanner(const HandModel& model, const AllowedCollis
   if (!(options.resolution > 0.0 && options.resolution < 0.5))
     throw std::invalid_argument("planning resolution: expected (0, 0.5), got " + std::to_string(options.resolution));
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(options.seed));
+  // OMPL's seed is process-wide and can only be set before its first random number: set it once (a
+  // second planner in the same process — the service has two — would only get OMPL's error message).
+  static std::once_flag seeded;
+  std::call_once(seeded, [&] { ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(options.seed)); });
   const int na = model.num_actuators();
   Ompl& O = *ompl_;
   O.lo.resize(na);

@@ -1,6 +1,6 @@
 // Mode changes planned on the planning thread (AsyncTransitionPlanner): the supervisor holds its last
 // command while the plan is pending, then follows it; no tick allocates (operator new and malloc
-// counted); every command and step between commands stays collision-free on the independent FCL path.
+// counted on the tick's thread); every command and step between commands stays collision-free on the independent FCL path.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -44,7 +44,8 @@ TEST_P(AsyncSupervisor, HoldsWhilePlanningThenFollowsThePlanWithoutAllocating) {
       prev = sup.command();
       long n = 0;
       {
-        test::CountAllocations count;
+        // The tick's own allocations (the planning thread allocates as it plans, concurrently).
+        test::CountAllocations count(test::CountAllocations::Scope::kThisThread);
         const SupervisorOutput& out = sup.tick(t, target, mode);
         n = count.count();
         if (out.awaiting_plan) {
