@@ -262,7 +262,7 @@ TEST(TactileCsvSource, ReadsFramesOfRawCounts) {
   ASSERT_EQ(src.fingertip_names(), (std::vector<std::string>{"finger_1", "thumb"}));
   ASSERT_EQ(src.actuator_names(), (std::vector<std::string>{"a0", "a1"}));
   ASSERT_EQ(src.frames().size(), 2u);
-  const TactileFrame& f = src.frames()[1];
+  const TactileCsvFrame& f = src.frames()[1];
   EXPECT_EQ(f.line, 5);
   EXPECT_DOUBLE_EQ(f.t_s, 0.1);
   EXPECT_EQ(f.actuators, (std::vector<double>{11, 21}));
