@@ -112,6 +112,17 @@ add_library(telegrasp_operator
 add_library(telegrasp::operator ALIAS telegrasp_operator)
 target_link_libraries(telegrasp_operator PUBLIC telegrasp::intent Threads::Threads PRIVATE PkgConfig::SODIUM telegrasp::warnings)
 
+# ---- telegrasp::session: the session log (checksummed records), offline validation and its report ----
+add_library(telegrasp_session
+  service/session_log.cpp
+  service/independent_check.cpp
+  service/validate.cpp
+  service/report.cpp
+)
+add_library(telegrasp::session ALIAS telegrasp_session)
+target_link_libraries(telegrasp_session PUBLIC telegrasp::collision telegrasp::sim nlohmann_json::nlohmann_json
+                      PRIVATE telegrasp::dep_fcl ZLIB::ZLIB telegrasp::warnings)
+
 # ---- telegrasp: the command line ----
 add_executable(telegrasp
   cli/main.cpp
@@ -122,5 +133,6 @@ add_executable(telegrasp
   cli/feedback_commands.cpp
   cli/sim_commands.cpp
   cli/driver_commands.cpp
+  cli/validate_commands.cpp
 )
-target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback telegrasp::driver telegrasp::operator CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
+target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback telegrasp::driver telegrasp::operator telegrasp::session CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)

@@ -112,3 +112,7 @@ telegrasp_test(driver_cli_test cli/driver_cli_test.cpp support/robotiq_peer.cpp)
 add_dependencies(driver_cli_test telegrasp)
 target_link_libraries(driver_cli_test PRIVATE telegrasp::driver PkgConfig::MODBUS nlohmann_json::nlohmann_json)
 # The service (issue 8): session log, validation, regression suite.
+telegrasp_test(session_log_test service/session_log_test.cpp)
+target_link_libraries(session_log_test PRIVATE telegrasp::session)
+telegrasp_test(validate_test service/validate_test.cpp)
+target_link_libraries(validate_test PRIVATE telegrasp::session)

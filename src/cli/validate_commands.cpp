@@ -1,0 +1,47 @@
+// `telegrasp validate SESSION [--report FILE.html] [--json]`: offline validation of a session log
+// (src/service/validate.hpp, docs/session_log.md). Exit 0 when the log was read — even truncated,
+// even with problems found (the output says what, prominently) — and 2 for a corrupt log or bad input.
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "cli/cli_support.hpp"
+#include "cli/commands.hpp"
+#include "service/report.hpp"
+#include "service/session_log.hpp"
+#include "service/validate.hpp"
+
+namespace telegrasp::cli {
+
+int cmd_validate(const std::string& session, const std::optional<std::string>& report_path, bool json) {
+  return run_guarded([&]() -> int {
+    SessionLog log;
+    ValidationReport report;
+    try {
+      log = read_session(session);
+      report = validate_session(log);
+      if (report_path) {
+        ReportOptions ro;
+        ro.title = "telegrasp session " + session;
+        write_session_report(*report_path, log.records, report, ro);
+      }
+    } catch (const SessionLogError& e) {
+      throw InputError(e.what());
+    }
+    if (json) {
+      nlohmann::json j = report.to_json();
+      j["session"] = session;
+      if (report_path) j["report"] = *report_path;
+      if (log.truncated) j["truncation"] = log.truncation;
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::cout << report.to_text();
+      if (log.truncated) std::cout << "note: " << log.truncation << "\n";
+      if (report_path) std::cout << "report: " << *report_path << "\n";
+    }
+    if (!report.clean()) std::cerr << "warning: " << report.problems << " problem(s) found in " << session << "\n";
+    return 0;
+  });
+}
+
+}  // namespace telegrasp::cli

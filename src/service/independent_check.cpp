@@ -1,0 +1,145 @@
+#include "service/independent_check.hpp"
+
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "kinematics/kinematics.hpp"
+
+namespace telegrasp {
+
+struct IndependentCollisionCheck::Impl {
+  explicit Impl(const HandModel& m) : data(m) {}
+  KinematicsData data;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;  // one per model.collision entry
+};
+
+namespace {
+
+std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const CollisionShape& s, std::size_t index) {
+  switch (s.kind) {
+    case CollisionShape::Kind::kBox: return std::make_shared<fcl::Boxd>(s.box_size);
+    case CollisionShape::Kind::kSphere: return std::make_shared<fcl::Sphered>(s.radius);
+    case CollisionShape::Kind::kCapsule: return std::make_shared<fcl::Capsuled>(s.radius, s.length);
+    case CollisionShape::Kind::kCylinder: return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    case CollisionShape::Kind::kMesh: {
+      if (s.vertices_S.empty() || s.triangles.empty())
+        throw ModelError("collision shape " + std::to_string(index) + " (" + s.mesh_uri +
+                         "): mesh has no loaded vertices (load the hand with meshes)");
+      auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      std::vector<fcl::Triangle> tris;
+      tris.reserve(s.triangles.size());
+      for (const auto& t : s.triangles)
+        tris.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]), static_cast<std::size_t>(t[2]));
+      bvh->beginModel();
+      bvh->addSubModel(s.vertices_S, tris);
+      bvh->endModel();
+      return bvh;
+    }
+  }
+  throw ModelError("collision shape " + std::to_string(index) + ": unknown kind");
+}
+
+// Largest gap between two AABBs along a world axis: a lower bound on the distance of what they enclose.
+double aabb_gap(const fcl::AABBd& a, const fcl::AABBd& b) {
+  double gap = -std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) gap = std::max({gap, a.min_[k] - b.max_[k], b.min_[k] - a.max_[k]});
+  return gap;
+}
+
+}  // namespace
+
+IndependentCollisionCheck::IndependentCollisionCheck(const HandModel& model, const AllowedCollisions& allowed,
+                                                     double margin_m)
+    : model_(model), margin_(margin_m), impl_(std::make_unique<Impl>(model)) {
+  if (!(margin_m >= 0.0) || !std::isfinite(margin_m)) throw ModelError("independent check: margin must be finite and >= 0");
+  for (std::size_t k = 0; k < model.collision.size(); ++k) {
+    const auto& s = model.collision[k];
+    if (s.link < 0 || s.link >= static_cast<int>(model.links.size()))
+      throw ModelError("collision shape " + std::to_string(k) + ": link index out of range");
+    impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(make_geometry(s, k)));
+  }
+  for (std::size_t i = 0; i < model.collision.size(); ++i)
+    for (std::size_t j = i + 1; j < model.collision.size(); ++j) {
+      const int la = model.collision[i].link, lb = model.collision[j].link;
+      if (la == lb || allowed.allowed(std::min(la, lb), std::max(la, lb))) continue;
+      pairs_.emplace_back(static_cast<int>(i), static_cast<int>(j));
+    }
+}
+
+IndependentCollisionCheck::~IndependentCollisionCheck() = default;
+
+std::string IndependentCollisionCheck::pair_name(int link_a, int link_b) const {
+  auto name = [&](int l) {
+    return l >= 0 && l < static_cast<int>(model_.links.size()) ? model_.links[static_cast<std::size_t>(l)].name
+                                                              : std::string("?");
+  };
+  return name(link_a) + " and " + name(link_b);
+}
+
+IndependentResult IndependentCollisionCheck::check(const Eigen::Ref<const Eigen::VectorXd>& a) { return run(a, false); }
+
+bool IndependentCollisionCheck::collides(const Eigen::Ref<const Eigen::VectorXd>& a) { return run(a, true).collision; }
+
+IndependentResult IndependentCollisionCheck::run(const Eigen::Ref<const Eigen::VectorXd>& a, bool early_exit) {
+  Impl& I = *impl_;
+  actuators_to_joints(model_, a, I.data);
+  forward_kinematics(model_, I.data);
+  for (std::size_t k = 0; k < model_.collision.size(); ++k) {
+    const auto& s = model_.collision[k];
+    const Pose X = I.data.X_BL[static_cast<std::size_t>(s.link)] * s.X_LS;
+    fcl::Transform3d T = fcl::Transform3d::Identity();
+    T.linear() = X.R;
+    T.translation() = X.p;
+    I.objects[k]->setTransform(T);
+    I.objects[k]->computeAABB();
+  }
+  IndependentResult r;
+  const double cull = early_exit ? 0.0 : margin_;
+  for (const auto& [i, j] : pairs_) {
+    const auto& oi = *I.objects[static_cast<std::size_t>(i)];
+    const auto& oj = *I.objects[static_cast<std::size_t>(j)];
+    if (aabb_gap(oi.getAABB(), oj.getAABB()) > cull) continue;
+    const int la = model_.collision[static_cast<std::size_t>(i)].link;
+    const int lb = model_.collision[static_cast<std::size_t>(j)].link;
+    fcl::CollisionRequestd creq;
+    fcl::CollisionResultd cres;
+    if (fcl::collide(&oi, &oj, creq, cres) > 0) {
+      if (!r.collision) {
+        r.collision = true;
+        r.margin_violation = false;
+        r.min_distance_m = 0.0;
+        r.link_a = std::min(la, lb);
+        r.link_b = std::max(la, lb);
+      }
+      if (early_exit) return r;
+      continue;
+    }
+    if (r.collision || early_exit || margin_ <= 0.0) continue;
+    fcl::DistanceRequestd dreq;
+    dreq.enable_nearest_points = false;
+    dreq.distance_tolerance = 1e-8;
+    fcl::DistanceResultd dres;
+    double d = fcl::distance(&oi, &oj, dreq, dres);
+    if (!std::isfinite(d)) continue;
+    d = std::max(d, 0.0);
+    if (d < r.min_distance_m) {
+      r.min_distance_m = d;
+      r.link_a = std::min(la, lb);
+      r.link_b = std::max(la, lb);
+    }
+  }
+  if (!r.collision) r.margin_violation = r.min_distance_m < margin_;
+  return r;
+}
+
+}  // namespace telegrasp
