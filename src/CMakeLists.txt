@@ -123,6 +123,13 @@ add_library(telegrasp::session ALIAS telegrasp_session)
 target_link_libraries(telegrasp_session PUBLIC telegrasp::collision telegrasp::sim nlohmann_json::nlohmann_json
                       PRIVATE telegrasp::dep_fcl ZLIB::ZLIB telegrasp::warnings)
 
+# ---- telegrasp::regress: the collision regression suite (golden results, shards, JUnit) ----
+add_library(telegrasp_regress
+  service/regress.cpp
+)
+add_library(telegrasp::regress ALIAS telegrasp_regress)
+target_link_libraries(telegrasp_regress PUBLIC telegrasp::planning telegrasp::mapping nlohmann_json::nlohmann_json PRIVATE telegrasp::warnings)
+
 # ---- telegrasp: the command line ----
 add_executable(telegrasp
   cli/main.cpp
@@ -134,5 +141,6 @@ add_executable(telegrasp
   cli/sim_commands.cpp
   cli/driver_commands.cpp
   cli/validate_commands.cpp
+  cli/regress_commands.cpp
 )
-target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback telegrasp::driver telegrasp::operator telegrasp::session CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
+target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback telegrasp::driver telegrasp::operator telegrasp::session telegrasp::regress CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
