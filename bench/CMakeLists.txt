@@ -36,3 +36,6 @@ target_compile_definitions(svh_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEG
 
 add_executable(operator_link_bench operator_link_bench.cpp)
 target_link_libraries(operator_link_bench PRIVATE telegrasp::operator benchmark::benchmark telegrasp::warnings)
+
+add_executable(service_bench service_bench.cpp)
+target_link_libraries(service_bench PRIVATE telegrasp::service benchmark::benchmark telegrasp::warnings)

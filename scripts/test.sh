@@ -11,6 +11,6 @@ cmake --build "$build" -j2
 ctest --test-dir "$build" -j2 --output-on-failure -LE full
 for b in "$build"/bench/*_bench; do
   echo "== smoke: $b"
-  "$b" --benchmark_min_time=0.01 >/dev/null
+  TELEGRASP_SERVICE_BENCH_S=2 "$b" --benchmark_min_time=0.01 >/dev/null
 done
 echo "all tests passed"

@@ -130,6 +130,16 @@ add_library(telegrasp_regress
 add_library(telegrasp::regress ALIAS telegrasp_regress)
 target_link_libraries(telegrasp_regress PUBLIC telegrasp::planning telegrasp::mapping nlohmann_json::nlohmann_json PRIVATE telegrasp::warnings)
 
+# ---- telegrasp::service: the teleoperation service (telegrasp run) ----
+add_library(telegrasp_service
+  service/service.cpp
+  service/service_config.cpp
+)
+add_library(telegrasp::service ALIAS telegrasp_service)
+target_link_libraries(telegrasp_service PUBLIC telegrasp::planning telegrasp::mapping telegrasp::feedback telegrasp::driver
+                      telegrasp::operator telegrasp::sim telegrasp::session nlohmann_json::nlohmann_json
+                      PRIVATE yaml-cpp telegrasp::warnings)
+
 # ---- telegrasp: the command line ----
 add_executable(telegrasp
   cli/main.cpp
@@ -142,5 +152,6 @@ add_executable(telegrasp
   cli/driver_commands.cpp
   cli/validate_commands.cpp
   cli/regress_commands.cpp
+  cli/run_commands.cpp
 )
-target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback telegrasp::driver telegrasp::operator telegrasp::session telegrasp::regress CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
+target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback telegrasp::driver telegrasp::operator telegrasp::session telegrasp::regress telegrasp::service CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)

@@ -77,4 +77,16 @@ struct DriverArgs {
 };
 int cmd_driver(const DriverArgs& args, bool json);
 
+/// `telegrasp run`: the teleoperation service (docs/service.md).
+struct RunArgs {
+  std::optional<std::string> config;     ///< YAML configuration
+  std::optional<std::string> session;    ///< session log path (default: time-stamped in the current directory)
+  std::optional<double> duration_s;      ///< overrides the configuration's duration
+  std::optional<std::string> gripper;    ///< overrides the configuration's gripper URI
+  std::optional<std::string> hand;       ///< overrides the configuration's hand
+  bool quiet = false;
+};
+int cmd_run(const RunArgs& args, bool json);
+int cmd_validate(const std::string& session, const std::optional<std::string>& report_path, bool json);
+
 }  // namespace telegrasp::cli

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
+#include "service/regress.hpp"
 
 namespace {
 void add_robot_options(CLI::App* cmd, telegrasp::cli::RobotArgs& r) {
@@ -101,6 +102,51 @@ int main(int argc, char** argv) {
                                            "per finger; the CSV then also carries the glove's joint angles by human-hand joint name)");
   fbk->add_option("--input", fb_input, "Tactile CSV file")->required();
   fbk->add_flag("--json", json, "One JSON object per sample on stdout");
+
+  telegrasp::cli::RunArgs run_args;
+  auto* run = app.add_subcommand(
+      "run",
+      "The teleoperation service: operator device -> intent -> mapping -> collision-checked supervisor -> gripper at\n"
+      "1 kHz, tactile -> force feedback -> operator. With no options it runs the embedded default for about a minute:\n"
+      "a simulated operator performs a scripted task (grasp, hold, switch modes, release over several of the seed's\n"
+      "objects) with the Bullet-simulated Robotiq 3F. Prints progress, then a summary; writes the session log.\n"
+      "SIGINT/SIGTERM stop cleanly (the hand keeps its last command); SIGUSR1 is the e-stop (docs/service.md)");
+  run->add_option("--config", run_args.config, "YAML configuration (every field documented in docs/service.md)");
+  run->add_option("--session", run_args.session, "Session log path (default: telegrasp-session-<date>-<time>.log here)");
+  run->add_option("--duration", run_args.duration_s, "Seconds to run (default 60; 0: until the operator stream ends)");
+  run->add_option("--gripper", run_args.gripper, "Gripper URI (overrides the configuration): sim, robotiq_3f_tcp://HOST[:PORT], "
+                                                "robotiq_3f_rtu:///dev/X, schunk_svh:///dev/X");
+  run->add_option("--robot", run_args.hand, "Hand (overrides the configuration): robotiq_3f, schunk_svh or an actuation .yaml");
+  run->add_flag("--quiet", run_args.quiet, "No progress lines");
+  run->add_flag("--json", json, "Print only the summary as JSON on stdout");
+
+  std::string val_session;
+  std::optional<std::string> val_report;
+  auto* validate = app.add_subcommand(
+      "validate",
+      "Offline validation of a session log: re-checks every command and transition on an independent collision path\n"
+      "(limits, continuity, collisions), replays in Bullet the holds active during transitions; a torn last record is\n"
+      "reported (truncated) and validation goes up to it. Exit 0 when the log was read, 2 for a corrupt log (docs/session_log.md)");
+  validate->add_option("session", val_session, "Session log file")->required();
+  validate->add_option("--report", val_report, "Also write a self-contained HTML report with plots");
+  validate->add_flag("--json", json, "Print only a JSON document on stdout");
+
+  telegrasp::RegressArgs reg;
+  auto* regress = app.add_subcommand(
+      "regress",
+      "Collision regression suite: every ordered mode pair x each hand (from ready and closed) and seeded simulated-\n"
+      "operator sessions, against the golden results committed in regress/golden.json with tolerances; JUnit XML for CI.\n"
+      "Exit 0 all pass, 1 any failure, 2 bad input. Shards: --shard I/N, or Slurm array / Kubernetes indexed-job\n"
+      "variables; --merge combines shard results (docs/regress.md)");
+  regress->add_option("--golden", reg.golden, "Golden results file (default: regress/golden.json in the source tree)");
+  regress->add_flag("--update-golden", reg.update_golden, "Rewrite the golden file (whole corpus, or with --merge)");
+  regress->add_option("--output", reg.output, "Results JSON (the input of --merge)");
+  regress->add_option("--junit", reg.junit, "JUnit XML");
+  regress->add_option("--shard", reg.shard, "I/N (0-based); default: SLURM_ARRAY_TASK_ID/COUNT or JOB_COMPLETION_INDEX + TELEGRASP_SHARD_COUNT");
+  regress->add_option("--merge", reg.merge, "Combine shard result files")->expected(1, -1);
+  regress->add_option("--robot", reg.robots, "Extra hand (repeatable)");
+  regress->add_option("--seeds", reg.seeds, "Simulated-operator sessions per hand (default 3)");
+  regress->add_flag("--json", json, "Print only a JSON document on stdout");
 
   telegrasp::cli::DriverArgs drv;
   auto* driver = app.add_subcommand(
@@ -283,6 +329,9 @@ int main(int argc, char** argv) {
   try {
     if (robots->parsed()) return telegrasp::cli::cmd_robots(json);
     if (driver->parsed()) return telegrasp::cli::cmd_driver(drv, json);
+    if (run->parsed()) return telegrasp::cli::cmd_run(run_args, json);
+    if (regress->parsed()) return telegrasp::cli::cmd_regress(reg, json);
+    if (validate->parsed()) return telegrasp::cli::cmd_validate(val_session, val_report, json);
     if (fk->parsed()) return telegrasp::cli::cmd_fk(fk_robot, fk_actuators, fk_joints, json);
     if (ik->parsed()) return telegrasp::cli::cmd_ik(ik_robot, ik_tips, ik_mode, ik_seed, ik_tol, json);
     if (fbk->parsed()) return telegrasp::cli::cmd_feedback(fb_robot, fb_operator, fb_input, json);

@@ -1,0 +1,101 @@
+// `telegrasp run`: the teleoperation service. With no arguments, the embedded default: the simulated
+// operator performs a scripted task with the Bullet-simulated Robotiq 3F for about a minute.
+#include <csignal>
+#include <ctime>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_support.hpp"
+#include "cli/commands.hpp"
+#include "driver/hand_driver.hpp"
+#include "operator/operator_device.hpp"
+#include "operator/udp_link.hpp"
+#include "service/service.hpp"
+#include "service/session_log.hpp"
+
+namespace telegrasp::cli {
+namespace {
+
+extern "C" void on_stop_signal(int) { TeleopService::request_stop(); }
+extern "C" void on_estop_signal(int) { TeleopService::request_estop(); }
+
+std::string default_session_name() {
+  const std::time_t t = std::time(nullptr);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "telegrasp-session-%Y%m%d-%H%M%S.log", std::localtime(&t));
+  return buf;
+}
+
+}  // namespace
+
+int cmd_run(const RunArgs& a, bool json_out) {
+  try {
+    ServiceConfig config;
+    if (a.config) config = load_service_config(*a.config);
+    if (a.duration_s) config.duration_s = *a.duration_s;
+    if (a.gripper) config.gripper = *a.gripper;
+    if (a.hand) config.hand = *a.hand;
+    config.validate();
+    const std::string session = a.session.value_or(default_session_name());
+    TeleopService::clear_requests();
+    TeleopService service(config, session);
+    std::signal(SIGINT, on_stop_signal);
+    std::signal(SIGTERM, on_stop_signal);
+    std::signal(SIGUSR1, on_estop_signal);
+    if (!json_out && !a.quiet)
+      std::cerr << "telegrasp run: " << config.hand << " on " << config.gripper << ", operator " << config.operator_device << ", "
+                << config.rate_hz << " Hz, " << (config.duration_s > 0 ? std::to_string(config.duration_s) + " s" : std::string("until the stream ends"))
+                << "; session log " << session << " (Ctrl-C stops cleanly; SIGUSR1 is the e-stop)\n";
+    const nlohmann::json s = service.run(
+        [&](const ServiceProgress& p) {
+          if (json_out || a.quiet) return;
+          std::cerr << "  t " << static_cast<int>(p.t_s) << " s  grasps " << p.grasps << "/" << p.scripted_grasps << "  mode " << p.mode
+                    << "  " << p.state << "  plans " << p.transitions << "  tick p99 " << p.tick_p99_us << " us  overruns " << p.overruns << "\n";
+        },
+        5.0);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    std::signal(SIGUSR1, SIG_DFL);
+    if (json_out) {
+      std::cout << s.dump() << "\n";
+    } else {
+      const auto& g = s["grasps"];
+      const auto& tk = s["tick"];
+      std::cout << "telegrasp run: " << s["end"].get<std::string>() << " after " << s["duration_s"].get<double>() << " s\n"
+                << "  grasps detected " << g["detected"] << " of " << g["scripted"] << " scripted (" << g["matched"] << " in the scripted mode, "
+                << g["wrong_mode"] << " in another)\n"
+                << "  mode switches " << s["mode_switches"] << ", transitions planned " << s["transitions"]["planned"] << " (refused "
+                << s["transitions"]["refused"] << ")\n"
+                << "  holds validated " << s["holds"]["validated"] << " (held " << s["holds"]["held"] << ")\n"
+                << "  minimum clearance " << 1e3 * s["min_clearance_m"].get<double>() << " mm\n"
+                << "  tick work p50 " << tk["work_p50_us"] << " us, p99 " << tk["work_p99_us"] << " us, max " << tk["work_max_us"]
+                << " us; deadline overruns " << tk["overruns"] << " of " << tk["ticks"] << " ticks\n"
+                << "  wake-up lateness (the OS scheduler) p50 " << tk["wake_late_p50_us"] << " us, p99 " << tk["wake_late_p99_us"] << " us, max "
+                << tk["wake_late_max_us"] << " us\n"
+                << "  stale-input events " << s["safety"]["stale_input_events"] << ", halts " << s["safety"]["halts"] << ", e-stop "
+                << (s["safety"]["estop"].get<bool>() ? "yes" : "no") << "\n"
+                << "  session log " << session << " (" << s["log_records"] << " records), summary " << session << ".summary.json\n";
+    }
+    return 0;
+  } catch (const ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const ModelError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const OperatorDeviceError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const LinkError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const SessionLogError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const DriverError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace telegrasp::cli
