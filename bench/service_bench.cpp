@@ -21,6 +21,7 @@ void BM_ServiceTick(benchmark::State& state) {
   c.duration_s = duration > 0 ? duration : 60.0;
   const auto session = std::filesystem::temp_directory_path() / ("telegrasp_service_bench_" + c.hand + ".log");
   nlohmann::json s;
+  std::filesystem::remove(session);
   for (auto _ : state) {
     TeleopService service(c, session);
     s = service.run();

@@ -495,7 +495,9 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   }
   I.detected.reserve(4096);
 
-  // The session log: the header first.
+  // The session log: the header first. An existing log is never overwritten.
+  if (std::filesystem::exists(session_path))
+    throw ConfigError(session_path.string() + ": a session log already exists there (nothing is overwritten: choose another --session)");
   I.writer.open(session_path);
   json objects = json::array();
   if (I.sim && config.task_objects)

@@ -160,6 +160,15 @@ TEST(RunCli, BadConfigurationsNameTheFileLineAndField) {
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.yaml << " -> " << r.err;
   }
   EXPECT_EQ(run_telegrasp("run --config /no/such/file.yaml").code, 2);
+  // An existing session log is never overwritten.
+  std::ofstream(dir / "old.log") << "precious\n";
+  const auto o = run_telegrasp("run --quiet --duration 1 --session " + (dir / "old.log").string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("already exists"), std::string::npos) << o.err;
+  std::ifstream old(dir / "old.log");
+  std::string content;
+  std::getline(old, content);
+  EXPECT_EQ(content, "precious");
   // An unwritable session path is an error before anything runs.
   const auto r = run_telegrasp("run --quiet --duration 1 --session /no/such/dir/s.log");
   EXPECT_EQ(r.code, 2) << r.err;
