@@ -429,7 +429,9 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
 
   // Intent and mapping.
   I.intent = std::make_unique<IntentDetector>();
-  I.mapper = make_mapper(config.mapper, m);
+  MapperOptions mo;
+  mo.ik.max_iterations = config.ik_iterations;
+  I.mapper = make_mapper(config.mapper, m, mo);
 
   // Feedback.
   I.estimator = std::make_unique<TactileEstimator>(m);

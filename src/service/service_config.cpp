@@ -34,6 +34,7 @@ void ServiceConfig::validate() const {
   check(std::isfinite(stale_input_s) && stale_input_s >= 0.005 && stale_input_s <= 5.0, *this, "stale_input_s", "0.005 .. 5 s");
   check(std::isfinite(halt_after_s) && halt_after_s >= 0.0 && halt_after_s <= 60.0, *this, "halt_after_s", "0 .. 60 s");
   check(mapper == "contact_sphere" || mapper == "joint" || mapper == "pose", *this, "mapper", "contact_sphere, joint or pose");
+  check(ik_iterations >= 1 && ik_iterations <= 50, *this, "ik_iterations", "1 .. 50");
   check(sim_real_time_factor >= 0.1 && sim_real_time_factor <= 10.0, *this, "sim.real_time_factor", "0.1 .. 10");
 }
 
@@ -59,7 +60,7 @@ ServiceConfig load_service_config(const std::filesystem::path& path) {
     }
   };
   const std::set<std::string> top = {"hand", "gripper", "operator", "rate_hz", "duration_s", "margin_m", "stale_input_s", "halt_after_s",
-                                     "mapper", "feedback", "hold_validation", "task_objects", "sim", "realtime_priority"};
+                                     "mapper", "ik_iterations", "feedback", "hold_validation", "task_objects", "sim", "realtime_priority"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!top.count(key)) throw ConfigError(line_of(kv.first) + ": unknown field '" + key + "'");
@@ -72,6 +73,7 @@ ServiceConfig load_service_config(const std::filesystem::path& path) {
   if (root["stale_input_s"]) get(root["stale_input_s"], "stale_input_s", c.stale_input_s);
   if (root["halt_after_s"]) get(root["halt_after_s"], "halt_after_s", c.halt_after_s);
   if (root["mapper"]) get(root["mapper"], "mapper", c.mapper);
+  if (root["ik_iterations"]) get(root["ik_iterations"], "ik_iterations", c.ik_iterations);
   if (root["feedback"]) get(root["feedback"], "feedback", c.feedback);
   if (root["hold_validation"]) get(root["hold_validation"], "hold_validation", c.hold_validation);
   if (root["task_objects"]) get(root["task_objects"], "task_objects", c.task_objects);

@@ -37,6 +37,7 @@ struct ServiceConfig {
   double stale_input_s = 0.05;         ///< no operator sample for this long: the hand freezes …
   double halt_after_s = 0.5;           ///< … and after this much longer the service halts (until input returns)
   std::string mapper = "contact_sphere";  ///< contact_sphere | joint | pose
+  int ik_iterations = 15;              ///< mapper IK iterations per sample (warm-started from the last command), 1 … 50
   bool feedback = true;                ///< tactile → forces to the operator's device
   bool hold_validation = true;         ///< validate each grasp's hold in a separate Bullet world
   bool task_objects = true;            ///< sim: place the scripted task's objects in the simulated hand
