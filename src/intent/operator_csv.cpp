@@ -18,27 +18,6 @@ constexpr std::array<const char*, kNumGloveJoints> kGlove = {
     "ring_abduction",      "ring_mcp",          "ring_pip",   "ring_dip",
     "little_abduction",    "little_mcp",        "little_pip", "little_dip"};
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(trim(cur));
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(trim(cur));
-  return out;
-}
 
 // Column kinds: 0 = t, 1..15 = finger f (1 + 3f + axis), 100 + j = glove joint j.
 constexpr int kTime = 0;
@@ -51,6 +30,28 @@ std::string column_name(int f, int axis) {
 }
 
 }  // namespace
+
+std::string csv_trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> csv_split_fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      out.push_back(csv_trim(cur));
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(csv_trim(cur));
+  return out;
+}
 
 std::span<const char* const> glove_joint_names() { return kGlove; }
 
@@ -66,10 +67,10 @@ OperatorRecording read_operator_csv(const std::filesystem::path& path) {
   // Header: the first line that is neither blank nor a comment.
   while (std::getline(in, line)) {
     ++line_no;
-    std::string t = trim(line);
-    if (line_no == 1 && t.rfind("\xEF\xBB\xBF", 0) == 0) t = trim(t.substr(3));  // UTF-8 byte order mark
+    std::string t = csv_trim(line);
+    if (line_no == 1 && t.rfind("\xEF\xBB\xBF", 0) == 0) t = csv_trim(t.substr(3));  // UTF-8 byte order mark
     if (t.empty() || t[0] == '#') continue;
-    for (const std::string& name : split_fields(t)) {
+    for (const std::string& name : csv_split_fields(t)) {
       int kind = -1;
       if (name == "t") kind = kTime;
       for (int f = 0; f < kNumOperatorFingers && kind < 0; ++f)
@@ -129,9 +130,9 @@ OperatorRecording read_operator_csv(const std::filesystem::path& path) {
   int last_line = 0;
   while (std::getline(in, line)) {
     ++line_no;
-    const std::string tl = trim(line);
+    const std::string tl = csv_trim(line);
     if (tl.empty() || tl[0] == '#') continue;
-    const auto fields = split_fields(tl);
+    const auto fields = csv_split_fields(tl);
     if (fields.size() != kinds.size())
       throw CsvError(file + ":" + std::to_string(line_no) + ": expected " + std::to_string(kinds.size()) +
                      " fields as in the header, got " + std::to_string(fields.size()));

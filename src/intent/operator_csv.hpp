@@ -40,6 +40,11 @@ std::span<const char* const> glove_joint_names();
 /// caller runs them through the human-hand FK (GloveFk) to get fingertips.
 OperatorRecording read_operator_csv(const std::filesystem::path& path);
 
+/// A CSV field without surrounding blanks (space, tab, CR); the fields of a line split at commas, each
+/// trimmed (no quoting: the project's CSVs carry numbers and names). Shared by the project's CSV readers.
+std::string csv_trim(const std::string& s);
+std::vector<std::string> csv_split_fields(const std::string& line);
+
 /// Writes samples (fingertips present in the first sample decide the columns; glove joints when
 /// with_glove). Full double precision.
 void write_operator_csv(const std::filesystem::path& path, std::span<const OperatorSample> samples, bool with_glove);

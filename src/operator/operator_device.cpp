@@ -10,28 +10,7 @@
 namespace telegrasp {
 namespace {
 
-// ---- shared CSV reading (the tactile reader; operator recordings use read_operator_csv) ----
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split_fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(trim(cur));
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(trim(cur));
-  return out;
-}
+// ---- CSV reading: the tactile reader uses the intent CSV's field helpers ----
 
 /// Reads lines, skipping blank lines and '#' comments, keeping the 1-based line number.
 class CsvLines {
@@ -45,10 +24,10 @@ class CsvLines {
     std::string line;
     while (std::getline(in_, line)) {
       ++line_;
-      std::string t = trim(line);
-      if (line_ == 1 && t.rfind("\xEF\xBB\xBF", 0) == 0) t = trim(t.substr(3));  // UTF-8 byte order mark
+      std::string t = csv_trim(line);
+      if (line_ == 1 && t.rfind("\xEF\xBB\xBF", 0) == 0) t = csv_trim(t.substr(3));  // UTF-8 byte order mark
       if (t.empty() || t[0] == '#') continue;
-      fields = split_fields(t);
+      fields = csv_split_fields(t);
       return true;
     }
     return false;
