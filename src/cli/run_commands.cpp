@@ -67,7 +67,7 @@ int cmd_run(const RunArgs& a, bool json_out) {
                 << "  mode switches " << s["mode_switches"] << ", transitions planned " << s["transitions"]["planned"] << " (refused "
                 << s["transitions"]["refused"] << ")\n"
                 << "  holds validated " << s["holds"]["validated"] << " (held " << s["holds"]["held"] << ")\n"
-                << "  minimum clearance " << 1e3 * s["min_clearance_m"].get<double>() << " mm\n"
+                << "  minimum clearance " << (s["min_clearance_m"].get<double>() >= 0 ? std::to_string(1e3 * s["min_clearance_m"].get<double>()) + " mm" : std::string("n/a")) << "\n"
                 << "  tick work p50 " << tk["work_p50_us"] << " us, p99 " << tk["work_p99_us"] << " us, max " << tk["work_max_us"]
                 << " us; deadline overruns " << tk["overruns"] << " of " << tk["ticks"] << " ticks\n"
                 << "  wake-up lateness (the OS scheduler) p50 " << tk["wake_late_p50_us"] << " us, p99 " << tk["wake_late_p99_us"] << " us, max "

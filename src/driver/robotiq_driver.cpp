@@ -161,7 +161,11 @@ void RobotiqDriver::start() {
 }
 
 void RobotiqDriver::stop() noexcept {
-  if (!running_.exchange(false)) return;
+  {
+    // Under the lock: the I/O thread cannot miss the wake-up between its check and its wait.
+    std::lock_guard<PiMutex> lock(mutex_);
+    if (!running_.exchange(false)) return;
+  }
   wake_.notify_all();
   status_cv_.notify_all();
   if (thread_.joinable()) thread_.join();

@@ -75,7 +75,13 @@ void AsyncTransitionPlanner::run() {
       r = PlanResult{};
       r.reason = std::string("planner error: ") + e.what();
     }
-    if (hook_) hook_(id, tag, from, goal, r);
+    if (hook_) {
+      try {
+        hook_(id, tag, from, goal, r);
+      } catch (...) {
+        // A failing hook (e.g. the log) must not end the planning thread.
+      }
+    }
     ++plans_;
     std::lock_guard<std::mutex> lock(mutex_);
     if (pending_) continue;  // superseded while planning: the newer request is planned next

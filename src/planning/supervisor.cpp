@@ -158,7 +158,7 @@ void TransitionSupervisor::poll_transition(double t) {
   // The command was held since the request, so the plan starts where the hand is.
   if (async_result_.status != PlanResult::Status::kSolved || async_result_.trajectory.waypoints.empty() ||
       (async_result_.trajectory.waypoints.front() - command_).cwiseAbs().maxCoeff() > 1e-9 * (1.0 + command_.cwiseAbs().maxCoeff())) {
-    out_.plan_failed = true;
+    out_.plan_failed = out_.plan_refused = true;
     out_.reason = "transition refused by the planner";
     out_.plan_detail.swap(async_result_.reason);
     failed_mode_ = mode;
@@ -252,7 +252,7 @@ void TransitionSupervisor::release_object() {
 
 const SupervisorOutput& TransitionSupervisor::tick(double t, const Eigen::VectorXd& target, int mode) {
   const SupervisorState state = out_.state;
-  out_.limited = out_.held = out_.planned = out_.plan_failed = out_.refused_holding = false;
+  out_.limited = out_.held = out_.planned = out_.plan_failed = out_.refused_holding = out_.plan_refused = false;
   out_.reason = "";
   out_.blocking_a = out_.blocking_b = -1;
   out_.state = state;

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <string>
 
 #include "planning/mode_roadmap.hpp"
@@ -42,6 +43,7 @@ struct SupervisorOutput {
   bool plan_failed = false;  ///< the new mode could not be reached (holding in the old one)
   bool refused_holding = false;  ///< a mode change was refused because an object is held
   bool awaiting_plan = false;    ///< holding while the planning thread plans the mode change
+  bool plan_refused = false;     ///< the planning thread's plan for a mode change arrived refused (this tick)
   const char* reason = "";   ///< why limited/held/failed ("" when tracking freely); static text, no allocation
   int blocking_a = -1, blocking_b = -1;  ///< the pair that blocked a step (CollisionChecker::body_name)
   std::string plan_detail;   ///< planner's reason when a transition was refused (set only when planning)
@@ -69,6 +71,12 @@ class TransitionSupervisor {
   /// shrunk by the allowance.
   bool hold_contacts(const std::vector<Eigen::Vector3d>& contacts_B, double contact_allowance_m = 0.002);
   void release_object();
+  /// The operator holds an object whose shape is not known (the service: a pad presses on it): mode
+  /// changes are refused until it is released (no dropping); no obstacle is added. Allocation-free.
+  void set_holding(bool holding) { holding_ = holding || held_id_ >= 0; }
+  /// Advances the supervisor's clock without moving (the service while frozen or halted), so the next
+  /// tick's speed limit is for one period, not for the whole pause.
+  void hold_time(double t) { if (std::isfinite(t)) t_last_ = t; }
   /// Plan mode changes on this planner's thread instead of inline (null: inline). Set before start.
   void use_async_planner(class AsyncTransitionPlanner* planner) { async_ = planner; }
   bool holding() const { return holding_; }

@@ -238,6 +238,10 @@ struct TeleopService::Impl {
   LogRing ring{1 << 15};
   std::mutex side_mutex;          // guards side_records (plans, holds, events from other threads)
   std::vector<json> side_records;
+  std::string log_error;   // guarded by side_mutex
+  long log_failures = 0;   // guarded by side_mutex
+  std::atomic<bool> tick_failed{false};
+  SampleTimeline* timeline = nullptr;  // simulated or CSV operator: its end
   std::atomic<bool> logging{false};
   std::thread logger;
 
@@ -252,7 +256,7 @@ struct TeleopService::Impl {
   // Statistics (written by the tick thread, read after it ends or as relaxed snapshots).
   Histogram work, lateness, work_input, work_supervisor, work_feedback;
   std::atomic<long> overruns{0};
-  std::atomic<int> grasps{0}, mode_switches{0}, plan_requests{0}, plans_refused{0}, stale_events{0}, halts{0};
+  std::atomic<int> grasps{0}, mode_switches{0}, plan_requests{0}, plans_refused{0}, stale_events{0}, halts{0}, driver_faults_seen{0};
   std::atomic<double> t_now{0.0}, tick_p99{0.0};
   std::atomic<int> hand_mode_now{-1}, state_now{0};
   double min_clearance = INFINITY;
@@ -332,12 +336,23 @@ struct TeleopService::Impl {
   }
 
   void logger_loop() {
+    // A failing write (a full disk, say) is recorded and the ring keeps being drained, so the tick never
+    // waits on the log; the error ends up in the summary.
+    auto guarded = [&](auto&& f) {
+      try {
+        f();
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(side_mutex);
+        if (log_error.empty()) log_error = e.what();
+        ++log_failures;
+      }
+    };
     while (logging.load()) {
-      drain();
+      guarded([&] { drain(); });
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    drain();
-    writer.flush();
+    guarded([&] { drain(); });
+    guarded([&] { writer.flush(); });
   }
 
   void hold_loop() {
@@ -367,7 +382,8 @@ struct TeleopService::Impl {
   // Places each gesture's object in the simulated hand shortly before the operator closes on it and
   // removes it once the hand has opened again (static objects: the fingers close on them).
   void scenario_loop(Clock::time_point t0) {
-    std::vector<int> ids(labels.size(), -1);
+    // Shared with the tasks posted to the simulation thread, which may run after this loop returns.
+    auto ids = std::make_shared<std::vector<int>>(labels.size(), -1);
     size_t next_add = 0, next_remove = 0;
     while (workers_running.load() && next_remove < labels.size()) {
       const double t = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -376,24 +392,29 @@ struct TeleopService::Impl {
         SimObject o = task_cases[i].object;
         o.mass_kg = 0.0;
         const Pose X = task_cases[i].X_HO;
-        sim->post([&ids, i, o, X](SimWorld& w) { ids[i] = w.add_object(o, X); });
+        sim->post([ids, i, o, X](SimWorld& w) { (*ids)[i] = w.add_object(o, X); });
       }
       if (next_remove < next_add && t >= labels[next_remove].t_opened + 0.3) {
         const size_t i = next_remove++;
-        sim->post([&ids, i](SimWorld& w) {
-          if (ids[i] >= 0) w.remove_object(ids[i]);
+        sim->post([ids, i](SimWorld& w) {
+          if ((*ids)[i] >= 0) w.remove_object((*ids)[i]);
         });
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    // Wait for the posted tasks to run before ids goes out of scope.
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
 };
 
 TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem::path& session_path)
     : impl_(std::make_unique<Impl>()), session_path_(session_path) {
   config.validate();
+  // An existing log is never overwritten (checked before anything slow is built).
+  if (std::filesystem::exists(session_path))
+    throw ConfigError(session_path.string() + ": a session log already exists there (nothing is overwritten: choose another --session)");
+  if (config.gripper.rfind("schunk_svh://", 0) == 0) {
+    const std::string dev = config.gripper.substr(std::string("schunk_svh://").size());
+    if (dev.empty() || dev[0] != '/') throw ConfigError(config.where + ": gripper: expected schunk_svh:///dev/DEVICE, got '" + config.gripper + "'");
+  }
   Impl& I = *impl_;
   I.config = config;
   I.robot = load_robot(config.hand, std::nullopt);
@@ -445,10 +466,12 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
     I.sim = d.get();
     I.driver = std::move(d);
   } else if (config.gripper.rfind("robotiq_3f_", 0) == 0) {
+    if (m.num_actuators() != 4) throw ConfigError(config.where + ": gripper '" + config.gripper + "' is a Robotiq 3F: set hand: robotiq_3f");
     auto d = std::make_unique<RobotiqDriver>(m, parse_robotiq_uri(config.gripper));
     I.robotiq = d.get();
     I.driver = std::move(d);
   } else {
+    if (m.num_actuators() != 9) throw ConfigError(config.where + ": gripper '" + config.gripper + "' is a Schunk SVH: set hand: schunk_svh");
     SvhDriverOptions o;
     o.device = config.gripper.substr(std::string("schunk_svh://").size());
     auto d = std::make_unique<SvhDriver>(m, o);
@@ -470,10 +493,13 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
     }
     auto d = std::make_unique<SimulatedOperatorDevice>(I.human, profile, script);
     I.simulated = d.get();
+    I.timeline = &d->timeline();
     I.labels = d->labels();
     I.device = std::move(d);
   } else if (config.operator_device == "csv") {
-    I.device = std::make_unique<CsvReplayDevice>(config.operator_csv);
+    auto d = std::make_unique<CsvReplayDevice>(config.operator_csv);
+    I.timeline = &d->timeline();
+    I.device = std::move(d);
   } else {
     UdpLinkOptions uo;
     uo.bind_address = config.udp_bind;
@@ -497,9 +523,7 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   }
   I.detected.reserve(4096);
 
-  // The session log: the header first. An existing log is never overwritten.
-  if (std::filesystem::exists(session_path))
-    throw ConfigError(session_path.string() + ": a session log already exists there (nothing is overwritten: choose another --session)");
+  // The session log: the header first.
   I.writer.open(session_path);
   json objects = json::array();
   if (I.sim && config.task_objects)
@@ -514,6 +538,8 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
 
 TeleopService::~TeleopService() {
   Impl& I = *impl_;
+  if (I.supervisor) I.supervisor->use_async_planner(nullptr);
+  I.async.reset();  // first: the planning thread's hook writes into members destroyed before it
   I.workers_running = false;
   if (I.hold_worker.joinable()) I.hold_worker.join();
   if (I.scenario.joinable()) I.scenario.join();
@@ -577,6 +603,12 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
     Eigen::VectorXd measured = Eigen::VectorXd::Zero(na);
     bool was_transition = false;
     int held_index = -1, pending_hold = -1;
+    try {
+    SampleFault last_fault = SampleFault::kNone;
+    std::uint64_t last_ds_seq = 0;
+    double last_ds_t = 0.0;
+    bool driver_bad_logged = false;
+    const double driver_stale_s = std::max(0.1, 5.0 / I.driver->rate_hz());
     while (!g_stop.load(std::memory_order_relaxed)) {
       next.tv_nsec += period_ns;
       while (next.tv_nsec >= 1000000000L) next.tv_nsec -= 1000000000L, ++next.tv_sec;
@@ -591,14 +623,19 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
 
       // Operator → intent → mapping.
       if (I.device->poll(sample)) {
-        have_sample = true;
-        last_sample_t = t;
         SampleItem si;
         si.seq = ++seq;
         si.s = sample;
         I.ring.push(si);
         const IntentState& st = I.intent->update(sample);
+        if (st.fault != last_fault) {
+          if (st.fault != SampleFault::kNone) I.ring.push(EventItem{t, "sample_fault", to_string(st.fault)});
+          last_fault = st.fault;
+        }
         if (st.fault == SampleFault::kNone) {
+          // Only accepted samples keep the stale-input watchdog quiet.
+          have_sample = true;
+          last_sample_t = t;
           I.mapper->map(sample, st, target);
           if (st.event.kind != IntentEvent::Kind::kNone) {
             const bool start_event = st.event.kind == IntentEvent::Kind::kGraspStart;
@@ -624,6 +661,7 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
                 h.active = false;
                 I.ring.push(h);
                 held_index = -1;
+                I.supervisor->set_holding(false);
               }
             }
           }
@@ -659,13 +697,32 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
         frozen = halted = false;
       }
 
+      // The gripper's state: a device fault, a lost link or a state that stopped coming halts commanding.
+      const bool got = I.driver->read_state(ds);
+      if (got && ds.seq != last_ds_seq) last_ds_seq = ds.seq, last_ds_t = t;
+      // Not ready (a blocking fault, a lost link, not activated or homed) or no new state: drivers latch
+      // historic faults in ds.fault, which alone does not stop a healthy link.
+      const bool driver_bad = (got && !ds.ready) || t - last_ds_t > driver_stale_s;
+      if (driver_bad) {
+        if (!driver_bad_logged) {
+          driver_bad_logged = true;
+          ++I.driver_faults_seen;
+          I.ring.push(EventItem{t, "driver_fault", "the gripper reports a fault, is not ready or its state stopped: commanding halted"});
+        }
+        state = 4;
+      } else if (driver_bad_logged) {
+        driver_bad_logged = false;
+        I.ring.push(EventItem{t, "driver_ok", "the gripper's state is good again"});
+      }
+
       // Supervisor → driver.
       double clearance = 0.0;
+      if (state != 0) I.supervisor->hold_time(t);  // frozen or halted: the next step is one period's worth
       if (state == 0) {
         const SupervisorOutput& out = I.supervisor->tick(t, target, hand_mode);
         clearance = out.clearance_m;
         if (out.planned) ++I.plan_requests;
-        if (out.plan_failed) ++I.plans_refused;
+        if (out.plan_refused) ++I.plans_refused;
         state = out.awaiting_plan ? 5 : out.state == SupervisorState::kTransition ? 1 : out.state == SupervisorState::kBlending ? 2 : 0;
         if (out.mode != last_mode) {
           ++I.mode_switches;
@@ -684,7 +741,6 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
       I.state_now.store(state, std::memory_order_relaxed);
 
       // Driver state → tactile → feedback → the operator's device.
-      const bool got = I.driver->read_state(ds);
       if (got && ds.actuators.size() == na) measured = ds.actuators;
       if (I.feedback && got) {
         if (ds.tactile_seq != tactile_seq && ds.tactile_raw.size() == m.fingertips.size()) {
@@ -705,6 +761,7 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
             for (int k = 0; k < na; ++k) h.a[static_cast<size_t>(k)] = I.supervisor->command()[k];
             I.ring.push(h);
             pending_hold = -1;
+            I.supervisor->set_holding(true);  // no mode change while the object is held
           }
         }
         I.feedback->update(measured, I.estimator->contacts(), 1.0 / c.rate_hz);
@@ -765,7 +822,11 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
       // Falling far behind (the machine stalled): resynchronise instead of bursting.
       if (to_s(done) - to_s(next) > 0.05) next = done;
       if (c.duration_s > 0 && t >= c.duration_s) break;
-      if (c.duration_s <= 0 && I.simulated && I.simulated->timeline().finished() && age > 0.5) break;
+      if (c.duration_s <= 0 && I.timeline && I.timeline->finished() && age > 0.5) break;
+    }
+    } catch (...) {
+      // Nothing on the tick throws by contract; should something, stop commanding and end the run.
+      I.tick_failed = true;
     }
     tick_done = true;
   });
@@ -784,15 +845,23 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
       p.scripted_grasps = scripted;
       const int hm = I.hand_mode_now.load();
       p.mode = hm >= 0 ? m.modes[static_cast<size_t>(hm)].name : "none";
-      p.transitions = static_cast<int>(I.async->plans());
+      p.transitions = I.plan_requests.load();
       p.tick_p99_us = I.tick_p99.load();
       p.overruns = I.overruns.load();
       p.state = state_name(I.state_now.load());
-      progress(p);
+      try {
+        progress(p);
+      } catch (...) {
+      }
     }
   }
   tick.join();
   if (g_stop.load()) I.end_reason = "stop requested (signal)";
+  if (I.tick_failed) I.end_reason = "internal error on the control tick (commanding stopped)";
+  // The planning thread goes first: its hook writes into the log's side queue.
+  const std::uint64_t plans = I.async->plans();
+  I.supervisor->use_async_planner(nullptr);
+  I.async.reset();
   I.device->stop();
   // Let a pending hold check finish, then stop the workers and the driver (the hand keeps its command).
   I.workers_running = false;
@@ -827,7 +896,7 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
       {"end", I.end_reason},
       {"grasps", {{"scripted", scripted}, {"detected", I.grasps.load()}, {"matched", matched}, {"wrong_mode", wrong_mode}}},
       {"mode_switches", I.mode_switches.load()},
-      {"transitions", {{"requested", I.plan_requests.load()}, {"planned", I.async->plans()}, {"refused", I.plans_refused.load()}}},
+      {"transitions", {{"requested", I.plan_requests.load()}, {"planned", plans}, {"refused", I.plans_refused.load()}}},
       {"holds", {{"validated", I.holds_checked.load()}, {"held", I.holds_held.load()}}},
       {"min_clearance_m", -1.0},
       {"tick", {{"rate_hz", c.rate_hz}, {"ticks", I.work.count()}, {"work_p50_us", I.work.quantile(0.5)}, {"work_p99_us", I.work.quantile(0.99)},
@@ -839,6 +908,8 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
                                   {"feedback", I.work_feedback.max()}}}}},
       {"safety", {{"stale_input_events", I.stale_events.load()}, {"halts", I.halts.load()}, {"estop", I.estopped.load()}}},
       {"driver_faults", driver_faults},
+      {"driver_fault_events", I.driver_faults_seen.load()},
+      {"operator_faults", I.device->faults()},
       {"log_records_dropped", I.ring.dropped()},
       {"session", session_path_.string()}};
   I.logging = false;
@@ -846,6 +917,7 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
   summary["min_clearance_m"] = std::isfinite(I.clearance_min) ? I.clearance_min : -1.0;
   summary["min_step_clearance_bound_m"] = std::isfinite(I.min_clearance) ? I.min_clearance : -1.0;
   summary["log_records"] = I.writer.records_written() + 1;
+  if (!I.log_error.empty()) summary["log_error"] = I.log_error + " (" + std::to_string(I.log_failures) + " failed writes)";
   I.writer.append(summary);
   I.writer.close();
   SessionLogWriter::write_summary(std::filesystem::path(session_path_.string() + ".summary.json"), summary);

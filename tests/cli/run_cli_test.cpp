@@ -4,12 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "intent/operator_csv.hpp"
 #include "intent/simulated_operator.hpp"
 #include "model/loader.hpp"
 #include "support/cli_run.hpp"
+#include "support/robotiq_peer.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {
@@ -135,6 +137,31 @@ TEST(RunCli, SigintStopsCleanlyAndSigusr1IsTheEstop) {
   }
   EXPECT_GT(t_estop, 0.0);
   EXPECT_EQ(changed, 0);
+}
+
+// The service with the real Robotiq driver against the Modbus peer: activation, the fingers follow the
+// operator through individual control at the device's rate; when the gripper goes silent the service
+// halts commanding (a driver fault) and still ends cleanly.
+TEST(RunCli, DrivesARobotiqOverModbusAndHaltsWhenItsLinkIsLost) {
+  test::RobotiqPeer peer;
+  const auto dir = test::temp_dir("run_robotiq");
+  std::ofstream(dir / "cfg.yaml") << "gripper: " << peer.uri() << "\nduration_s: 7\n";
+  std::thread silence([&] {
+    std::this_thread::sleep_for(std::chrono::seconds(5));
+    peer.set_silent(true);
+  });
+  const auto r = run_telegrasp("run --quiet --json --config " + (dir / "cfg.yaml").string() + " --session " + (dir / "s.log").string());
+  silence.join();
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json s = json::parse(r.out);
+  EXPECT_TRUE(peer.status().activated);
+  EXPECT_TRUE(peer.last_command().individual_fingers && peer.last_command().individual_scissor);
+  EXPECT_GT(peer.writes(), 200u);  // ~100 Hz for the seconds before the silence
+  EXPECT_GT(peer.max_requested()[0], 20);  // finger A closed with the operator
+  EXPECT_GE(s["driver_fault_events"].get<int>(), 1) << s.dump();
+  bool lost = false;
+  for (const auto& f : s["driver_faults"]) lost |= f.get<std::string>().find("link lost") != std::string::npos;
+  EXPECT_TRUE(lost) << s.dump();
 }
 
 TEST(RunCli, BadConfigurationsNameTheFileLineAndField) {
