@@ -87,23 +87,36 @@ void TransitionSupervisor::track(const Eigen::VectorXd& target, double dt) {
   // A step held as blocked is re-proven at most every kBlockedRetry_s while the goal stays put (within
   // 0.5 % of each actuator's range): holding is safe, and re-proving the same blocked step (one check
   // and the bisections, each up to step_advances advances) every tick is the supervisor's costliest case.
-  if (blocked_ && t_last_ - blocked_t_ < kBlockedRetry_s) {
+  bool retry = false;  // the same blocked step, due for its periodic re-proof: one check, no bisection
+  if (blocked_) {
     bool same = true;
     for (int i = 0; i < m.num_actuators() && same; ++i) {
       const Actuator& act = m.actuators[static_cast<size_t>(i)];
       same = std::abs((command_[i] + step_[i]) - blocked_goal_[i]) <= 0.005 * (act.max - act.min);
     }
-    if (same) {
+    if (same && t_last_ - blocked_t_ < kBlockedRetry_s) {
       out_.limited = out_.held = true;
       out_.reason = "holding: the step is blocked";
       out_.blocking_a = blocked_a_;
       out_.blocking_b = blocked_b_;
       return;
     }
+    retry = same;
   }
   blocked_ = false;
   proposal_ = command_ + step_;
   StepCheck s = cc_->check_step(command_, proposal_, options_.margin_m, options_.step_advances);
+  if (!s.safe && retry) {
+    // Still blocked towards the same goal: hold again without the bisection (it found no safe fraction
+    // last time and the goal has not moved).
+    out_.limited = out_.held = true;
+    out_.reason = "holding: the step is blocked";
+    out_.blocking_a = s.blocking_a;
+    out_.blocking_b = s.blocking_b;
+    blocked_ = true;
+    blocked_t_ = t_last_;
+    return;
+  }
   if (s.safe) {
     command_ = proposal_;
     out_.limited = rate_limited;
