@@ -445,6 +445,7 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
       });
   SupervisorOptions so;
   so.margin_m = config.margin_m;
+  so.slide_bisections = 2;  // at 1 kHz a step is a fraction of a count: a coarse slide costs little motion and bounds the tick
   I.supervisor = std::make_unique<TransitionSupervisor>(*I.roadmap, *I.planner, so);
   I.supervisor->use_async_planner(I.async.get());
 
