@@ -10,6 +10,7 @@
 
 #include "cli/cli_support.hpp"
 #include "cli/commands.hpp"
+#include "collision/collision_checker.hpp"
 #include "driver/robotiq_driver.hpp"
 #include "driver/svh_driver.hpp"
 #include "model/loader.hpp"
@@ -159,7 +160,17 @@ int cmd_driver(const DriverArgs& a, bool json_out) {
       if (!mode) throw InputError("--mode: '" + *a.mode + "': expected basic, pinch, wide or scissor");
     }
     std::optional<Eigen::VectorXd> target;
-    if (a.actuators) target = parse_actuators(o.model, *a.actuators, "--actuators");
+    if (a.actuators) {
+      target = parse_actuators(o.model, *a.actuators, "--actuators");
+      // The hardware is never commanded into a self-collision: the same check the supervisor keeps
+      // (no margin here: a bring-up position may touch, not interpenetrate).
+      CollisionChecker cc(o.model, compute_allowed_collisions(o.model));
+      cc.set_configuration(*target);
+      const CollisionQuery q = cc.query(0.0);
+      if (q.collision)
+        throw InputError("--actuators: the position puts " + cc.body_name(q.colliding[0].first) + " and " + cc.body_name(q.colliding[0].second) +
+                         " of " + o.model.name + " into each other; refused (telegrasp check --robot " + o.model.name + " shows the pairs)");
+    }
 
     json out = {{"gripper", a.gripper}, {"hand", o.model.name}};
     json steps = json::array();

@@ -18,7 +18,7 @@ using test::run_telegrasp;
 TEST(DriverCli, ActivatesCommandsAndLeavesTheRobotiqHolding) {
   for (auto transport : {RobotiqPeer::Transport::kTcp, RobotiqPeer::Transport::kRtu}) {
     RobotiqPeer peer(transport);
-    const auto r = run_telegrasp("driver --gripper " + peer.uri() + " --activate --actuators 100,150,200,180 --json");
+    const auto r = run_telegrasp("driver --gripper " + peer.uri() + " --activate --actuators 100,150,200,137 --json");
     ASSERT_EQ(r.code, 0) << r.out << r.err;
     const json j = json::parse(r.out);
     EXPECT_TRUE(j["reached"].get<bool>());
@@ -76,6 +76,21 @@ TEST(DriverCli, BadInputExitsTwo) {
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("error:"), std::string::npos) << args;
   }
+}
+
+// A self-colliding position is refused before anything moves: the SVH's fully curled fingers into a
+// fully opposed thumb, and the Robotiq's B and C crossed by the scissor (both found with `telegrasp check`).
+TEST(DriverCli, ASelfCollidingPositionIsRefused) {
+  const auto probe = run_telegrasp("check --robot schunk_svh --actuators 0.97,0.98,1.33,0.79,1.33,0.79,0.98,0.98,0 --json");
+  ASSERT_EQ(probe.code, 0) << probe.err;
+  ASSERT_TRUE(json::parse(probe.out)["collision"].get<bool>()) << probe.out;
+  const auto r = run_telegrasp("driver --gripper sim://schunk_svh --actuators 0.97,0.98,1.33,0.79,1.33,0.79,0.98,0.98,0 --json");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.err.find("into each other"), std::string::npos) << r.err;
+  RobotiqPeer peer;
+  const auto q = run_telegrasp("driver --gripper " + peer.uri() + " --activate --actuators 100,150,200,180");
+  EXPECT_EQ(q.code, 2) << q.err;
+  EXPECT_EQ(peer.max_requested()[1], 0);  // nothing was commanded
 }
 
 TEST(DriverCli, TheSimulatedGripperReachesAPosition) {
