@@ -176,7 +176,7 @@ void RobotiqDriver::stop() noexcept {
 void RobotiqDriver::command(const Eigen::Ref<const Eigen::VectorXd>& a) noexcept {
   std::lock_guard<PiMutex> lock(mutex_);
   if (a.size() != 4) {
-    ++faults_["command refused: expected 4 actuator values (finger_a, finger_b, finger_c, scissor)"];
+    ++refused_size_;  // a counter: command() is the tick's and must not allocate
     return;
   }
   for (int i = 0; i < 4; ++i)
@@ -202,6 +202,8 @@ std::vector<std::string> RobotiqDriver::faults() const {
   std::lock_guard<PiMutex> lock(mutex_);
   std::vector<std::string> out;
   for (const auto& [reason, n] : faults_) out.push_back(n > 1 ? reason + " (" + std::to_string(n) + "×)" : reason);
+  if (refused_size_ > 0)
+    out.push_back("command refused: expected 4 actuator values (finger_a, finger_b, finger_c, scissor) (" + std::to_string(refused_size_) + "×)");
   return out;
 }
 

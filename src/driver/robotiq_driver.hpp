@@ -117,7 +117,8 @@ class RobotiqDriver final : public HandDriver {
   robotiq::Status status_;
   std::uint64_t status_seq_ = 0;
   HandDriverState published_;
-  std::map<std::string, int> faults_;  // reason → occurrences
+  std::map<std::string, int> faults_;  // reason → occurrences (the I/O thread's)
+  long refused_size_ = 0;              // wrong-size commands (the tick's: a counter, no allocation)
   std::uint8_t last_gflt_ = 0;
   double rate_measured_ = 0.0;
   std::string link_error_;

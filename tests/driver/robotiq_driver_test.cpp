@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "driver/robotiq_driver.hpp"
+#include "support/alloc_counter.hpp"
 #include "support/robotiq_peer.hpp"
 #include "support/test_paths.hpp"
 
@@ -215,6 +216,32 @@ TEST_P(RobotiqDriverTest, ALostLinkStopsCommandingReconnectsAndHoldsWhereTheHand
     ASSERT_TRUE(wait_until([&] { return peer.connections() > before && d.link_up(); }));
     ASSERT_TRUE(wait_until([&] { return d.read_state(s) && s.ready; }));
   }
+}
+
+// The tick's side — command() (a wrong-size one too) and read_state() — allocates nothing.
+TEST_P(RobotiqDriverTest, TheTickSideAllocatesNothing) {
+  RobotiqPeer peer(GetParam());
+  RobotiqDriver d(model, parse_robotiq_uri(peer.uri()));
+  d.start();
+  d.activate(5.0);
+  HandDriverState s;
+  Eigen::VectorXd a = Eigen::Vector4d(50, 50, 50, 137), wrong = Eigen::VectorXd::Zero(3);
+  d.command(a);
+  ASSERT_TRUE(wait_until([&] { return d.read_state(s) && s.ready; }));
+  long allocations = 0;
+  {
+    test::CountAllocations count(test::CountAllocations::Scope::kThisThread);
+    for (int k = 0; k < 200; ++k) {
+      a[0] = 50 + k % 20;
+      d.command(a);
+      if (k % 50 == 0) d.command(wrong);
+      d.read_state(s);
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    allocations = count.count();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(has_fault(d, "expected 4 actuator values"));
 }
 
 TEST_P(RobotiqDriverTest, StopIsPrompt) {
