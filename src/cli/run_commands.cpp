@@ -1,6 +1,7 @@
 // `telegrasp run`: the teleoperation service. With no arguments, the embedded default: the simulated
 // operator performs a scripted task with the Bullet-simulated Robotiq 3F for about a minute.
 #include <csignal>
+#include <cstdio>
 #include <ctime>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -18,6 +19,16 @@ namespace {
 
 extern "C" void on_stop_signal(int) { TeleopService::request_stop(); }
 extern "C" void on_estop_signal(int) { TeleopService::request_estop(); }
+
+// A figure for people: at most one decimal.
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", v);
+  std::string s = buf;
+  if (s.size() > 2 && s.compare(s.size() - 2, 2, ".0") == 0) s.resize(s.size() - 2);
+  return s;
+}
+std::string fmt(const nlohmann::json& v) { return v.is_number() ? fmt(v.get<double>()) : v.dump(); }
 
 std::string default_session_name() {
   const std::time_t t = std::time(nullptr);
@@ -44,7 +55,7 @@ int cmd_run(const RunArgs& a, bool json_out) {
     std::signal(SIGUSR1, on_estop_signal);
     if (!json_out && !a.quiet)
       std::cerr << "telegrasp run: " << config.hand << " on " << config.gripper << ", operator " << config.operator_device << ", "
-                << config.rate_hz << " Hz, " << (config.duration_s > 0 ? std::to_string(config.duration_s) + " s" : std::string("until the stream ends"))
+                << config.rate_hz << " Hz, " << (config.duration_s > 0 ? fmt(config.duration_s) + " s" : std::string("until the stream ends"))
                 << "; session log " << session << " (Ctrl-C stops cleanly; SIGUSR1 is the e-stop)\n";
     const nlohmann::json s = service.run(
         [&](const ServiceProgress& p) {
@@ -61,17 +72,18 @@ int cmd_run(const RunArgs& a, bool json_out) {
     } else {
       const auto& g = s["grasps"];
       const auto& tk = s["tick"];
-      std::cout << "telegrasp run: " << s["end"].get<std::string>() << " after " << s["duration_s"].get<double>() << " s\n"
+      const double clear = s["min_clearance_m"].get<double>();
+      std::cout << "telegrasp run: " << s["end"].get<std::string>() << " after " << fmt(s["duration_s"]) << " s\n"
                 << "  grasps detected " << g["detected"] << " of " << g["scripted"] << " scripted (" << g["matched"] << " in the scripted mode, "
                 << g["wrong_mode"] << " in another)\n"
                 << "  mode switches " << s["mode_switches"] << ", transitions planned " << s["transitions"]["planned"] << " (refused "
                 << s["transitions"]["refused"] << ")\n"
                 << "  holds validated " << s["holds"]["validated"] << " (held " << s["holds"]["held"] << ")\n"
-                << "  minimum clearance " << (s["min_clearance_m"].get<double>() >= 0 ? std::to_string(1e3 * s["min_clearance_m"].get<double>()) + " mm" : std::string("n/a")) << "\n"
-                << "  tick work p50 " << tk["work_p50_us"] << " us, p99 " << tk["work_p99_us"] << " us, max " << tk["work_max_us"]
+                << "  minimum clearance " << (clear >= 0 ? fmt(1e3 * clear) + " mm" : std::string("n/a")) << "\n"
+                << "  tick work p50 " << fmt(tk["work_p50_us"]) << " us, p99 " << fmt(tk["work_p99_us"]) << " us, max " << fmt(tk["work_max_us"])
                 << " us; deadline overruns " << tk["overruns"] << " of " << tk["ticks"] << " ticks\n"
-                << "  wake-up lateness (the OS scheduler) p50 " << tk["wake_late_p50_us"] << " us, p99 " << tk["wake_late_p99_us"] << " us, max "
-                << tk["wake_late_max_us"] << " us\n"
+                << "  wake-up lateness (the OS scheduler) p50 " << fmt(tk["wake_late_p50_us"]) << " us, p99 " << fmt(tk["wake_late_p99_us"])
+                << " us, max " << fmt(tk["wake_late_max_us"]) << " us\n"
                 << "  stale-input events " << s["safety"]["stale_input_events"] << ", halts " << s["safety"]["halts"] << ", e-stop "
                 << (s["safety"]["estop"].get<bool>() ? "yes" : "no") << "\n"
                 << "  session log " << session << " (" << s["log_records"] << " records), summary " << session << ".summary.json\n";
