@@ -6,6 +6,12 @@
 
 namespace telegrasp {
 
+int vibration_level(double force_n, const std::vector<double>& thresholds_n) noexcept {
+  int level = 0;
+  for (double th : thresholds_n) level += force_n >= th;
+  return level;
+}
+
 GloveFeedback::GloveFeedback(const HandModel& robot, const HandModel& human, const GloveFeedbackOptions& o)
     : robot_(&robot), human_(&human), options_(o), data_(human) {
   if (!(o.damping_m > 0) || !(o.max_rate_n_per_s > 0) || !(o.scale >= 0) || !std::isfinite(o.scale))
@@ -73,9 +79,7 @@ void GloveFeedback::update(const Eigen::Ref<const Eigen::VectorXd>& F_q, const E
     const Eigen::Vector3d delta = target - out;
     out += delta.norm() > step ? (step / delta.norm()) * delta : delta;
     const double mag = out.norm();
-    int level = 0;
-    for (double th : options_.levels_n) level += mag >= th;
-    levels_[k] = level;
+    levels_[k] = vibration_level(mag, options_.levels_n);
   }
 }
 

@@ -31,6 +31,10 @@ struct GloveFeedbackOptions {
   double max_rate_n_per_s = 100.0;
 };
 
+/// The vibration level of a force magnitude: how many of the ascending thresholds (N) it reaches (0 = off).
+/// Shared by the glove feedback and the service's operator feedback. Allocation-free.
+int vibration_level(double force_n, const std::vector<double>& thresholds_n) noexcept;
+
 class GloveFeedback {
  public:
   /// robot: the hand with tactile fingertips; human: the operator hand model (human_hand). Throws

@@ -19,6 +19,7 @@
 
 #include "driver/robotiq_driver.hpp"
 #include "driver/svh_driver.hpp"
+#include "feedback/glove_feedback.hpp"
 #include "feedback/master_feedback.hpp"
 #include "feedback/tactile_estimator.hpp"
 #include "intent/intent_detector.hpp"
@@ -259,7 +260,8 @@ struct TeleopService::Impl {
   std::atomic<int> grasps{0}, mode_switches{0}, plan_requests{0}, plans_refused{0}, stale_events{0}, halts{0}, driver_faults_seen{0};
   std::atomic<double> t_now{0.0}, tick_p99{0.0};
   std::atomic<int> hand_mode_now{-1}, state_now{0};
-  double min_clearance = INFINITY;
+  std::vector<int> operator_finger_of_master;  // per master fingertip: OperatorFinger (thumb, index, middle) or −1
+  std::vector<double> vibration_thresholds_n = GloveFeedbackOptions{}.levels_n;
   std::vector<std::pair<double, ControlMode>> detected;  // grasp starts (reserved up front)
   std::atomic<bool> estopped{false};
   std::string end_reason = "duration reached";
@@ -458,6 +460,8 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   // Feedback.
   I.estimator = std::make_unique<TactileEstimator>(m);
   if (config.feedback) I.feedback = std::make_unique<MasterFeedback>(m, I.master);
+  for (const Fingertip& tip : I.master.fingertips)
+    I.operator_finger_of_master.push_back(tip.name == "thumb" ? kThumb : tip.name == "index" ? kIndex : tip.name == "middle" ? kMiddle : -1);
 
   // The gripper.
   if (config.gripper == "sim" || config.gripper.rfind("sim://", 0) == 0) {
@@ -602,7 +606,6 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
     long tick_index = 0;
     OperatorFeedback fb;
     Eigen::VectorXd measured = Eigen::VectorXd::Zero(na);
-    bool was_transition = false;
     int held_index = -1, pending_hold = -1;
     try {
     SampleFault last_fault = SampleFault::kNone;
@@ -717,11 +720,9 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
       }
 
       // Supervisor → driver.
-      double clearance = 0.0;
       if (state != 0) I.supervisor->hold_time(t);  // frozen or halted: the next step is one period's worth
       if (state == 0) {
         const SupervisorOutput& out = I.supervisor->tick(t, target, hand_mode);
-        clearance = out.clearance_m;
         if (out.planned) ++I.plan_requests;
         if (out.plan_refused) ++I.plans_refused;
         state = out.awaiting_plan ? 5 : out.state == SupervisorState::kTransition ? 1 : out.state == SupervisorState::kBlending ? 2 : 0;
@@ -729,12 +730,8 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
           ++I.mode_switches;
           last_mode = out.mode;
         }
-        was_transition = out.state == SupervisorState::kTransition;
         I.driver->command(I.supervisor->command());
-        // 0 means the supervisor checked no step this tick (the hand did not move).
-        if (clearance > 0.0 && clearance < I.min_clearance) I.min_clearance = clearance;
       }
-      (void)was_transition;
       timespec mark2{};
       clock_gettime(CLOCK_MONOTONIC, &mark2);
       I.work_supervisor.add(1e6 * (to_s(mark2) - to_s(mark)));
@@ -772,13 +769,11 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
           fb = OperatorFeedback{};
           fb.t_s = t;
           const auto& F = I.feedback->forces_M();
-          for (size_t mf = 0; mf < I.master.fingertips.size() && mf < F.size(); ++mf) {
-            const std::string& n = I.master.fingertips[mf].name;
-            const int f = n == "thumb" ? 0 : n == "index" ? 1 : n == "middle" ? 2 : -1;
+          for (size_t mf = 0; mf < I.operator_finger_of_master.size() && mf < F.size(); ++mf) {
+            const int f = I.operator_finger_of_master[mf];
             if (f < 0) continue;
             fb.set_force(f, F[mf]);
-            const double mag = F[mf].norm();
-            const int level = (mag >= 0.1) + (mag >= 0.5) + (mag >= 1.0) + (mag >= 2.0);
+            const int level = vibration_level(F[mf].norm(), I.vibration_thresholds_n);
             fb.set_vibration(f, level);
             for (int k = 0; k < 3; ++k) fi.f[static_cast<size_t>(f)][static_cast<size_t>(k)] = F[mf][k];
             fi.vib[static_cast<size_t>(f)] = level;
@@ -801,7 +796,8 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
       for (int i = 0; i < ti.nm; ++i) ti.measured[static_cast<size_t>(i)] = measured[i];
       ti.mode = last_mode;
       ti.state = state;
-      ti.clearance_m = clearance;
+      // clearance_m: the exact distance, filled in by the logger's own checker (the supervisor's
+      // per-tick figure is a lower bound, mostly 0).
       const IntentState& st = I.intent->state();
       ti.grasping = st.grasping;
       ti.area_hat = st.area_hat;
@@ -916,7 +912,6 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
   I.logging = false;
   if (I.logger.joinable()) I.logger.join();
   summary["min_clearance_m"] = std::isfinite(I.clearance_min) ? I.clearance_min : -1.0;
-  summary["min_step_clearance_bound_m"] = std::isfinite(I.min_clearance) ? I.min_clearance : -1.0;
   summary["log_records"] = I.writer.records_written() + 1;
   if (!I.log_error.empty()) summary["log_error"] = I.log_error + " (" + std::to_string(I.log_failures) + " failed writes)";
   I.writer.append(summary);
