@@ -95,10 +95,7 @@ void TransitionSupervisor::track(const Eigen::VectorXd& target, double dt) {
       same = std::abs((command_[i] + step_[i]) - blocked_goal_[i]) <= 0.005 * (act.max - act.min);
     }
     if (same && t_last_ - blocked_t_ < kBlockedRetry_s) {
-      out_.limited = out_.held = true;
-      out_.reason = "holding: the step is blocked";
-      out_.blocking_a = blocked_a_;
-      out_.blocking_b = blocked_b_;
+      hold_blocked(blocked_a_, blocked_b_);
       return;
     }
     retry = same;
@@ -109,12 +106,7 @@ void TransitionSupervisor::track(const Eigen::VectorXd& target, double dt) {
   if (!s.safe && retry) {
     // Still blocked towards the same goal: hold again without the bisection (it found no safe fraction
     // last time and the goal has not moved).
-    out_.limited = out_.held = true;
-    out_.reason = "holding: the step is blocked";
-    out_.blocking_a = s.blocking_a;
-    out_.blocking_b = s.blocking_b;
-    blocked_ = true;
-    blocked_t_ = t_last_;
+    hold_blocked(s.blocking_a, s.blocking_b);
     return;
   }
   if (s.safe) {
@@ -138,24 +130,35 @@ void TransitionSupervisor::track(const Eigen::VectorXd& target, double dt) {
     command_ += lo * step_;
     out_.reason = "sliding: the full step is blocked";
   } else {
-    out_.held = true;
-    out_.reason = "holding: the step is blocked";
-    blocked_ = true;
-    blocked_t_ = t_last_;
     blocked_goal_ = command_ + step_;  // sized like command_: no allocation
-    blocked_a_ = s.blocking_a;
-    blocked_b_ = s.blocking_b;
+    hold_blocked(s.blocking_a, s.blocking_b);
   }
 }
 
-bool TransitionSupervisor::request_transition(const Eigen::VectorXd& target, int mode) {
-  // The same goal as start_transition, posted to the planning thread; the command is held meanwhile.
+// Holds the last command: the step toward blocked_goal_ is blocked by the pair (a, b).
+void TransitionSupervisor::hold_blocked(int a, int b) {
+  out_.limited = out_.held = true;
+  out_.reason = "holding: the step is blocked";
+  out_.blocking_a = blocked_a_ = a;
+  out_.blocking_b = blocked_b_ = b;
+  if (!blocked_) blocked_t_ = t_last_;
+  blocked_ = true;
+}
+
+// A mode change's goal, into goal_: the operator's target in the new mode when it is valid, else the
+// mode's ready pose.
+void TransitionSupervisor::transition_goal(const Eigen::VectorXd& target, int mode) {
   goal_ = target;
   for (int i = 0; i < goal_.size(); ++i)
     goal_[i] = std::isfinite(goal_[i]) ? std::clamp(goal_[i], model_->actuators[static_cast<size_t>(i)].min,
                                                     model_->actuators[static_cast<size_t>(i)].max)
                                        : roadmap_->ready(mode)[i];
   if (!cc_->valid(goal_, options_.margin_m)) goal_ = roadmap_->ready(mode);
+}
+
+bool TransitionSupervisor::request_transition(const Eigen::VectorXd& target, int mode) {
+  // Posted to the planning thread; the command is held meanwhile.
+  transition_goal(target, mode);
   if (!async_->request(request_id_ + 1, command_, goal_, mode)) return false;  // busy this tick: ask again next tick
   awaiting_id_ = ++request_id_;
   awaiting_mode_ = mode;
@@ -188,14 +191,8 @@ void TransitionSupervisor::poll_transition(double t) {
 
 bool TransitionSupervisor::start_transition(const Eigen::VectorXd& target, int mode, double t) {
   out_.planned = true;
-  // Goal: the operator's target in the new mode when it is valid, else the mode's ready pose.
-  Eigen::VectorXd goal = target;
-  for (int i = 0; i < goal.size(); ++i)
-    goal[i] = std::isfinite(goal[i]) ? std::clamp(goal[i], model_->actuators[static_cast<size_t>(i)].min,
-                                                  model_->actuators[static_cast<size_t>(i)].max)
-                                     : roadmap_->ready(mode)[i];
-  if (!cc_->valid(goal, options_.margin_m)) goal = roadmap_->ready(mode);
-  const PlanResult p = roadmap_->transition(command_, goal);
+  transition_goal(target, mode);
+  const PlanResult p = roadmap_->transition(command_, goal_);
   if (p.status != PlanResult::Status::kSolved) {
     out_.plan_failed = true;
     out_.reason = "transition refused by the planner";

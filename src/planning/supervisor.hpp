@@ -118,6 +118,8 @@ class TransitionSupervisor {
   PlanResult async_result_;
   Eigen::VectorXd goal_;
   bool request_transition(const Eigen::VectorXd& target, int mode);
+  void transition_goal(const Eigen::VectorXd& target, int mode);
+  void hold_blocked(int a, int b);
   void poll_transition(double t);
   // Transition in progress.
   Trajectory trajectory_;
