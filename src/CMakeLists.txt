@@ -53,6 +53,7 @@ target_link_libraries(telegrasp_mapping PUBLIC telegrasp::intent PRIVATE telegra
 # ---- telegrasp::collision: FCL checks, allowed-collision matrix, continuous step check ----
 add_library(telegrasp_collision
   collision/collision_checker.cpp
+  collision/independent_check.cpp
 )
 add_library(telegrasp::collision ALIAS telegrasp_collision)
 target_link_libraries(telegrasp_collision PUBLIC telegrasp::kinematics PRIVATE telegrasp::dep_fcl telegrasp::warnings)
@@ -102,7 +103,7 @@ add_library(telegrasp_driver
 )
 add_library(telegrasp::driver ALIAS telegrasp_driver)
 target_include_directories(telegrasp_driver PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(telegrasp_driver PUBLIC telegrasp::model Threads::Threads PRIVATE PkgConfig::MODBUS telegrasp::warnings)
+target_link_libraries(telegrasp_driver PUBLIC telegrasp::model Threads::Threads PRIVATE telegrasp::kinematics PkgConfig::MODBUS telegrasp::warnings)
 
 # ---- telegrasp::operator: operator devices both ways, the authenticated UDP operator-station link ----
 add_library(telegrasp_operator
@@ -115,7 +116,6 @@ target_link_libraries(telegrasp_operator PUBLIC telegrasp::intent Threads::Threa
 # ---- telegrasp::session: the session log (checksummed records), offline validation and its report ----
 add_library(telegrasp_session
   service/session_log.cpp
-  service/independent_check.cpp
   service/validate.cpp
   service/report.cpp
 )

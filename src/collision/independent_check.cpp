@@ -1,4 +1,4 @@
-#include "service/independent_check.hpp"
+#include "collision/independent_check.hpp"
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
@@ -90,7 +90,25 @@ IndependentResult IndependentCollisionCheck::check(const Eigen::Ref<const Eigen:
 
 bool IndependentCollisionCheck::collides(const Eigen::Ref<const Eigen::VectorXd>& a) { return run(a, true).collision; }
 
-IndependentResult IndependentCollisionCheck::run(const Eigen::Ref<const Eigen::VectorXd>& a, bool early_exit) {
+bool IndependentCollisionCheck::pair_collides(const Eigen::Ref<const Eigen::VectorXd>& a, int link_a, int link_b) {
+  pose(a);
+  Impl& I = *impl_;
+  for (const auto& [i, j] : pairs_) {
+    const int la = model_.collision[static_cast<std::size_t>(i)].link;
+    const int lb = model_.collision[static_cast<std::size_t>(j)].link;
+    if (!((la == link_a && lb == link_b) || (la == link_b && lb == link_a))) continue;
+    const auto& oi = *I.objects[static_cast<std::size_t>(i)];
+    const auto& oj = *I.objects[static_cast<std::size_t>(j)];
+    if (!oi.getAABB().overlap(oj.getAABB())) continue;
+    fcl::CollisionRequestd creq;
+    fcl::CollisionResultd cres;
+    if (fcl::collide(&oi, &oj, creq, cres) > 0) return true;
+  }
+  return false;
+}
+
+// Every shape posed at actuators a, with its AABB.
+void IndependentCollisionCheck::pose(const Eigen::Ref<const Eigen::VectorXd>& a) {
   Impl& I = *impl_;
   actuators_to_joints(model_, a, I.data);
   forward_kinematics(model_, I.data);
@@ -103,6 +121,11 @@ IndependentResult IndependentCollisionCheck::run(const Eigen::Ref<const Eigen::V
     I.objects[k]->setTransform(T);
     I.objects[k]->computeAABB();
   }
+}
+
+IndependentResult IndependentCollisionCheck::run(const Eigen::Ref<const Eigen::VectorXd>& a, bool early_exit) {
+  pose(a);
+  Impl& I = *impl_;
   IndependentResult r;
   const double cull = early_exit ? 0.0 : margin_;
   for (const auto& [i, j] : pairs_) {
@@ -116,7 +139,6 @@ IndependentResult IndependentCollisionCheck::run(const Eigen::Ref<const Eigen::V
     if (fcl::collide(&oi, &oj, creq, cres) > 0) {
       if (!r.collision) {
         r.collision = true;
-        r.margin_violation = false;
         r.min_distance_m = 0.0;
         r.link_a = std::min(la, lb);
         r.link_b = std::max(la, lb);

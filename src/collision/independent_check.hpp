@@ -34,8 +34,8 @@ struct IndependentResult {
 
 class IndependentCollisionCheck {
  public:
-  /// Throws ModelError when the model has no collision shapes on two different links (nothing to check is fine)
-  /// or a mesh shape without loaded vertices.
+  /// Throws ModelError for a negative or non-finite margin, a shape on a link out of range, or a mesh
+  /// shape without loaded vertices.
   IndependentCollisionCheck(const HandModel& model, const AllowedCollisions& allowed, double margin_m);
   ~IndependentCollisionCheck();
   IndependentCollisionCheck(const IndependentCollisionCheck&) = delete;
@@ -45,6 +45,8 @@ class IndependentCollisionCheck {
   IndependentResult check(const Eigen::Ref<const Eigen::VectorXd>& a);
   /// Only "do two non-allowed links touch or interpenetrate" (early exit; cheaper).
   bool collides(const Eigen::Ref<const Eigen::VectorXd>& a);
+  /// Whether a shape of link_a and one of link_b (a non-allowed pair) interpenetrate at actuators a.
+  bool pair_collides(const Eigen::Ref<const Eigen::VectorXd>& a, int link_a, int link_b);
 
   double margin_m() const { return margin_; }
   int num_pairs() const { return static_cast<int>(pairs_.size()); }
@@ -53,6 +55,7 @@ class IndependentCollisionCheck {
 
  private:
   IndependentResult run(const Eigen::Ref<const Eigen::VectorXd>& a, bool early_exit);
+  void pose(const Eigen::Ref<const Eigen::VectorXd>& a);
   struct Impl;
   const HandModel& model_;
   double margin_;

@@ -9,7 +9,7 @@
 
 #include "collision/collision_checker.hpp"
 #include "model/loader.hpp"
-#include "service/independent_check.hpp"
+#include "collision/independent_check.hpp"
 #include "sim/hold.hpp"
 #include "sim/sim_world.hpp"
 

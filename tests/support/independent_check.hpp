@@ -1,5 +1,6 @@
-// An independent collision re-check for property tests: the model's primitives as FCL objects, FCL's
-// own AABBs for culling and fcl::collide for the narrow phase — none of CollisionChecker's code.
+// An independent collision re-check for property tests: the project's IndependentCollisionCheck (the
+// model's primitives as FCL objects, FCL's AABBs for culling, fcl::collide for the narrow phase — none of
+// CollisionChecker's code), behind the tests' long-standing interface.
 #pragma once
 
 #include <Eigen/Core>
@@ -19,7 +20,6 @@ class IndependentCheck {
   bool pair_collides(const Eigen::VectorXd& a, int link_a, int link_b);
 
  private:
-  bool check(const Eigen::VectorXd& a, int link_a, int link_b);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
