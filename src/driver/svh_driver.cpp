@@ -1,5 +1,7 @@
 #include "driver/svh_driver.hpp"
 
+#include "kinematics/kinematics.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -590,30 +592,12 @@ void SvhDriver::publish(clock_type::time_point now) noexcept {
 }
 
 void SvhDriver::joints_from_actuators(const Eigen::VectorXd& a, Eigen::VectorXd& q) const noexcept {
+  // The couplings as the kinematics evaluate them (knots, clamped to each joint's limits; a NaN
+  // channel — not homed — gives NaN joints).
   const HandModel& m = *model_;
   for (int qi = 0; qi < m.num_q(); ++qi) {
     const Coupling& c = m.couplings[static_cast<size_t>(qi)];
-    const Joint& j = m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])];
-    if (c.actuator < 0) {
-      q[qi] = c.held_value;
-      continue;
-    }
-    const double av = a[c.actuator];
-    if (!std::isfinite(av) || c.a_knots.empty()) {
-      q[qi] = std::nan("");
-      continue;
-    }
-    double v;
-    const std::vector<double>& ak = c.a_knots;
-    const std::vector<double>& qk = c.q_knots;
-    if (av <= ak.front()) v = qk.front();
-    else if (av >= ak.back()) v = qk.back();
-    else {
-      size_t k = 1;
-      while (k + 1 < ak.size() && ak[k] < av) ++k;
-      v = qk[k - 1] + (qk[k] - qk[k - 1]) * (av - ak[k - 1]) / (ak[k] - ak[k - 1]);
-    }
-    q[qi] = std::clamp(v, j.lower, j.upper);
+    q[qi] = evaluate_coupling(c, m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])], c.actuator >= 0 ? a[c.actuator] : 0.0, nullptr);
   }
 }
 
