@@ -25,7 +25,6 @@ void write_file(const std::string& path, const std::string& text, const char* fl
 
 int cmd_regress(const RegressArgs& args, bool as_json) {
   return run_guarded([&] {
-    if (args.seeds < 0 || args.seeds > 1000) throw InputError("--seeds: expected 0..1000, got " + std::to_string(args.seeds));
     const std::filesystem::path golden_path = args.golden ? std::filesystem::path(*args.golden) : default_golden_path();
     RegressReport report;
     if (!args.merge.empty()) {

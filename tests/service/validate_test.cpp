@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "collision/collision_checker.hpp"
-#include "service/independent_check.hpp"
+#include "collision/independent_check.hpp"
 #include "service/report.hpp"
 #include "service/session_log.hpp"
 #include "service/validate.hpp"
@@ -618,11 +618,12 @@ TEST_P(Performance, SixtySecondSessionValidatesQuickly) {
 
 INSTANTIATE_TEST_SUITE_P(Hands, Performance, ::testing::Values("robotiq_3f", "schunk_svh"));
 
-// The CLI, only when the lead has registered `telegrasp validate` (and the binary is built).
+// The CLI (the binary is a dependency of the tests; `validate --help` must document --report).
 TEST(Cli, ValidateCommand) {
   if (!fs::exists(test::telegrasp_binary())) GTEST_SKIP() << "telegrasp binary not built";
   const test::CliRun help = test::run_telegrasp("validate --help");
-  if (help.code != 0 || help.out.find("--report") == std::string::npos) GTEST_SKIP() << "`telegrasp validate` is not registered yet";
+  ASSERT_EQ(help.code, 0) << help.err;
+  EXPECT_NE(help.out.find("--report"), std::string::npos) << help.out;
   Hand h("robotiq_3f");
   const auto dir = test::temp_dir("validate_cli");
   double t_end = 0;
