@@ -65,12 +65,30 @@ if(TELEGRASP_WERROR)
 endif()
 add_library(telegrasp::warnings ALIAS telegrasp_warnings)
 
-# Where the bundled hand descriptions live (overridable at run time with TELEGRASP_ROBOTS_DIR).
+# Where the bundled hand descriptions live when running from the build tree (an installed telegrasp finds
+# them relative to its executable, <prefix>/share/telegrasp/robots; TELEGRASP_ROBOTS_DIR overrides both).
 set(TELEGRASP_ROBOTS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/robots" CACHE PATH "Bundled hand descriptions")
 # Reference material for cross-check tests (skipped when absent).
 set(TELEGRASP_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "Reference material (../shared)")
 
 add_subdirectory(src)
+
+# ---- Installation: libraries, headers, the CLI, the bundled robots, planner data and the regression
+# golden results, and a relocatable CMake package (find_package(telegrasp) → telegrasp::<module>) ----
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(telegrasp_dep_fcl PROPERTIES EXPORT_NAME dep_fcl)
+set_target_properties(telegrasp_dep_ompl PROPERTIES EXPORT_NAME dep_ompl)
+set_target_properties(telegrasp_dep_bullet PROPERTIES EXPORT_NAME dep_bullet)
+install(TARGETS telegrasp_dep_fcl telegrasp_dep_ompl telegrasp_dep_bullet EXPORT telegraspTargets)
+set(TELEGRASP_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/telegrasp)
+install(EXPORT telegraspTargets NAMESPACE telegrasp:: DESTINATION ${TELEGRASP_INSTALL_CMAKEDIR})
+configure_package_config_file(src/telegraspConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/telegraspConfig.cmake
+                              INSTALL_DESTINATION ${TELEGRASP_INSTALL_CMAKEDIR} PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/telegraspConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/telegraspConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/telegraspConfigVersion.cmake
+        DESTINATION ${TELEGRASP_INSTALL_CMAKEDIR})
+install(DIRECTORY robots planners regress DESTINATION ${CMAKE_INSTALL_DATADIR}/telegrasp)
 
 if(TELEGRASP_BUILD_TESTS)
   enable_testing()

@@ -38,4 +38,4 @@ add_executable(operator_link_bench operator_link_bench.cpp)
 target_link_libraries(operator_link_bench PRIVATE telegrasp::operator benchmark::benchmark telegrasp::warnings)
 
 add_executable(service_bench service_bench.cpp)
-target_link_libraries(service_bench PRIVATE telegrasp::service benchmark::benchmark telegrasp::warnings)
+target_link_libraries(service_bench PRIVATE telegrasp::runtime benchmark::benchmark telegrasp::warnings)

@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <random>
 
-#include "collision/collision_checker.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
 #include "latency.hpp"
-#include "model/loader.hpp"
+#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp {
 namespace {

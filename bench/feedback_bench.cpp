@@ -6,11 +6,11 @@
 #include <cmath>
 #include <filesystem>
 
-#include "feedback/glove_feedback.hpp"
-#include "feedback/master_feedback.hpp"
-#include "feedback/tactile_estimator.hpp"
+#include "telegrasp/feedback/glove_feedback.hpp"
+#include "telegrasp/feedback/master_feedback.hpp"
+#include "telegrasp/feedback/tactile_estimator.hpp"
 #include "latency.hpp"
-#include "model/loader.hpp"
+#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp {
 namespace {

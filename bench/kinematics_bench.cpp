@@ -8,9 +8,9 @@
 #include <chrono>
 #include <random>
 
-#include "kinematics/ik.hpp"
-#include "kinematics/kinematics.hpp"
-#include "model/loader.hpp"
+#include "telegrasp/kinematics/ik.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/model/loader.hpp"
 #include "latency.hpp"
 
 namespace telegrasp {

@@ -12,7 +12,7 @@
 #include <thread>
 
 #include "latency.hpp"
-#include "operator/udp_link.hpp"
+#include "telegrasp/operator/udp_link.hpp"
 
 namespace telegrasp {
 namespace {

@@ -8,8 +8,8 @@
 #include <random>
 
 #include "latency.hpp"
-#include "model/loader.hpp"
-#include "planning/mode_roadmap.hpp"
+#include "telegrasp/model/loader.hpp"
+#include "telegrasp/planning/mode_roadmap.hpp"
 
 namespace telegrasp {
 namespace {

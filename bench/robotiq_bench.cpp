@@ -7,7 +7,7 @@
 
 #include <stdexcept>
 
-#include "driver/robotiq_registers.hpp"
+#include "telegrasp/driver/robotiq_registers.hpp"
 #include "latency.hpp"
 #include "support/robotiq_peer.hpp"
 

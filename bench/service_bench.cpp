@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "service/service.hpp"
+#include "telegrasp/runtime/service.hpp"
 
 namespace telegrasp {
 namespace {

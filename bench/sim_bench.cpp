@@ -7,12 +7,12 @@
 #include <filesystem>
 
 #include "latency.hpp"
-#include "model/loader.hpp"
-#include "sim/grasp_planner.hpp"
-#include "sim/grasping_test.hpp"
-#include "sim/hold.hpp"
-#include "sim/object_file.hpp"
-#include "sim/sim_world.hpp"
+#include "telegrasp/model/loader.hpp"
+#include "telegrasp/sim/grasp_planner.hpp"
+#include "telegrasp/sim/grasping_test.hpp"
+#include "telegrasp/sim/hold.hpp"
+#include "telegrasp/sim/object_file.hpp"
+#include "telegrasp/sim/sim_world.hpp"
 
 namespace telegrasp {
 namespace {

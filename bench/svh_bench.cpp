@@ -6,11 +6,11 @@
 
 #include <filesystem>
 
-#include "driver/serial_port.hpp"
-#include "driver/svh_driver.hpp"
-#include "driver/svh_protocol.hpp"
+#include "telegrasp/driver/serial_port.hpp"
+#include "telegrasp/driver/svh_driver.hpp"
+#include "telegrasp/driver/svh_protocol.hpp"
 #include "latency.hpp"
-#include "model/loader.hpp"
+#include "telegrasp/model/loader.hpp"
 #include "support/svh_peer.hpp"
 
 namespace telegrasp {

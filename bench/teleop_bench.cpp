@@ -6,11 +6,11 @@
 
 #include <filesystem>
 
-#include "intent/intent_detector.hpp"
-#include "intent/simulated_operator.hpp"
+#include "telegrasp/intent/intent_detector.hpp"
+#include "telegrasp/operator/simulated_operator.hpp"
 #include "latency.hpp"
-#include "mapping/mapper.hpp"
-#include "model/loader.hpp"
+#include "telegrasp/mapping/mapper.hpp"
+#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp {
 namespace {

@@ -1,144 +1,126 @@
-# ---- telegrasp::model: hand descriptions (URDF + actuation file) ----
-add_library(telegrasp_model
-  model/hand_model.cpp
-  model/loader.cpp
-  model/mesh_io.cpp
-)
-add_library(telegrasp::model ALIAS telegrasp_model)
-target_include_directories(telegrasp_model PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(telegrasp_model
-  PUBLIC Eigen3::Eigen
-  PRIVATE telegrasp::warnings urdfdom::urdfdom_model tinyxml2::tinyxml2 yaml-cpp assimp::assimp)
+# The libraries, one per module. Each module lives in src/<module>/: its public headers under
+# include/telegrasp/<module>/ (the only include root it exports), its sources and private headers beside
+# them. A module sees the headers of the modules it links and no others. Installed as the exported
+# targets telegrasp::<module> (see the install rules at the end and cmake/telegraspConfig.cmake.in).
+include(GNUInstallDirs)
+
+# telegrasp_module(NAME SOURCES ... [PUBLIC ...] [PRIVATE ...])
+function(telegrasp_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(telegrasp_${name} ${M_SOURCES})
+  add_library(telegrasp::${name} ALIAS telegrasp_${name})
+  set_target_properties(telegrasp_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(telegrasp_${name}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${name}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/${name})
+  target_link_libraries(telegrasp_${name} PUBLIC ${M_PUBLIC} PRIVATE $<BUILD_INTERFACE:telegrasp::warnings> ${M_PRIVATE})
+  install(TARGETS telegrasp_${name} EXPORT telegraspTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${name}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
+# ---- util: poses, the single-producer ring, histograms, the priority-inheritance mutex, sampling ----
+telegrasp_module(util
+  SOURCES util/histogram.cpp
+  PUBLIC Eigen3::Eigen Threads::Threads)
+
+# ---- model: hand descriptions (URDF + actuation file) and the grasp taxonomy ----
+telegrasp_module(model
+  SOURCES model/hand_model.cpp model/loader.cpp model/mesh_io.cpp model/grasp_taxonomy.cpp
+  PUBLIC Eigen3::Eigen telegrasp::util
+  PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2 yaml-cpp assimp::assimp)
 target_compile_definitions(telegrasp_model PRIVATE TELEGRASP_DEFAULT_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
 
-# ---- telegrasp::kinematics: FK, Jacobians, coupling, IK ----
-add_library(telegrasp_kinematics
-  kinematics/kinematics.cpp
-  kinematics/ik.cpp
-  kinematics/robotiq_linear_map.cpp
-)
-add_library(telegrasp::kinematics ALIAS telegrasp_kinematics)
-target_link_libraries(telegrasp_kinematics PUBLIC telegrasp::model PRIVATE telegrasp::warnings)
+# ---- kinematics: FK, Jacobians, coupling, IK ----
+telegrasp_module(kinematics
+  SOURCES kinematics/kinematics.cpp kinematics/ik.cpp kinematics/robotiq_linear_map.cpp
+  PUBLIC telegrasp::model)
 
-# ---- telegrasp::geometry: minimal enclosing sphere ----
-add_library(telegrasp_geometry
-  geometry/min_sphere.cpp
-)
-add_library(telegrasp::geometry ALIAS telegrasp_geometry)
-target_include_directories(telegrasp_geometry PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(telegrasp_geometry PUBLIC Eigen3::Eigen PRIVATE telegrasp::warnings)
+# ---- geometry: minimal enclosing sphere ----
+telegrasp_module(geometry
+  SOURCES geometry/min_sphere.cpp
+  PUBLIC Eigen3::Eigen)
 
-# ---- telegrasp::intent: grasp intent detection (seed 001), operator streams, simulated operator ----
-add_library(telegrasp_intent
-  intent/grasp_taxonomy.cpp
-  intent/operator_sample.cpp
-  intent/grasp_metrics.cpp
-  intent/calibration.cpp
-  intent/intent_detector.cpp
-  intent/glove_fk.cpp
-  intent/operator_csv.cpp
-  intent/simulated_operator.cpp
-  intent/intent_evaluation.cpp
-)
-add_library(telegrasp::intent ALIAS telegrasp_intent)
-target_link_libraries(telegrasp_intent PUBLIC telegrasp::kinematics telegrasp::geometry PRIVATE telegrasp::warnings yaml-cpp)
+# ---- operator: operator samples and devices (CSV, simulated operator, glove FK, UDP link), calibration ----
+telegrasp_module(operator
+  SOURCES operator/operator_sample.cpp operator/grasp_metrics.cpp operator/calibration.cpp operator/glove_fk.cpp
+          operator/operator_csv.cpp operator/simulated_operator.cpp operator/operator_device.cpp operator/udp_link.cpp
+  PUBLIC telegrasp::kinematics telegrasp::util Threads::Threads
+  PRIVATE telegrasp::geometry yaml-cpp PkgConfig::SODIUM)
 
-# ---- telegrasp::mapping: operator → hand commands (seed 000): contact sphere, joint, pose mappers ----
-add_library(telegrasp_mapping
-  mapping/mapper.cpp
-)
-add_library(telegrasp::mapping ALIAS telegrasp_mapping)
-target_link_libraries(telegrasp_mapping PUBLIC telegrasp::intent PRIVATE telegrasp::warnings)
+# ---- intent: grasp intent detection (seed 001) and its scoring against labelled gestures ----
+telegrasp_module(intent
+  SOURCES intent/intent_detector.cpp intent/intent_evaluation.cpp
+  PUBLIC telegrasp::operator)
 
-# ---- telegrasp::collision: FCL checks, allowed-collision matrix, continuous step check ----
-add_library(telegrasp_collision
-  collision/collision_checker.cpp
-  collision/independent_check.cpp
-)
-add_library(telegrasp::collision ALIAS telegrasp_collision)
-target_link_libraries(telegrasp_collision PUBLIC telegrasp::kinematics PRIVATE telegrasp::dep_fcl telegrasp::warnings)
+# ---- mapping: operator → hand commands (seed 000): contact sphere, joint, pose mappers ----
+telegrasp_module(mapping
+  SOURCES mapping/mapper.cpp
+  PUBLIC telegrasp::intent telegrasp::kinematics
+  PRIVATE telegrasp::geometry)
 
-# ---- telegrasp::planning: OMPL transition planning, mode roadmap, transition supervisor ----
-add_library(telegrasp_planning
-  planning/transition_planner.cpp
-  planning/mode_roadmap.cpp
-  planning/supervisor.cpp
-  planning/async_planner.cpp
-)
-add_library(telegrasp::planning ALIAS telegrasp_planning)
-target_link_libraries(telegrasp_planning PUBLIC telegrasp::collision PRIVATE telegrasp::dep_ompl telegrasp::warnings)
+# ---- collision: FCL checks, allowed-collision matrix, continuous step check, the independent check ----
+telegrasp_module(collision
+  SOURCES collision/collision_checker.cpp collision/independent_check.cpp
+  PUBLIC telegrasp::kinematics
+  PRIVATE telegrasp::dep_fcl)
 
-# ---- telegrasp::sim: the Bullet world (hand btMultiBody, objects, hold validation) ----
-add_library(telegrasp_sim
-  sim/grasp_planner.cpp
-  sim/grasp_quality.cpp
-  sim/grasping_test.cpp
-  sim/hold.cpp
-  sim/object_file.cpp
-  sim/sim_driver.cpp
-  sim/sim_world.cpp
-  sim/tactile.cpp
-)
-add_library(telegrasp::sim ALIAS telegrasp_sim)
-target_link_libraries(telegrasp_sim PUBLIC telegrasp::kinematics telegrasp::intent PRIVATE telegrasp::dep_bullet telegrasp::warnings urdfdom::urdfdom_model Qhull::qhull_r)
+# ---- planning: OMPL transition planning, mode roadmap, transition supervisor ----
+telegrasp_module(planning
+  SOURCES planning/transition_planner.cpp planning/mode_roadmap.cpp planning/supervisor.cpp planning/async_planner.cpp
+  PUBLIC telegrasp::collision
+  PRIVATE telegrasp::dep_ompl)
 
-# ---- telegrasp::feedback: tactile cells to contact forces, forces back to the operator (issue 6) ----
-add_library(telegrasp_feedback
-  feedback/glove_feedback.cpp
-  feedback/grasp_force_limiter.cpp
-  feedback/grasp_type.cpp
-  feedback/master_feedback.cpp
-  feedback/tactile_estimator.cpp
-)
-add_library(telegrasp::feedback ALIAS telegrasp_feedback)
-target_link_libraries(telegrasp_feedback PUBLIC telegrasp::kinematics PRIVATE telegrasp::warnings)
+# ---- driver: the HandDriver interface; Robotiq 3F over Modbus TCP/RTU, Schunk SVH over serial ----
+telegrasp_module(driver
+  SOURCES driver/robotiq_registers.cpp driver/robotiq_driver.cpp driver/serial_port.cpp driver/svh_protocol.cpp
+          driver/svh_driver.cpp
+  PUBLIC telegrasp::model telegrasp::util Threads::Threads
+  PRIVATE telegrasp::kinematics PkgConfig::MODBUS)
 
-# ---- telegrasp::driver: hand drivers (issue 7): Robotiq 3F over Modbus TCP/RTU, Schunk SVH serial ----
-add_library(telegrasp_driver
-  driver/robotiq_registers.cpp
-  driver/robotiq_driver.cpp
-  driver/serial_port.cpp
-  driver/svh_protocol.cpp
-  driver/svh_driver.cpp
-)
-add_library(telegrasp::driver ALIAS telegrasp_driver)
-target_include_directories(telegrasp_driver PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
-target_link_libraries(telegrasp_driver PUBLIC telegrasp::model Threads::Threads PRIVATE telegrasp::kinematics PkgConfig::MODBUS telegrasp::warnings)
+# ---- pipeline: one teleoperation tick (intent → mapping → supervisor, safety states, feedback) ----
+telegrasp_module(pipeline
+  SOURCES pipeline/teleop_pipeline.cpp
+  PUBLIC telegrasp::mapping telegrasp::planning telegrasp::driver telegrasp::operator
+  PRIVATE telegrasp::feedback)
 
-# ---- telegrasp::operator: operator devices both ways, the authenticated UDP operator-station link ----
-add_library(telegrasp_operator
-  operator/udp_link.cpp
-  operator/operator_device.cpp
-)
-add_library(telegrasp::operator ALIAS telegrasp_operator)
-target_link_libraries(telegrasp_operator PUBLIC telegrasp::intent Threads::Threads PRIVATE PkgConfig::SODIUM telegrasp::warnings)
+# ---- sim: the Bullet world (hand btMultiBody, objects), hold validation, grasp planning, simulated gripper ----
+telegrasp_module(sim
+  SOURCES sim/grasp_planner.cpp sim/grasp_quality.cpp sim/grasping_test.cpp sim/hold.cpp sim/object_file.cpp
+          sim/sim_driver.cpp sim/sim_world.cpp sim/tactile.cpp sim/simulated_task.cpp
+  PUBLIC telegrasp::kinematics telegrasp::driver telegrasp::operator telegrasp::pipeline
+  PRIVATE telegrasp::dep_bullet urdfdom::urdfdom_model Qhull::qhull_r)
 
-# ---- telegrasp::session: the session log (checksummed records), offline validation and its report ----
-add_library(telegrasp_session
-  service/session_log.cpp
-  service/validate.cpp
-  service/report.cpp
-)
-add_library(telegrasp::session ALIAS telegrasp_session)
-target_link_libraries(telegrasp_session PUBLIC telegrasp::collision telegrasp::sim nlohmann_json::nlohmann_json
-                      PRIVATE telegrasp::dep_fcl ZLIB::ZLIB telegrasp::warnings)
+# ---- feedback: tactile cells to contact forces, forces back to the operator (seed 000 §4) ----
+telegrasp_module(feedback
+  SOURCES feedback/glove_feedback.cpp feedback/grasp_force_limiter.cpp feedback/grasp_type.cpp
+          feedback/master_feedback.cpp feedback/tactile_estimator.cpp
+  PUBLIC telegrasp::kinematics)
 
-# ---- telegrasp::regress: the collision regression suite (golden results, shards, JUnit) ----
-add_library(telegrasp_regress
-  service/regress.cpp
-)
-add_library(telegrasp::regress ALIAS telegrasp_regress)
-target_link_libraries(telegrasp_regress PUBLIC telegrasp::planning telegrasp::mapping nlohmann_json::nlohmann_json PRIVATE telegrasp::warnings)
+# ---- session: the session log (record schema, checksummed writer and reader) ----
+telegrasp_module(session
+  SOURCES session/session_log.cpp
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE ZLIB::ZLIB)
 
-# ---- telegrasp::service: the teleoperation service (telegrasp run) ----
-add_library(telegrasp_service
-  service/service.cpp
-  service/service_config.cpp
-)
-add_library(telegrasp::service ALIAS telegrasp_service)
-target_link_libraries(telegrasp_service PUBLIC telegrasp::planning telegrasp::mapping telegrasp::feedback telegrasp::driver
-                      telegrasp::operator telegrasp::sim telegrasp::session nlohmann_json::nlohmann_json
-                      PRIVATE yaml-cpp telegrasp::warnings)
+# ---- runtime: the teleoperation service (telegrasp run) and its configuration ----
+telegrasp_module(runtime
+  SOURCES runtime/service.cpp runtime/service_config.cpp runtime/driver_factory.cpp runtime/session_recorder.cpp
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE telegrasp::pipeline telegrasp::planning telegrasp::mapping telegrasp::feedback telegrasp::driver
+          telegrasp::operator telegrasp::sim telegrasp::session yaml-cpp)
+
+# ---- analysis: offline validation of a session log and its HTML report ----
+telegrasp_module(analysis
+  SOURCES analysis/validate.cpp analysis/report.cpp
+  PUBLIC telegrasp::model telegrasp::session nlohmann_json::nlohmann_json
+  PRIVATE telegrasp::collision telegrasp::sim)
+
+# ---- regress: the collision regression suite (golden results, shards, JUnit) ----
+telegrasp_module(regress
+  SOURCES regress/regress.cpp
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE telegrasp::pipeline telegrasp::planning telegrasp::mapping)
 
 # ---- telegrasp: the command line ----
 add_executable(telegrasp
@@ -154,4 +136,7 @@ add_executable(telegrasp
   cli/regress_commands.cpp
   cli/run_commands.cpp
 )
-target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback telegrasp::driver telegrasp::operator telegrasp::session telegrasp::regress telegrasp::service CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
+target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback
+                      telegrasp::driver telegrasp::operator telegrasp::session telegrasp::analysis telegrasp::regress
+                      telegrasp::runtime telegrasp::pipeline CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
+install(TARGETS telegrasp EXPORT telegraspTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,4 +1,4 @@
-#include "cli/cli_support.hpp"
+#include "cli_support.hpp"
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -7,9 +7,9 @@
 #include <iostream>
 #include <sstream>
 
-#include "intent/calibration.hpp"
-#include "intent/operator_csv.hpp"
-#include "model/loader.hpp"
+#include "telegrasp/operator/calibration.hpp"
+#include "telegrasp/operator/operator_csv.hpp"
+#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp::cli {
 

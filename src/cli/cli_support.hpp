@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "cli/commands.hpp"
-#include "model/hand_model.hpp"
+#include "commands.hpp"
+#include "telegrasp/model/hand_model.hpp"
 
 namespace telegrasp::cli {
 

@@ -6,13 +6,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cli/cli_support.hpp"
-#include "cli/commands.hpp"
-#include "collision/collision_checker.hpp"
-#include "kinematics/kinematics.hpp"
-#include "model/loader.hpp"
-#include "planning/mode_roadmap.hpp"
-#include "planning/transition_planner.hpp"
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/model/loader.hpp"
+#include "telegrasp/planning/mode_roadmap.hpp"
+#include "telegrasp/planning/transition_planner.hpp"
 
 namespace telegrasp::cli {
 namespace {

@@ -1,6 +1,6 @@
-#include "cli/commands.hpp"
+#include "commands.hpp"
 
-#include "cli/cli_support.hpp"
+#include "cli_support.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "kinematics/ik.hpp"
-#include "kinematics/kinematics.hpp"
-#include "model/loader.hpp"
+#include "telegrasp/kinematics/ik.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp::cli {
 namespace {

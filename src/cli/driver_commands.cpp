@@ -8,13 +8,13 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "cli/cli_support.hpp"
-#include "cli/commands.hpp"
-#include "collision/collision_checker.hpp"
-#include "driver/robotiq_driver.hpp"
-#include "driver/svh_driver.hpp"
-#include "model/loader.hpp"
-#include "sim/sim_driver.hpp"
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
+#include "telegrasp/driver/robotiq_driver.hpp"
+#include "telegrasp/driver/svh_driver.hpp"
+#include "telegrasp/model/loader.hpp"
+#include "telegrasp/sim/sim_driver.hpp"
 
 namespace telegrasp::cli {
 namespace {

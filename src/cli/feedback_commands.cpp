@@ -5,11 +5,11 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "cli/cli_support.hpp"
-#include "cli/commands.hpp"
-#include "feedback/glove_feedback.hpp"
-#include "feedback/master_feedback.hpp"
-#include "feedback/tactile_estimator.hpp"
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "telegrasp/feedback/glove_feedback.hpp"
+#include "telegrasp/feedback/master_feedback.hpp"
+#include "telegrasp/feedback/tactile_estimator.hpp"
 
 namespace telegrasp::cli {
 

@@ -2,8 +2,8 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "cli/commands.hpp"
-#include "service/regress.hpp"
+#include "commands.hpp"
+#include "telegrasp/regress/regress.hpp"
 
 namespace {
 void add_robot_options(CLI::App* cmd, telegrasp::cli::RobotArgs& r) {

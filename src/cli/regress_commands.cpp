@@ -4,9 +4,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "cli/cli_support.hpp"
-#include "cli/commands.hpp"
-#include "service/regress.hpp"
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "telegrasp/regress/regress.hpp"
 
 namespace telegrasp::cli {
 namespace {

@@ -6,19 +6,21 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "cli/cli_support.hpp"
-#include "cli/commands.hpp"
-#include "driver/hand_driver.hpp"
-#include "operator/operator_device.hpp"
-#include "operator/udp_link.hpp"
-#include "service/service.hpp"
-#include "service/session_log.hpp"
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "telegrasp/driver/hand_driver.hpp"
+#include "telegrasp/operator/operator_device.hpp"
+#include "telegrasp/operator/udp_link.hpp"
+#include "telegrasp/runtime/service.hpp"
+#include "telegrasp/session/session_log.hpp"
 
 namespace telegrasp::cli {
 namespace {
 
-extern "C" void on_stop_signal(int) { TeleopService::request_stop(); }
-extern "C" void on_estop_signal(int) { TeleopService::request_estop(); }
+// The run's requests, set by the signal handlers (lock-free atomics: async-signal-safe).
+RunControl g_control;
+extern "C" void on_stop_signal(int) { g_control.stop.store(true); }
+extern "C" void on_estop_signal(int) { g_control.estop.store(true); }
 
 // A figure for people: at most one decimal.
 std::string fmt(double v) {
@@ -48,8 +50,9 @@ int cmd_run(const RunArgs& a, bool json_out) {
     if (a.hand) config.hand = *a.hand;
     config.validate();
     const std::string session = a.session.value_or(default_session_name());
-    TeleopService::clear_requests();
-    TeleopService service(config, session);
+    g_control.stop = false;
+    g_control.estop = false;
+    TeleopService service(config, session, &g_control);
     std::signal(SIGINT, on_stop_signal);
     std::signal(SIGTERM, on_stop_signal);
     std::signal(SIGUSR1, on_estop_signal);

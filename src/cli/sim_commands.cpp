@@ -5,14 +5,14 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "cli/cli_support.hpp"
-#include "cli/commands.hpp"
-#include "intent/grasp_taxonomy.hpp"
-#include "model/loader.hpp"
-#include "sim/grasp_planner.hpp"
-#include "sim/grasping_test.hpp"
-#include "sim/hold.hpp"
-#include "sim/object_file.hpp"
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "telegrasp/model/grasp_taxonomy.hpp"
+#include "telegrasp/model/loader.hpp"
+#include "telegrasp/sim/grasp_planner.hpp"
+#include "telegrasp/sim/grasping_test.hpp"
+#include "telegrasp/sim/hold.hpp"
+#include "telegrasp/sim/object_file.hpp"
 
 namespace telegrasp::cli {
 namespace {

@@ -8,15 +8,16 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cli/cli_support.hpp"
-#include "cli/commands.hpp"
-#include "intent/glove_fk.hpp"
-#include "intent/intent_detector.hpp"
-#include "intent/intent_evaluation.hpp"
-#include "intent/operator_csv.hpp"
-#include "intent/simulated_operator.hpp"
-#include "mapping/mapper.hpp"
-#include "model/loader.hpp"
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "telegrasp/operator/glove_fk.hpp"
+#include "telegrasp/intent/intent_detector.hpp"
+#include "telegrasp/intent/intent_evaluation.hpp"
+#include "telegrasp/operator/operator_csv.hpp"
+#include "telegrasp/operator/simulated_operator.hpp"
+#include "telegrasp/mapping/mapper.hpp"
+#include "telegrasp/pipeline/teleop_pipeline.hpp"
+#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp::cli {
 namespace {
@@ -168,8 +169,16 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
     MapperOptions mo;
     if (l.calibration) mo.calibration = *l.calibration;
     if (grasp) mo.grasp = *grasp;
-    const auto mapper = make_mapper(mapper_name, hand, mo);
-    IntentDetector det({}, l.calibration);
+    // The teleoperation pipeline without the supervisor: the mapped target of every sample, unchecked.
+    PipelineOptions po;
+    po.mapper = mapper_name;
+    po.mapping = mo;
+    po.calibration = l.calibration;
+    po.supervise = false;
+    po.watch_hand = false;
+    const auto model = std::make_shared<const HandModel>(hand);
+    TeleopPipeline pipeline(model, AllowedCollisions{}, po);
+    const Mapper& mapper = pipeline.mapper();
     std::ofstream out(output);
     if (!out) throw CsvError(output + ": cannot write");
     out << "t,mode";
@@ -177,23 +186,28 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
     if (with_flags) out << ",held,unreachable";
     out << '\n';
     out.precision(10);
-    Eigen::VectorXd cmd = hand.modes[static_cast<size_t>(mapper->hand_mode(ControlMode::kBasic))].ready;
+    const double t0 = l.rec.samples.empty() ? 0.0 : l.rec.samples.front().t;
+    pipeline.reset(hand.modes[static_cast<size_t>(mapper.hand_mode(ControlMode::kBasic))].ready, t0);
     int held = 0, unreachable = 0;
     for (const OperatorSample& s : l.rec.samples) {
-      const IntentState& st = det.update(s);
-      const MapResult res = mapper->map(s, st, cmd);
+      PipelineInput in;
+      in.t = s.t;
+      in.samples = std::span<const OperatorSample>(&s, 1);
+      pipeline.step(in);
+      const MapResult& res = pipeline.last_map();
+      const Eigen::VectorXd& cmd = pipeline.target();
       held += res.held ? 1 : 0;
       unreachable += res.unreachable ? 1 : 0;
-      out << s.t << ',' << to_string(st.mode);
+      out << s.t << ',' << to_string(pipeline.intent().mode);
       for (int i = 0; i < cmd.size(); ++i) out << ',' << cmd[i];
       if (with_flags) out << ',' << (res.held ? 1 : 0) << ',' << (res.unreachable ? 1 : 0);
       out << '\n';
     }
     if (!out) throw CsvError(output + ": write failed");
     const json j = {{"samples", l.rec.samples.size()}, {"held", held}, {"unreachable", unreachable},
-                    {"robot", hand.name}, {"mapper", std::string(mapper->name())}, {"output", output}};
+                    {"robot", hand.name}, {"mapper", std::string(mapper.name())}, {"output", output}};
     if (as_json) std::cout << j.dump() << "\n";
-    else std::cout << "mapped " << l.rec.samples.size() << " samples onto " << hand.name << " with " << mapper->name()
+    else std::cout << "mapped " << l.rec.samples.size() << " samples onto " << hand.name << " with " << mapper.name()
                    << " -> " << output << " (" << held << " held on bad input, " << unreachable << " IK unreachable)\n";
     return 0;
   });

@@ -5,11 +5,11 @@
 #include <optional>
 #include <string>
 
-#include "cli/cli_support.hpp"
-#include "cli/commands.hpp"
-#include "service/report.hpp"
-#include "service/session_log.hpp"
-#include "service/validate.hpp"
+#include "cli_support.hpp"
+#include "commands.hpp"
+#include "telegrasp/analysis/report.hpp"
+#include "telegrasp/session/session_log.hpp"
+#include "telegrasp/analysis/validate.hpp"
 
 namespace telegrasp::cli {
 

@@ -1,4 +1,4 @@
-#include "collision/collision_checker.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>

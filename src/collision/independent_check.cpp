@@ -1,4 +1,4 @@
-#include "collision/independent_check.hpp"
+#include "telegrasp/collision/independent_check.hpp"
 
 #include <fcl/geometry/bvh/BVH_model.h>
 #include <fcl/geometry/shape/box.h>
@@ -13,7 +13,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "kinematics/kinematics.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
 
 namespace telegrasp {
 

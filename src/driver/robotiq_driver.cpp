@@ -1,4 +1,4 @@
-#include "driver/robotiq_driver.hpp"
+#include "telegrasp/driver/robotiq_driver.hpp"
 
 #include <modbus.h>
 

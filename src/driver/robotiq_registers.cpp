@@ -1,4 +1,4 @@
-#include "driver/robotiq_registers.hpp"
+#include "telegrasp/driver/robotiq_registers.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "driver/serial_port.hpp"
+#include "telegrasp/driver/serial_port.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -12,7 +12,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "driver/hand_driver.hpp"
+#include "telegrasp/driver/hand_driver.hpp"
 
 namespace telegrasp {
 namespace {

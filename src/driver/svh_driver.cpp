@@ -1,6 +1,6 @@
-#include "driver/svh_driver.hpp"
+#include "telegrasp/driver/svh_driver.hpp"
 
-#include "kinematics/kinematics.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
 
 #include <algorithm>
 #include <cmath>

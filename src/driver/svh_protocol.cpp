@@ -1,4 +1,4 @@
-#include "driver/svh_protocol.hpp"
+#include "telegrasp/driver/svh_protocol.hpp"
 
 #include <cmath>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "feedback/glove_feedback.hpp"
+#include "telegrasp/feedback/glove_feedback.hpp"
 
 #include <Eigen/Cholesky>
 #include <algorithm>

@@ -1,4 +1,4 @@
-#include "feedback/grasp_force_limiter.hpp"
+#include "telegrasp/feedback/grasp_force_limiter.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "feedback/grasp_type.hpp"
+#include "telegrasp/feedback/grasp_type.hpp"
 
 #include <cmath>
 #include <limits>

@@ -1,4 +1,4 @@
-#include "feedback/master_feedback.hpp"
+#include "telegrasp/feedback/master_feedback.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "feedback/tactile_estimator.hpp"
+#include "telegrasp/feedback/tactile_estimator.hpp"
 
 #include <algorithm>
 #include <Eigen/Cholesky>

@@ -1,4 +1,4 @@
-#include "geometry/min_sphere.hpp"
+#include "telegrasp/geometry/min_sphere.hpp"
 
 #include <Eigen/Dense>
 #include <array>

@@ -1,4 +1,4 @@
-#include "intent/intent_detector.hpp"
+#include "telegrasp/intent/intent_detector.hpp"
 
 #include <algorithm>
 #include <cmath>

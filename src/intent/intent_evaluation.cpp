@@ -1,17 +1,8 @@
-#include "intent/intent_evaluation.hpp"
+#include "telegrasp/intent/intent_evaluation.hpp"
 
 #include <algorithm>
 
 namespace telegrasp {
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1);
-  const size_t i = static_cast<size_t>(pos);
-  const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
 
 double IntentEvaluation::accuracy() const {
   int correct = 0, total = 0;
@@ -36,6 +27,29 @@ double IntentEvaluation::mode_accuracy(ControlMode mode) const {
   return total > 0 ? static_cast<double>(row[static_cast<size_t>(static_cast<int>(mode) - 1)]) / total : 0.0;
 }
 
+GraspScore score_grasps(const std::vector<IntentEvent>& starts, const std::vector<GestureLabel>& labels, double t_end) {
+  GraspScore g;
+  g.detected = static_cast<int>(starts.size());
+  g.start_of_label.assign(labels.size(), -1);
+  std::vector<bool> used(starts.size(), false);
+  for (size_t l = 0; l < labels.size(); ++l) {
+    const GestureLabel& label = labels[l];
+    if (label.t_closed > t_end) continue;
+    ++g.scripted;
+    for (size_t i = 0; i < starts.size(); ++i)
+      if (!used[i] && starts[i].t_decided >= label.t_close - kGraspMatchEarly_s && starts[i].t_decided <= label.t_open) {
+        used[i] = true;
+        g.start_of_label[l] = static_cast<int>(i);
+        ++g.matched;
+        g.correct += starts[i].mode == label.mode;
+        break;
+      }
+  }
+  g.missed = g.scripted - g.matched;
+  g.spurious = g.detected - g.matched;
+  return g;
+}
+
 IntentEvaluation evaluate_intent(const HandModel& human_hand, const IntentEvaluationOptions& o) {
   IntentEvaluation ev;
   for (int k = 0; k < o.operators; ++k) {
@@ -51,18 +65,16 @@ IntentEvaluation evaluate_intent(const HandModel& human_hand, const IntentEvalua
       if (st.event.kind == IntentEvent::Kind::kGraspStart) starts.push_back(st.event);
       if (st.event.kind == IntentEvent::Kind::kGraspEnd) ends.push_back(st.event);
     }
-    std::vector<bool> used(starts.size(), false), end_used(ends.size(), false);
-    for (const GestureLabel& label : op.labels()) {
+    const GraspScore score = score_grasps(starts, op.labels());
+    std::vector<bool> end_used(ends.size(), false);
+    for (size_t l = 0; l < op.labels().size(); ++l) {
+      const GestureLabel& label = op.labels()[l];
       ++ev.real;
-      int hit = -1;
-      for (size_t i = 0; i < starts.size() && hit < 0; ++i)
-        if (!used[i] && starts[i].t_decided >= label.t_close - 0.05 && starts[i].t_decided <= label.t_open)
-          hit = static_cast<int>(i);
+      const int hit = score.start_of_label[l];
       if (hit < 0) {
         ++ev.missed;
         continue;
       }
-      used[static_cast<size_t>(hit)] = true;
       const IntentEvent& e = starts[static_cast<size_t>(hit)];
       ++ev.confusion[static_cast<size_t>(static_cast<int>(label.mode) - 1)][static_cast<size_t>(static_cast<int>(e.mode) - 1)];
       ev.decision_after_start_s.push_back(e.t_decided - e.t);
@@ -76,7 +88,7 @@ IntentEvaluation evaluate_intent(const HandModel& human_hand, const IntentEvalua
           break;
         }
     }
-    for (bool u : used) ev.spurious += u ? 0 : 1;
+    ev.spurious += score.spurious;
   }
   return ev;
 }

@@ -1,4 +1,4 @@
-#include "kinematics/ik.hpp"
+#include "telegrasp/kinematics/ik.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,4 +1,4 @@
-#include "kinematics/kinematics.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
-#include "kinematics/robotiq_linear_map.hpp"
+#include "telegrasp/kinematics/robotiq_linear_map.hpp"
 
-#include "kinematics/kinematics.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
 
 namespace telegrasp {
 

@@ -1,14 +1,14 @@
-#include "mapping/mapper.hpp"
+#include "telegrasp/mapping/mapper.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "geometry/min_sphere.hpp"
-#include "intent/grasp_taxonomy.hpp"
-#include "intent/operator_csv.hpp"
-#include "kinematics/kinematics.hpp"
+#include "telegrasp/geometry/min_sphere.hpp"
+#include "telegrasp/model/grasp_taxonomy.hpp"
+#include "telegrasp/operator/operator_csv.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
 
 namespace telegrasp {
 

@@ -1,4 +1,4 @@
-#include "model/hand_model.hpp"
+#include "telegrasp/model/hand_model.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "model/loader.hpp"
+#include "telegrasp/model/loader.hpp"
 
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
@@ -630,7 +630,14 @@ HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) 
 
 fs::path bundled_robots_dir() {
   if (const char* env = std::getenv("TELEGRASP_ROBOTS_DIR"); env && *env) return fs::path(env);
-  return fs::path(TELEGRASP_DEFAULT_ROBOTS_DIR);
+  // Installed: <prefix>/bin/<program> → <prefix>/share/telegrasp/robots (any prefix, no environment).
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "telegrasp" / "robots";
+    if (fs::is_directory(installed, ec)) return installed;
+  }
+  return fs::path(TELEGRASP_DEFAULT_ROBOTS_DIR);  // the source tree's robots/ (running from the build tree)
 }
 
 std::vector<std::string> bundled_robot_names() {

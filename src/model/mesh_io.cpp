@@ -6,7 +6,7 @@
 #include <assimp/Importer.hpp>
 #include <functional>
 
-#include "model/loader.hpp"
+#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp {
 

@@ -1,4 +1,4 @@
-#include "operator/operator_device.hpp"
+#include "telegrasp/operator/operator_device.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -1,4 +1,4 @@
-#include "operator/udp_link.hpp"
+#include "telegrasp/operator/udp_link.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>

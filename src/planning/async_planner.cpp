@@ -1,4 +1,4 @@
-#include "planning/async_planner.hpp"
+#include "telegrasp/planning/async_planner.hpp"
 
 #include <chrono>
 

@@ -1,4 +1,4 @@
-#include "planning/mode_roadmap.hpp"
+#include "telegrasp/planning/mode_roadmap.hpp"
 
 #include <algorithm>
 #include <chrono>

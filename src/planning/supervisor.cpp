@@ -1,6 +1,6 @@
-#include "planning/supervisor.hpp"
+#include "telegrasp/planning/supervisor.hpp"
 
-#include "planning/async_planner.hpp"
+#include "telegrasp/planning/async_planner.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "planning/transition_planner.hpp"
+#include "telegrasp/planning/transition_planner.hpp"
 
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>

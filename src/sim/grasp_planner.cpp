@@ -1,4 +1,4 @@
-#include "sim/grasp_planner.hpp"
+#include "telegrasp/sim/grasp_planner.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "intent/grasp_taxonomy.hpp"
+#include "telegrasp/model/grasp_taxonomy.hpp"
 
 namespace telegrasp {
 

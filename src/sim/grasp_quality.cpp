@@ -1,4 +1,4 @@
-#include "sim/grasp_quality.hpp"
+#include "telegrasp/sim/grasp_quality.hpp"
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>

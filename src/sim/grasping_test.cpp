@@ -1,4 +1,4 @@
-#include "sim/grasping_test.hpp"
+#include "telegrasp/sim/grasping_test.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <thread>
 
-#include "sim/object_file.hpp"
+#include "telegrasp/sim/object_file.hpp"
 
 namespace telegrasp {
 

@@ -1,4 +1,4 @@
-#include "sim/hold.hpp"
+#include "telegrasp/sim/hold.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -8,8 +8,8 @@
 #include <cmath>
 #include <memory>
 
-#include "intent/grasp_taxonomy.hpp"
-#include "kinematics/kinematics.hpp"
+#include "telegrasp/model/grasp_taxonomy.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
 
 namespace telegrasp {
 

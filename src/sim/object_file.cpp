@@ -1,4 +1,4 @@
-#include "sim/object_file.hpp"
+#include "telegrasp/sim/object_file.hpp"
 
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <map>
 
-#include "model/loader.hpp"
+#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp {
 

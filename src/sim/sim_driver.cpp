@@ -1,9 +1,9 @@
-#include "sim/sim_driver.hpp"
+#include "telegrasp/sim/sim_driver.hpp"
 
 #include <chrono>
 #include <cmath>
 
-#include "kinematics/kinematics.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
 
 namespace telegrasp {
 

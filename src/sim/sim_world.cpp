@@ -1,4 +1,4 @@
-#include "sim/sim_world.hpp"
+#include "telegrasp/sim/sim_world.hpp"
 
 #include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
@@ -13,7 +13,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "kinematics/kinematics.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
 
 namespace telegrasp {
 

@@ -1,9 +1,9 @@
-#include "sim/tactile.hpp"
+#include "telegrasp/sim/tactile.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "sim/sim_world.hpp"
+#include "telegrasp/sim/sim_world.hpp"
 
 namespace telegrasp {
 

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "model/hand_model.hpp"
+#include "telegrasp/model/hand_model.hpp"
 #include "support/cli_run.hpp"
 #include "support/test_paths.hpp"
 

@@ -7,9 +7,9 @@
 #include <thread>
 #include <nlohmann/json.hpp>
 
-#include "intent/operator_csv.hpp"
-#include "intent/simulated_operator.hpp"
-#include "model/loader.hpp"
+#include "telegrasp/operator/operator_csv.hpp"
+#include "telegrasp/operator/simulated_operator.hpp"
+#include "telegrasp/model/loader.hpp"
 #include "support/cli_run.hpp"
 #include "support/robotiq_peer.hpp"
 #include "support/test_paths.hpp"

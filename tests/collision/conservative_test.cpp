@@ -6,7 +6,7 @@
 
 #include <random>
 
-#include "collision/collision_checker.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
 #include "support/reference_collision.hpp"
 #include "support/test_paths.hpp"
 

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <thread>
 
-#include "driver/robotiq_driver.hpp"
+#include "telegrasp/driver/robotiq_driver.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/robotiq_peer.hpp"
 #include "support/test_paths.hpp"

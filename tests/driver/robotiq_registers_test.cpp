@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "driver/robotiq_registers.hpp"
+#include "telegrasp/driver/robotiq_registers.hpp"
 
 namespace telegrasp::robotiq {
 namespace {

@@ -9,8 +9,8 @@
 #include <functional>
 #include <thread>
 
-#include "driver/svh_driver.hpp"
-#include "model/loader.hpp"
+#include "telegrasp/driver/svh_driver.hpp"
+#include "telegrasp/model/loader.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/svh_peer.hpp"
 #include "support/test_paths.hpp"

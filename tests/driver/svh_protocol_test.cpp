@@ -10,7 +10,7 @@
 #include <random>
 #include <vector>
 
-#include "driver/svh_protocol.hpp"
+#include "telegrasp/driver/svh_protocol.hpp"
 
 namespace telegrasp {
 namespace {

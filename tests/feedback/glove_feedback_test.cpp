@@ -7,8 +7,8 @@
 #include <Eigen/SVD>
 #include <random>
 
-#include "feedback/glove_feedback.hpp"
-#include "feedback/master_feedback.hpp"
+#include "telegrasp/feedback/glove_feedback.hpp"
+#include "telegrasp/feedback/master_feedback.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "feedback/grasp_force_limiter.hpp"
+#include "telegrasp/feedback/grasp_force_limiter.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "feedback/grasp_type.hpp"
-#include "sim/hold.hpp"
-#include "sim/sim_world.hpp"
-#include "sim/tactile.hpp"
+#include "telegrasp/feedback/grasp_type.hpp"
+#include "telegrasp/sim/hold.hpp"
+#include "telegrasp/sim/sim_world.hpp"
+#include "telegrasp/sim/tactile.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "feedback/master_feedback.hpp"
+#include "telegrasp/feedback/master_feedback.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
 

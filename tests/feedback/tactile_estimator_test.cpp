@@ -10,10 +10,10 @@
 #include <fstream>
 #include <random>
 
-#include "feedback/tactile_estimator.hpp"
-#include "model/loader.hpp"
-#include "sim/sim_world.hpp"
-#include "sim/tactile.hpp"
+#include "telegrasp/feedback/tactile_estimator.hpp"
+#include "telegrasp/model/loader.hpp"
+#include "telegrasp/sim/sim_world.hpp"
+#include "telegrasp/sim/tactile.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
 

@@ -6,10 +6,10 @@
 #include <map>
 #include <random>
 
-#include "geometry/min_sphere.hpp"
-#include "intent/grasp_metrics.hpp"
-#include "intent/grasp_taxonomy.hpp"
-#include "intent/line_fit_differentiator.hpp"
+#include "telegrasp/geometry/min_sphere.hpp"
+#include "telegrasp/operator/grasp_metrics.hpp"
+#include "telegrasp/model/grasp_taxonomy.hpp"
+#include "telegrasp/intent/line_fit_differentiator.hpp"
 #include "support/test_paths.hpp"
 
 #include <fstream>

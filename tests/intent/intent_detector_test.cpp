@@ -6,13 +6,13 @@
 #include <fstream>
 #include <sstream>
 
-#include "intent/calibration.hpp"
-#include "intent/glove_fk.hpp"
-#include "intent/intent_detector.hpp"
-#include "intent/intent_evaluation.hpp"
-#include "intent/operator_csv.hpp"
-#include "intent/simulated_operator.hpp"
-#include "model/loader.hpp"
+#include "telegrasp/operator/calibration.hpp"
+#include "telegrasp/operator/glove_fk.hpp"
+#include "telegrasp/intent/intent_detector.hpp"
+#include "telegrasp/intent/intent_evaluation.hpp"
+#include "telegrasp/operator/operator_csv.hpp"
+#include "telegrasp/operator/simulated_operator.hpp"
+#include "telegrasp/model/loader.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <random>
 
-#include "kinematics/kinematics.hpp"
-#include "model/loader.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/model/loader.hpp"
 #include "support/reference_models.hpp"
 #include "support/test_paths.hpp"
 

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <random>
 
-#include "kinematics/kinematics.hpp"
-#include "sim/sim_world.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/sim/sim_world.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "kinematics/ik.hpp"
+#include "telegrasp/kinematics/ik.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

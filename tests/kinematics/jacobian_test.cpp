@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "kinematics/kinematics.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

@@ -7,8 +7,8 @@
 #include <new>
 #include <random>
 
-#include "kinematics/ik.hpp"
-#include "kinematics/kinematics.hpp"
+#include "telegrasp/kinematics/ik.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
 

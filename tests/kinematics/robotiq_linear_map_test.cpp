@@ -1,8 +1,8 @@
 // Seed 000 eqs. 4–7: A·θ_M = q_F from the maximal-closure echo θ_M = [204 142 138 59].
 #include <gtest/gtest.h>
 
-#include "kinematics/kinematics.hpp"
-#include "kinematics/robotiq_linear_map.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/kinematics/robotiq_linear_map.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

@@ -6,11 +6,11 @@
 #include <fstream>
 #include <random>
 
-#include "geometry/min_sphere.hpp"
-#include "intent/grasp_taxonomy.hpp"
-#include "kinematics/kinematics.hpp"
-#include "mapping/mapper.hpp"
-#include "model/loader.hpp"
+#include "telegrasp/geometry/min_sphere.hpp"
+#include "telegrasp/model/grasp_taxonomy.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/mapping/mapper.hpp"
+#include "telegrasp/model/loader.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

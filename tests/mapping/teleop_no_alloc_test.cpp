@@ -7,9 +7,9 @@
 #include <new>
 #include <random>
 
-#include "intent/intent_detector.hpp"
-#include "intent/simulated_operator.hpp"
-#include "mapping/mapper.hpp"
+#include "telegrasp/intent/intent_detector.hpp"
+#include "telegrasp/operator/simulated_operator.hpp"
+#include "telegrasp/mapping/mapper.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
 

@@ -3,7 +3,7 @@
 
 #include <fstream>
 
-#include "model/loader.hpp"
+#include "telegrasp/model/loader.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

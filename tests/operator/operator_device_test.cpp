@@ -10,8 +10,8 @@
 #include <sstream>
 #include <thread>
 
-#include "intent/operator_csv.hpp"
-#include "operator/operator_device.hpp"
+#include "telegrasp/operator/operator_csv.hpp"
+#include "telegrasp/operator/operator_device.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "operator/udp_link.hpp"
+#include "telegrasp/operator/udp_link.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
 

@@ -6,8 +6,8 @@
 #include <chrono>
 #include <thread>
 
-#include "planning/async_planner.hpp"
-#include "planning/supervisor.hpp"
+#include "telegrasp/planning/async_planner.hpp"
+#include "telegrasp/planning/supervisor.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/independent_check.hpp"
 #include "support/test_paths.hpp"

@@ -5,9 +5,9 @@
 
 #include <random>
 
-#include "collision/collision_checker.hpp"
-#include "planning/mode_roadmap.hpp"
-#include "planning/transition_planner.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
+#include "telegrasp/planning/mode_roadmap.hpp"
+#include "telegrasp/planning/transition_planner.hpp"
 #include "support/independent_check.hpp"
 #include "support/test_paths.hpp"
 

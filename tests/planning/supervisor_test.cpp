@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <random>
 
-#include "planning/supervisor.hpp"
+#include "telegrasp/planning/supervisor.hpp"
 #include "support/independent_check.hpp"
 #include "support/reference_collision.hpp"
 #include "support/test_paths.hpp"

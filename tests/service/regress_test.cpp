@@ -12,7 +12,7 @@
 #include <set>
 #include <sstream>
 
-#include "service/regress.hpp"
+#include "telegrasp/regress/regress.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "service/session_log.hpp"
+#include "telegrasp/session/session_log.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

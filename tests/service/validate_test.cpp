@@ -11,12 +11,12 @@
 #include <random>
 #include <sstream>
 
-#include "collision/collision_checker.hpp"
-#include "collision/independent_check.hpp"
-#include "service/report.hpp"
-#include "service/session_log.hpp"
-#include "service/validate.hpp"
-#include "sim/hold.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
+#include "telegrasp/collision/independent_check.hpp"
+#include "telegrasp/analysis/report.hpp"
+#include "telegrasp/session/session_log.hpp"
+#include "telegrasp/analysis/validate.hpp"
+#include "telegrasp/sim/hold.hpp"
 #include "support/cli_run.hpp"
 #include "support/test_paths.hpp"
 

@@ -13,8 +13,8 @@
 #include <cstdio>
 #include <random>
 
-#include "collision/collision_checker.hpp"
-#include "sim/sim_world.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
+#include "telegrasp/sim/sim_world.hpp"
 #include "support/independent_check.hpp"
 #include "support/test_paths.hpp"
 

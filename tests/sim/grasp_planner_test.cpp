@@ -5,7 +5,7 @@
 
 #include <cstdio>
 
-#include "sim/grasp_planner.hpp"
+#include "telegrasp/sim/grasp_planner.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

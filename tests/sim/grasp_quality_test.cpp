@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "sim/grasp_quality.hpp"
+#include "telegrasp/sim/grasp_quality.hpp"
 
 namespace telegrasp {
 namespace {

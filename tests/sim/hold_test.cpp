@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "sim/hold.hpp"
+#include "telegrasp/sim/hold.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

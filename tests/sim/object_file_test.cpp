@@ -6,7 +6,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "sim/object_file.hpp"
+#include "telegrasp/sim/object_file.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

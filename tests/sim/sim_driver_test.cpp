@@ -7,8 +7,8 @@
 #include <cmath>
 #include <thread>
 
-#include "kinematics/kinematics.hpp"
-#include "sim/sim_driver.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/sim/sim_driver.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

@@ -6,9 +6,9 @@
 #include <memory>
 #include <random>
 
-#include "kinematics/kinematics.hpp"
-#include "sim/hold.hpp"
-#include "sim/sim_world.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/sim/hold.hpp"
+#include "telegrasp/sim/sim_world.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

@@ -8,10 +8,10 @@
 #include <cstdio>
 #include <fstream>
 
-#include "kinematics/kinematics.hpp"
-#include "model/loader.hpp"
-#include "sim/sim_world.hpp"
-#include "sim/tactile.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/model/loader.hpp"
+#include "telegrasp/sim/sim_world.hpp"
+#include "telegrasp/sim/tactile.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

@@ -5,8 +5,8 @@
 
 #include <cstdio>
 
-#include "intent/grasp_taxonomy.hpp"
-#include "sim/grasping_test.hpp"
+#include "telegrasp/model/grasp_taxonomy.hpp"
+#include "telegrasp/sim/grasping_test.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {

@@ -1,6 +1,6 @@
 #include "support/independent_check.hpp"
 
-#include "collision/independent_check.hpp"
+#include "telegrasp/collision/independent_check.hpp"
 
 namespace telegrasp::test {
 

@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 #include <memory>
 
-#include "collision/collision_checker.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
 
 namespace telegrasp::test {
 

@@ -9,7 +9,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "model/loader.hpp"
+#include "telegrasp/model/loader.hpp"
 #include "support/reference_models.hpp"
 
 namespace telegrasp::test {

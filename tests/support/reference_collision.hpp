@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "model/hand_model.hpp"
+#include "telegrasp/model/hand_model.hpp"
 
 namespace telegrasp::test {
 

@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "driver/robotiq_registers.hpp"
+#include "telegrasp/driver/robotiq_registers.hpp"
 
 namespace telegrasp::test {
 

@@ -22,7 +22,7 @@
 #include <thread>
 #include <vector>
 
-#include "driver/svh_protocol.hpp"
+#include "telegrasp/driver/svh_protocol.hpp"
 
 namespace telegrasp::test {
 

@@ -4,7 +4,7 @@
 #include <fstream>
 #include <random>
 
-#include "model/loader.hpp"
+#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp::test {
 namespace fs = std::filesystem;

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "model/hand_model.hpp"
+#include "telegrasp/model/hand_model.hpp"
 
 namespace telegrasp::test {
 

@@ -10,7 +10,7 @@
 #include <iostream>
 #include <urdf_model/model.h>
 
-#include "model/loader.hpp"
+#include "telegrasp/model/loader.hpp"
 #include "support/reference_models.hpp"
 #include "support/test_paths.hpp"
 

@@ -1,0 +1,73 @@
+#include "telegrasp/runtime/driver_factory.hpp"
+
+#include "telegrasp/driver/robotiq_driver.hpp"
+#include "telegrasp/driver/svh_driver.hpp"
+#include "telegrasp/sim/sim_driver.hpp"
+
+namespace telegrasp {
+
+const char* gripper_uri_forms() {
+  return "sim, sim://robotiq_3f, sim://schunk_svh, robotiq_3f_tcp://HOST[:PORT], robotiq_3f_rtu:///dev/DEVICE or schunk_svh:///dev/DEVICE";
+}
+
+GripperUri parse_gripper_uri(const std::string& uri) {
+  GripperUri g;
+  g.uri = uri;
+  auto starts = [&](const char* p) { return uri.rfind(p, 0) == 0; };
+  if (uri == "sim" || starts("sim://")) {
+    g.kind = GripperUri::Kind::kSim;
+    g.hand = uri == "sim" ? "robotiq_3f" : uri.substr(6);
+    if (g.hand != "robotiq_3f" && g.hand != "schunk_svh")
+      throw GripperUriError("'" + uri + "': expected sim, sim://robotiq_3f or sim://schunk_svh");
+    return g;
+  }
+  if (starts("robotiq_3f_tcp://") || starts("robotiq_3f_rtu://")) {
+    RobotiqDriverOptions o;
+    try {
+      o = parse_robotiq_uri(uri);
+    } catch (const DriverError& e) {
+      throw GripperUriError(e.what());
+    }
+    g.hand = "robotiq_3f";
+    if (o.transport == RobotiqDriverOptions::Transport::kTcp) {
+      g.kind = GripperUri::Kind::kRobotiqTcp;
+      g.host = o.host;
+      g.port = o.port;
+    } else {
+      g.kind = GripperUri::Kind::kRobotiqRtu;
+      g.device = o.device;
+    }
+    return g;
+  }
+  if (starts("schunk_svh://")) {
+    g.kind = GripperUri::Kind::kSvh;
+    g.hand = "schunk_svh";
+    g.device = uri.substr(std::string("schunk_svh://").size());
+    if (g.device.empty() || g.device[0] != '/') throw GripperUriError(uri + ": expected schunk_svh:///dev/DEVICE");
+    return g;
+  }
+  throw GripperUriError("'" + uri + "': expected " + gripper_uri_forms());
+}
+
+std::unique_ptr<HandDriver> make_hand_driver(const GripperUri& g, const HandModel& m, const DriverFactoryOptions& options) {
+  switch (g.kind) {
+    case GripperUri::Kind::kSim: {
+      SimDriverOptions sdo;
+      sdo.real_time_factor = options.sim_real_time_factor;
+      return std::make_unique<SimHandDriver>(m, SimOptions{}, sdo);
+    }
+    case GripperUri::Kind::kRobotiqTcp:
+    case GripperUri::Kind::kRobotiqRtu:
+      if (m.num_actuators() != 4) throw GripperUriError("gripper '" + g.uri + "' is a Robotiq 3F: set hand: robotiq_3f");
+      return std::make_unique<RobotiqDriver>(m, parse_robotiq_uri(g.uri));
+    case GripperUri::Kind::kSvh: {
+      if (m.num_actuators() != 9) throw GripperUriError("gripper '" + g.uri + "' is a Schunk SVH: set hand: schunk_svh");
+      SvhDriverOptions o;
+      o.device = g.device;
+      return std::make_unique<SvhDriver>(m, o);
+    }
+  }
+  throw GripperUriError("'" + g.uri + "': expected " + gripper_uri_forms());
+}
+
+}  // namespace telegrasp

@@ -1,0 +1,44 @@
+// Hand drivers from a gripper URI — the one place a URI is parsed:
+//   sim | sim://robotiq_3f | sim://schunk_svh   the Bullet-simulated hand (telegrasp/sim/sim_driver.hpp)
+//   robotiq_3f_tcp://HOST[:PORT]                 Robotiq 3F over Modbus TCP (port 502 by default)
+//   robotiq_3f_rtu:///dev/DEVICE                 Robotiq 3F over Modbus RTU (115200 8N1, slave 9)
+//   schunk_svh:///dev/DEVICE                     Schunk SVH over its serial protocol (921600 8N1)
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "telegrasp/driver/hand_driver.hpp"
+#include "telegrasp/model/hand_model.hpp"
+
+namespace telegrasp {
+
+/// A malformed or unknown gripper URI (bad input, not a device fault).
+struct GripperUriError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+struct GripperUri {
+  enum class Kind { kSim, kRobotiqTcp, kRobotiqRtu, kSvh };
+  Kind kind = Kind::kSim;
+  std::string uri;   ///< as given
+  std::string hand;  ///< the bundled hand the device is: robotiq_3f or schunk_svh
+  std::string host;  ///< Robotiq TCP
+  int port = 502;    ///< Robotiq TCP
+  std::string device;  ///< RTU / SVH serial device
+};
+/// The forms above, for messages.
+const char* gripper_uri_forms();
+/// Throws GripperUriError naming the URI and the expected forms.
+GripperUri parse_gripper_uri(const std::string& uri);
+
+struct DriverFactoryOptions {
+  double sim_real_time_factor = 1.0;  ///< the simulated hand: simulated seconds per wall second
+};
+
+/// The driver for `uri` on `model` (which must be the hand the device is: GripperUriError otherwise,
+/// compared by actuator count). The driver keeps a pointer to model: it must outlive the driver.
+std::unique_ptr<HandDriver> make_hand_driver(const GripperUri& uri, const HandModel& model, const DriverFactoryOptions& options = {});
+
+}  // namespace telegrasp
