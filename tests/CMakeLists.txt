@@ -127,3 +127,11 @@ telegrasp_test(run_cli_test cli/run_cli_test.cpp support/robotiq_peer.cpp)
 add_dependencies(run_cli_test telegrasp)
 target_link_libraries(run_cli_test PRIVATE telegrasp::driver PkgConfig::MODBUS nlohmann_json::nlohmann_json)
 add_dependencies(validate_test telegrasp)
+
+# The installed package: cmake --install into a fresh prefix (then moved), a consumer project built
+# against it (find_package(telegrasp), telegrasp::planning, every installed header compiled alone), and
+# the installed CLI finding its data beside its executable.
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/install_consumer)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)

@@ -61,7 +61,7 @@ json robot_summary(const HandModel& m) {
 
 int cmd_robots(bool as_json) {
   return run_guarded([&] {
-    json out = {{"robots", json::array()}};
+    json out = {{"robots", json::array()}, {"dir", bundled_robots_dir().string()}};
     for (const auto& name : bundled_robot_names()) out["robots"].push_back(robot_summary(load_robot(name, std::nullopt)));
     if (as_json) {
       std::cout << out.dump(2) << "\n";
