@@ -11,6 +11,7 @@
 #include "telegrasp/kinematics/ik.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/model/loader.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 #include "latency.hpp"
 
 namespace telegrasp {
@@ -29,8 +30,7 @@ std::vector<Eigen::VectorXd> samples(const HandModel& m, unsigned seed) {
   std::vector<Eigen::VectorXd> out;
   for (int k = 0; k < 1024; ++k) {
     Eigen::VectorXd a(m.num_actuators());
-    for (int i = 0; i < m.num_actuators(); ++i)
-      a[i] = std::uniform_real_distribution<double>(m.actuators[i].min, m.actuators[i].max)(rng);
+    a = random_actuators(m, rng);
     out.push_back(a);
   }
   return out;

@@ -10,6 +10,7 @@
 #include "latency.hpp"
 #include "telegrasp/model/loader.hpp"
 #include "telegrasp/planning/mode_roadmap.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 
 namespace telegrasp {
 namespace {
@@ -34,9 +35,7 @@ Setup& setup(const std::string& name) {
     std::mt19937 rng(11);
     Eigen::VectorXd a(s->model.num_actuators());
     while (s->starts.size() < 200) {
-      for (int i = 0; i < a.size(); ++i)
-        a[i] = std::uniform_real_distribution<double>(s->model.actuators[static_cast<size_t>(i)].min,
-                                                      s->model.actuators[static_cast<size_t>(i)].max)(rng);
+      a = random_actuators(s->model, rng);
       if (s->planner->checker().valid(a, 0.001)) s->starts.push_back(a);
     }
   }

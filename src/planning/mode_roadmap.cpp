@@ -1,4 +1,5 @@
 #include "telegrasp/planning/mode_roadmap.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -82,8 +83,7 @@ ModeRoadmap::ModeRoadmap(TransitionPlanner& planner, const RoadmapOptions& optio
   std::mt19937_64 rng(options.seed);
   Eigen::VectorXd sample(m.num_actuators());
   for (int tries = 0; tries < 40 * options.samples && static_cast<int>(nodes_.size()) - mode_nodes_ < options.samples; ++tries) {
-    for (int i = 0; i < sample.size(); ++i)
-      sample[i] = std::uniform_real_distribution<double>(m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max)(rng);
+    sample = random_actuators(m, rng);
     if (cc.valid(sample, margin + kSampleRoom)) add_node(sample, -1, 0.0);
   }
   connect_all();

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "telegrasp/feedback/master_feedback.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
 
@@ -35,8 +36,7 @@ TEST(MasterFeedback, GeneralisedForcesMatchFiniteDifferencesOfTheContactPoints) 
   KinematicsData d(robot);
   for (int n = 0; n < 50; ++n) {
     Eigen::VectorXd a(robot.num_actuators());
-    for (int i = 0; i < a.size(); ++i)
-      a[i] = std::uniform_real_distribution<double>(robot.actuators[static_cast<size_t>(i)].min, robot.actuators[static_cast<size_t>(i)].max)(rng);
+    a = random_actuators(robot, rng);
     const auto contacts = random_contacts(robot, rng, 40.0);
     fb.update(a, contacts, 0.001);
     // Independent: F_q,i = Σ_f F_e,f · ∂p_f/∂q_i by central differences of the FK.

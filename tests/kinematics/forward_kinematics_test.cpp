@@ -6,6 +6,7 @@
 
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/model/loader.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 #include "support/reference_models.hpp"
 #include "support/test_paths.hpp"
 
@@ -13,13 +14,6 @@ namespace telegrasp {
 namespace {
 
 using test::bundled;
-
-Eigen::VectorXd random_actuators(const HandModel& m, std::mt19937& rng) {
-  Eigen::VectorXd a(m.num_actuators());
-  for (int i = 0; i < m.num_actuators(); ++i)
-    a[i] = std::uniform_real_distribution<double>(m.actuators[i].min, m.actuators[i].max)(rng);
-  return a;
-}
 
 // Seed 000 eq. 1: the planar Robotiq finger,
 //   x = l0 + l1 C1 + l2 C12 + l3 C123,  y = −(l1 S1 + l2 S12 + l3 S123),  R = [[C123, S123], [−S123, C123]].

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "telegrasp/kinematics/ik.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {
@@ -11,13 +12,6 @@ namespace {
 
 constexpr int kTrials = 10000;
 constexpr double kResidual = 1e-4;  // 0.1 mm
-
-Eigen::VectorXd random_actuators(const HandModel& m, std::mt19937& rng) {
-  Eigen::VectorXd a(m.num_actuators());
-  for (int i = 0; i < m.num_actuators(); ++i)
-    a[i] = std::uniform_real_distribution<double>(m.actuators[i].min, m.actuators[i].max)(rng);
-  return a;
-}
 
 void expect_within_limits(const HandModel& m, const Eigen::VectorXd& a) {
   KinematicsData d(m);

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {
@@ -45,8 +46,7 @@ TEST_P(FingertipJacobian, ActuatorJacobianAndCouplingMatchCentralDifferences) {
   int checked = 0;
   for (int trial = 0; trial < 200; ++trial) {
     Eigen::VectorXd a(m.num_actuators());
-    for (int i = 0; i < m.num_actuators(); ++i)
-      a[i] = std::uniform_real_distribution<double>(m.actuators[i].min, m.actuators[i].max)(rng);
+    a = random_actuators(m, rng);
     update_kinematics(m, a, d);
     const Eigen::MatrixXd C = coupling_jacobian(m, d);
     for (int i = 0; i < m.num_actuators(); ++i) {

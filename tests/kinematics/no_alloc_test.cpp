@@ -9,6 +9,7 @@
 
 #include "telegrasp/kinematics/ik.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
 
@@ -39,8 +40,7 @@ TEST_P(KinematicsNoAlloc, ForwardKinematicsJacobiansAndIk) {
   std::vector<Eigen::VectorXd> samples;
   for (int k = 0; k < 50; ++k) {
     Eigen::VectorXd a(m.num_actuators());
-    for (int i = 0; i < m.num_actuators(); ++i)
-      a[i] = std::uniform_real_distribution<double>(m.actuators[i].min, m.actuators[i].max)(rng);
+    a = random_actuators(m, rng);
     samples.push_back(a);
   }
   const Eigen::VectorXd home = m.home_actuators();

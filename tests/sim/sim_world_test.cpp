@@ -9,17 +9,11 @@
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/sim/hold.hpp"
 #include "telegrasp/sim/sim_world.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 #include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
-
-Eigen::VectorXd random_actuators(const HandModel& m, std::mt19937_64& rng) {
-  Eigen::VectorXd a(m.num_actuators());
-  for (int i = 0; i < a.size(); ++i)
-    a[i] = std::uniform_real_distribution<double>(m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max)(rng);
-  return a;
-}
 
 class SimHands : public ::testing::TestWithParam<std::string> {};
 
