@@ -73,7 +73,7 @@ telegrasp_module(planning
 
 # ---- driver: the HandDriver interface; Robotiq 3F over Modbus TCP/RTU, Schunk SVH over serial ----
 telegrasp_module(driver
-  SOURCES driver/robotiq_registers.cpp driver/robotiq_driver.cpp driver/serial_port.cpp driver/svh_protocol.cpp
+  SOURCES driver/hand_driver.cpp driver/robotiq_registers.cpp driver/robotiq_driver.cpp driver/serial_port.cpp driver/svh_protocol.cpp
           driver/svh_driver.cpp
   PUBLIC telegrasp::model telegrasp::util Threads::Threads
   PRIVATE telegrasp::kinematics PkgConfig::MODBUS)

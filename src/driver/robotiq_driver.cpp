@@ -187,14 +187,7 @@ void RobotiqDriver::command(const Eigen::Ref<const Eigen::VectorXd>& a) noexcept
 bool RobotiqDriver::read_state(HandDriverState& out) noexcept {
   std::lock_guard<PiMutex> lock(mutex_);
   if (published_.seq == 0) return false;
-  out.t_s = published_.t_s;
-  out.seq = published_.seq;
-  if (out.actuators.size() != 4) out.actuators.resize(4);
-  out.actuators = published_.actuators;
-  out.q.resize(0);
-  out.tactile_raw.clear();
-  out.ready = published_.ready;
-  out.fault = published_.fault;
+  copy_state(published_, out);  // no joints and no tactile cells: those stay empty, tactile_seq 0
   return true;
 }
 

@@ -287,14 +287,7 @@ bool SvhDriver::read_state(HandDriverState& out) noexcept {
   for (const auto& c : over_current_) any_fault = any_fault || c > 0;
   std::lock_guard<PiMutex> lock(mutex_);
   if (published_.seq == 0) return false;
-  out.t_s = published_.t_s;
-  out.seq = published_.seq;
-  out.actuators = published_.actuators;  // no allocation once out has the sizes
-  out.q = published_.q;
-  out.tactile_raw.clear();
-  out.tactile_seq = 0;
-  out.tactile_t_s = 0.0;
-  out.ready = published_.ready;
+  copy_state(published_, out);  // no tactile cells: tactile_raw empty, tactile_seq 0
   out.fault = any_fault || homing_result_ == -1;
   return true;
 }

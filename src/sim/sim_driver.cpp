@@ -67,15 +67,7 @@ void SimHandDriver::command(const Eigen::Ref<const Eigen::VectorXd>& a) noexcept
 bool SimHandDriver::read_state(HandDriverState& out) noexcept {
   std::lock_guard<PiMutex> lock(mutex_);
   if (published_.seq == 0) return false;
-  out.t_s = published_.t_s;
-  out.seq = published_.seq;
-  out.actuators = published_.actuators;  // no allocation once out has the sizes
-  out.q = published_.q;
-  if (out.tactile_raw.size() != published_.tactile_raw.size()) out.tactile_raw = published_.tactile_raw;
-  else std::copy(published_.tactile_raw.begin(), published_.tactile_raw.end(), out.tactile_raw.begin());
-  out.tactile_seq = published_.tactile_seq;
-  out.tactile_t_s = published_.tactile_t_s;
-  out.ready = published_.ready;
+  copy_state(published_, out);
   out.fault = refused_commands_ > 0;
   return true;
 }

@@ -38,6 +38,10 @@ struct HandDriverState {
   bool fault = false;   ///< a fault is latched (faults() says which)
 };
 
+/// Copies every field of `from` into `to` — what read_state() hands out. Allocation-free once `to`'s
+/// vectors have from's sizes (the tick's state object after its first read); never throws.
+void copy_state(const HandDriverState& from, HandDriverState& to) noexcept;
+
 class HandDriver {
  public:
   virtual ~HandDriver() = default;
