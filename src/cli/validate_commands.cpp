@@ -1,5 +1,5 @@
 // `telegrasp validate SESSION [--report FILE.html] [--json]`: offline validation of a session log
-// (src/service/validate.hpp, docs/session_log.md). Exit 0 when the log was read — even truncated,
+// (telegrasp/analysis/validate.hpp, docs/session_log.md). Exit 0 when the log was read — even truncated,
 // even with problems found (the output says what, prominently) — and 2 for a corrupt log or bad input.
 #include <iostream>
 #include <optional>
