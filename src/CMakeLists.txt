@@ -99,7 +99,7 @@ telegrasp_module(feedback
 
 # ---- session: the session log (record schema, checksummed writer and reader) ----
 telegrasp_module(session
-  SOURCES session/session_log.cpp
+  SOURCES session/session_log.cpp session/records.cpp session/record_reader.cpp
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE ZLIB::ZLIB)
 

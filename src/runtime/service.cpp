@@ -31,22 +31,27 @@ using json = nlohmann::json;
 using Clock = std::chrono::steady_clock;
 using namespace runtime_detail;
 
-json pose_json(const Pose& X) {
-  json R = json::array();
+RecordPose record_pose(const Pose& X) {
+  RecordPose out;
+  out.p = {X.p.x(), X.p.y(), X.p.z()};
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) R.push_back(X.R(r, c));
-  return {{"p", {X.p.x(), X.p.y(), X.p.z()}}, {"R", R}};
+    for (int c = 0; c < 3; ++c) out.R[static_cast<size_t>(3 * r + c)] = X.R(r, c);
+  return out;
 }
 
-json object_json(const TaskObject& o) {
-  json j = {{"name", o.name}, {"mass", o.object.mass_kg}, {"X_BO", pose_json(o.X_HO)}};
+// The header's description of a task object: its shape when it is one primitive (none when compound).
+SessionObject session_object(const TaskObject& o) {
+  SessionObject j;
+  j.name = o.name;
+  j.mass = o.object.mass_kg;
+  j.X_BO = record_pose(o.X_HO);
   if (o.object.pieces.size() == 1) {
     const CollisionShape& s = o.object.pieces[0];
     switch (s.kind) {
-      case CollisionShape::Kind::kSphere: j["shape"] = "sphere", j["radius"] = s.radius; break;
-      case CollisionShape::Kind::kCylinder: j["shape"] = "cylinder", j["radius"] = s.radius, j["length"] = s.length; break;
-      case CollisionShape::Kind::kBox: j["shape"] = "box", j["size"] = {s.box_size.x(), s.box_size.y(), s.box_size.z()}; break;
-      default: j["shape"] = "mesh"; break;
+      case CollisionShape::Kind::kSphere: j.shape = record_value::kShapeSphere, j.radius = s.radius; break;
+      case CollisionShape::Kind::kCylinder: j.shape = record_value::kShapeCylinder, j.radius = s.radius, j.length = s.length; break;
+      case CollisionShape::Kind::kBox: j.shape = record_value::kShapeBox, j.size = {s.box_size.x(), s.box_size.y(), s.box_size.z()}; break;
+      default: j.shape = record_value::kShapeMesh; break;
     }
   }
   return j;
@@ -162,16 +167,21 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   I.async = std::make_unique<AsyncTransitionPlanner>(
       m, I.acm, plan, RoadmapOptions{}, [this](std::uint64_t, int to, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, const PlanResult& r) {
         Impl& J = *impl_;
-        json wp = json::array();
-        for (const auto& w : r.trajectory.waypoints) wp.push_back(std::vector<double>(w.data(), w.data() + w.size()));
         const int from_mode = J.stats.hand_mode_now.load();
-        auto name = [&](int k) { return k >= 0 && k < static_cast<int>(J.robot->modes.size()) ? J.robot->modes[static_cast<size_t>(k)].name : std::string("none"); };
-        J.recorder->push_side({{"k", "plan"}, {"t", J.stats.t_now.load()}, {"from_mode", name(from_mode)}, {"to_mode", name(to)},
-                               {"from", std::vector<double>(from.data(), from.data() + from.size())},
-                               {"goal", std::vector<double>(goal.data(), goal.data() + goal.size())},
-                               {"status", r.status == PlanResult::Status::kSolved ? "solved" : "refused"}, {"reason", r.reason},
-                               {"waypoints", wp}, {"times_s", r.trajectory.times_s}, {"min_clearance_m", r.trajectory.min_clearance_m},
-                               {"planning_s", r.planning_time_s}});
+        auto name = [&](int k) { return k >= 0 && k < static_cast<int>(J.robot->modes.size()) ? J.robot->modes[static_cast<size_t>(k)].name : std::string(record_value::kNoMode); };
+        PlanRecord p;
+        p.t = J.stats.t_now.load();
+        p.from_mode = name(from_mode);
+        p.to_mode = name(to);
+        p.from.assign(from.data(), from.data() + from.size());
+        p.goal.assign(goal.data(), goal.data() + goal.size());
+        p.status = r.status == PlanResult::Status::kSolved ? record_value::kPlanSolved : record_value::kPlanRefused;
+        p.reason = r.reason;
+        for (const auto& w : r.trajectory.waypoints) p.waypoints.emplace_back(w.data(), w.data() + w.size());
+        p.times_s = r.trajectory.times_s;
+        p.min_clearance_m = r.trajectory.min_clearance_m;
+        p.planning_s = r.planning_time_s;
+        J.recorder->push_side(std::move(p));
       });
   I.pipeline->use_async_planner(I.async.get());
 
@@ -197,15 +207,18 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
 
   // The session log: the header first.
   std::vector<std::string> names, grasps;
-  json objects = json::array();
+  HeaderRecord header;
   if (I.task)
-    for (const TaskObject& o : I.task->objects()) names.push_back(o.name), grasps.push_back(o.grasp), objects.push_back(object_json(o));
+    for (const TaskObject& o : I.task->objects()) names.push_back(o.name), grasps.push_back(o.grasp), header.objects.push_back(session_object(o));
   I.recorder = std::make_unique<SessionRecorder>(m, I.acm, names, grasps);
-  json header = {{"k", "header"}, {"format", "telegrasp-session/1"}, {"rate_hz", config.rate_hz}, {"margin_m", config.margin_m},
-                 {"operator", config.operator_device}, {"gripper", config.gripper}, {"objects", objects}, {"started_utc", utc_now()},
-                 {"config", config.where}};
-  if (config.hand.find('/') == std::string::npos && config.hand.find(".yaml") == std::string::npos) header["hand"] = config.hand;
-  else header["actuation"] = std::filesystem::absolute(config.hand).string();
+  header.rate_hz = config.rate_hz;
+  header.margin_m = config.margin_m;
+  header.operator_device = config.operator_device;
+  header.gripper = config.gripper;
+  header.started_utc = utc_now();
+  header.config = config.where;
+  if (config.hand.find('/') == std::string::npos && config.hand.find(".yaml") == std::string::npos) header.hand = config.hand;
+  else header.actuation = std::filesystem::absolute(config.hand).string();
   I.recorder->open(session_path, header);
 }
 
@@ -228,7 +241,7 @@ void TeleopService::Impl::tick_loop(RunControl& control, Clock::time_point) {
     sched_param sp{};
     sp.sched_priority = 80;
     if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) != 0)
-      recorder->push_side({{"k", "event"}, {"t", 0.0}, {"what", "realtime_priority"}, {"detail", "SCHED_FIFO not permitted: running at normal priority"}});
+      recorder->push_side(EventRecord{0.0, "realtime_priority", "SCHED_FIFO not permitted: running at normal priority"});
   }
   const long period_ns = static_cast<long>(std::llround(1e9 / c.rate_hz));
   const double period_us = static_cast<double>(period_ns) / 1e3;
@@ -390,10 +403,9 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
         [&I](const HoldCheck& r) {
           const TaskObject& o = I.task->objects()[static_cast<size_t>(r.object)];
           if (!r.error.empty())
-            I.recorder->push_side({{"k", "event"}, {"t", I.stats.t_now.load()}, {"what", "hold_check_error"}, {"detail", r.error}});
+            I.recorder->push_side(EventRecord{I.stats.t_now.load(), "hold_check_error", r.error});
           else
-            I.recorder->push_side({{"k", "hold_check"}, {"t", I.stats.t_now.load()}, {"object", o.name}, {"grasp", o.grasp}, {"held", r.held},
-                                   {"slip_m", r.slip_m}, {"rotation_rad", r.rotation_rad}, {"reason", r.reason}});
+            I.recorder->push_side(HoldCheckRecord{I.stats.t_now.load(), o.name, o.grasp, r.held, r.slip_m, r.rotation_rad, r.reason});
         },
         [&I] { return I.stats.t_now.load(); });
 
@@ -451,7 +463,7 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
   const double t_end = S.t_now.load();
   const GraspScore score = score_grasps(S.detected, I.labels, t_end);
   json summary = {
-      {"k", "summary"},
+      {record_field::kKind, record_kind::kSummary},
       {"hand", m.name},
       {"gripper", c.gripper},
       {"operator", c.operator_device},

@@ -15,9 +15,9 @@ SessionRecorder::SessionRecorder(const HandModel& robot, const AllowedCollisions
 
 SessionRecorder::~SessionRecorder() { stop(); }
 
-void SessionRecorder::open(const std::filesystem::path& path, const json& header) {
+void SessionRecorder::open(const std::filesystem::path& path, const HeaderRecord& header) {
   writer_.open(path);
-  writer_.append(header);
+  writer_.append(json(header));
 }
 
 void SessionRecorder::start() {
@@ -36,7 +36,7 @@ void SessionRecorder::finish(json summary, const std::filesystem::path& summary_
   SessionLogWriter::write_summary(summary_path, summary);
 }
 
-void SessionRecorder::push_side(json record) {
+void SessionRecorder::push_side(SideRecord record) {
   std::lock_guard<std::mutex> lock(side_mutex_);
   side_.push_back(std::move(record));
 }
@@ -46,46 +46,55 @@ std::string SessionRecorder::error() const {
   return error_.empty() ? std::string() : error_ + " (" + std::to_string(failures_) + " failed writes)";
 }
 
-json SessionRecorder::to_json(const LogItem& item) const {
+// The schema's record for a ring item (the tick's clearance: the last one computed by drain()).
+json SessionRecorder::record(const LogItem& item) const {
   return std::visit(
       [&](const auto& r) -> json {
         using T = std::decay_t<decltype(r)>;
         if constexpr (std::is_same_v<T, TickItem>) {
-          json a = json::array(), tg = json::array(), ms = json::array();
-          for (int i = 0; i < r.na; ++i) a.push_back(r.a[static_cast<size_t>(i)]), tg.push_back(r.target[static_cast<size_t>(i)]);
-          for (int i = 0; i < r.nm; ++i) ms.push_back(r.measured[static_cast<size_t>(i)]);
-          return {{"k", "tick"}, {"t", r.t}, {"a", a}, {"target", tg}, {"measured", ms},
-                  {"mode", r.mode >= 0 ? robot_->modes[static_cast<size_t>(r.mode)].name : std::string("none")},
-                  {"state", to_string(r.state)}, {"clearance_m", clearance_last_}, {"grasping", r.grasping},
-                  {"area_hat", r.area_hat}, {"area_rate", r.area_rate}, {"d_hat", r.d_hat}, {"work_us", r.work_us}};
+          TickRecord out;
+          out.t = r.t;
+          out.a.assign(r.a.begin(), r.a.begin() + r.na);
+          out.target.assign(r.target.begin(), r.target.begin() + r.na);
+          out.measured.assign(r.measured.begin(), r.measured.begin() + r.nm);
+          out.mode = r.mode >= 0 ? robot_->modes[static_cast<size_t>(r.mode)].name : std::string(record_value::kNoMode);
+          out.state = to_string(r.state);
+          out.clearance_m = clearance_last_;
+          out.grasping = r.grasping;
+          out.area_hat = r.area_hat;
+          out.area_rate = r.area_rate;
+          out.d_hat = r.d_hat;
+          out.work_us = r.work_us;
+          return out;
         } else if constexpr (std::is_same_v<T, SampleItem>) {
-          json tips = json::array();
+          SampleRecord out;
+          out.t = r.s.t;
+          out.seq = r.seq;
           for (int f = 0; f < kNumOperatorFingers; ++f) {
             if (r.s.has(f)) {
               const auto& p = r.s.p_D[static_cast<size_t>(f)];
-              tips.push_back({p.x(), p.y(), p.z()});
+              out.tips.push_back(std::array<double, 3>{p.x(), p.y(), p.z()});
             } else {
-              tips.push_back(nullptr);
+              out.tips.emplace_back(std::nullopt);
             }
           }
-          json glove = json::array();
-          if (r.s.has_glove)
-            for (double q : r.s.glove_q) glove.push_back(q);
-          return {{"k", "sample"}, {"t", r.s.t}, {"seq", r.seq}, {"tips", tips}, {"glove", glove}};
+          if (r.s.has_glove) out.glove.assign(r.s.glove_q.begin(), r.s.glove_q.end());
+          return out;
         } else if constexpr (std::is_same_v<T, IntentItem>) {
-          return {{"k", "intent"}, {"t", r.t}, {"event", r.start ? "grasp_start" : "grasp_end"},
-                  {"mode", to_string(r.mode)}};
+          return IntentRecord{r.t, r.start ? record_value::kGraspStart : record_value::kGraspEnd, to_string(r.mode)};
         } else if constexpr (std::is_same_v<T, HoldItem>) {
           const size_t i = static_cast<size_t>(r.index);
-          json a = json::array();
-          for (int k = 0; k < r.na; ++k) a.push_back(r.a[static_cast<size_t>(k)]);
-          const std::string name = i < object_names_.size() ? object_names_[i] : "object #" + std::to_string(r.index);
-          const std::string grasp = i < object_grasps_.size() ? object_grasps_[i] : std::string();
-          return {{"k", "hold"}, {"t", r.t}, {"object", name}, {"grasp", grasp}, {"active", r.active}, {"a", a}};
+          HoldRecord out;
+          out.t = r.t;
+          out.object = i < object_names_.size() ? object_names_[i] : "object #" + std::to_string(r.index);
+          out.grasp = i < object_grasps_.size() ? object_grasps_[i] : std::string();
+          out.active = r.active;
+          out.a.assign(r.a.begin(), r.a.begin() + r.na);
+          return out;
         } else if constexpr (std::is_same_v<T, FeedbackItem>) {
-          return {{"k", "feedback"}, {"t", r.t}, {"forces", r.f}, {"vibration", r.vib}};
+          return FeedbackRecord{r.t, {r.f.begin(), r.f.end()}, {r.vib.begin(), r.vib.end()}};
         } else {
-          return {{"k", "event"}, {"t", r.t}, {"what", r.what}, {"detail", r.detail}};
+          return EventRecord{r.t, r.what, r.detail};
         }
       },
       item);
@@ -103,14 +112,14 @@ void SessionRecorder::drain() {
       }
       clearance_min_ = std::min(clearance_min_, clearance_last_);
     }
-    writer_.append(to_json(item));
+    writer_.append(record(item));
   }
-  std::vector<json> side;
+  std::vector<SideRecord> side;
   {
     std::lock_guard<std::mutex> lock(side_mutex_);
     side.swap(side_);
   }
-  for (const json& j : side) writer_.append(j);
+  for (const SideRecord& r : side) writer_.append(std::visit([](const auto& x) { return json(x); }, r));
 }
 
 void SessionRecorder::loop() {

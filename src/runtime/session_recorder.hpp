@@ -1,8 +1,9 @@
 // (private to telegrasp::runtime) The service's session log writer: the control tick pushes fixed-size
 // records into a lock-free ring (never allocating or blocking); a logger thread drains it, adds the
 // exact clearance of every new command (its own collision checker: the supervisor's per-tick figure is
-// only a lower bound), formats the records as JSON and appends them to the log. Records from other
-// threads (plans, hold checks, events) go through a mutex-guarded side queue.
+// only a lower bound), turns them into the schema's records (telegrasp/session/records.hpp) and appends
+// them to the log. Records from other threads (plans, hold checks, events) go through a mutex-guarded
+// side queue.
 #pragma once
 
 #include <array>
@@ -22,6 +23,7 @@
 #include "telegrasp/model/grasp_taxonomy.hpp"
 #include "telegrasp/operator/operator_sample.hpp"
 #include "telegrasp/pipeline/teleop_pipeline.hpp"
+#include "telegrasp/session/records.hpp"
 #include "telegrasp/session/session_log.hpp"
 #include "telegrasp/util/spsc_ring.hpp"
 
@@ -67,6 +69,8 @@ struct HoldItem {  // the operator closed on (active) or released (not active) t
   std::array<double, kMaxActuators> a{};
 };
 using LogItem = std::variant<TickItem, SampleItem, IntentItem, FeedbackItem, EventItem, HoldItem>;
+/// A record from another thread than the tick's.
+using SideRecord = std::variant<PlanRecord, HoldCheckRecord, EventRecord>;
 
 class SessionRecorder {
  public:
@@ -76,7 +80,7 @@ class SessionRecorder {
   ~SessionRecorder();
 
   /// Opens the log (never overwriting: the caller checks) and writes the header.
-  void open(const std::filesystem::path& path, const nlohmann::json& header);
+  void open(const std::filesystem::path& path, const HeaderRecord& header);
   void start();
   /// Drains what is left, flushes; the summary is then appended by finish().
   void stop();
@@ -85,7 +89,7 @@ class SessionRecorder {
   /// The tick's side: allocation-free, never blocks.
   bool push(const LogItem& item) noexcept { return ring_.push(item); }
   /// Other threads: allocates, takes a mutex.
-  void push_side(nlohmann::json record);
+  void push_side(SideRecord record);
 
   std::uint64_t dropped() const { return ring_.dropped(); }
   double min_clearance_m() const { return clearance_min_; }  ///< after stop()
@@ -93,7 +97,7 @@ class SessionRecorder {
   std::string error() const;
 
  private:
-  nlohmann::json to_json(const LogItem& item) const;
+  nlohmann::json record(const LogItem& item) const;
   void drain();
   void loop();
 
@@ -105,7 +109,7 @@ class SessionRecorder {
   SessionLogWriter writer_;
   SpscRing<LogItem> ring_{1 << 15};
   mutable std::mutex side_mutex_;  // guards side_, error_, failures_
-  std::vector<nlohmann::json> side_;
+  std::vector<SideRecord> side_;
   std::string error_;
   long failures_ = 0;
   std::atomic<bool> running_{false};

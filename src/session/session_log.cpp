@@ -1,5 +1,7 @@
 #include "telegrasp/session/session_log.hpp"
 
+#include "telegrasp/session/records.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -171,12 +173,11 @@ std::string parse_line(std::string_view line, nlohmann::json& out) {
     return std::string("not valid JSON: ") + e.what();
   }
   if (!out.is_object()) return "the record is not a JSON object";
-  const auto k = out.find("k");
-  if (k == out.end() || !k->is_string()) return "the record has no string \"k\" (kind)";
-  const std::string& kind = k->get_ref<const std::string&>();
-  if (kind != "header" && kind != "summary") {
-    const auto t = out.find("t");
-    if (t == out.end() || !t->is_number()) return "\"" + kind + "\" record has no number \"t\"";
+  const std::string* kind = record_kind_of(out);
+  if (kind == nullptr) return std::string("the record has no string \"") + record_field::kKind + "\" (kind)";
+  if (*kind != record_kind::kHeader && *kind != record_kind::kSummary) {
+    const auto t = out.find(record_field::kTime);
+    if (t == out.end() || !t->is_number()) return "\"" + *kind + "\" record has no number \"" + record_field::kTime + "\"";
   }
   return {};
 }

@@ -1,6 +1,6 @@
 // The session log (issue 8): an append-only text file of checksummed JSON records, one per line, that
 // the live service (`telegrasp run`) writes and `telegrasp validate` reads back. docs/session_log.md
-// documents the format and the record kinds.
+// documents the format; the record kinds and their fields are telegrasp/session/records.hpp.
 //
 // Line format: 8 lowercase hex digits (zlib's CRC-32 of the JSON text), one space, the JSON object
 // (compact, no newline inside), '\n'. A crash mid-write leaves at most a torn last line; readers drop
@@ -30,7 +30,8 @@ class SessionLogError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr const char* kSessionFormat = "telegrasp-session/1";
+/// The header's format name (defined with the record schema, telegrasp/session/records.hpp).
+extern const char* const kSessionFormat;
 
 /// zlib's crc32 of the bytes.
 std::uint32_t session_crc32(std::string_view bytes);

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "telegrasp/session/records.hpp"
 #include "telegrasp/session/session_log.hpp"
 #include "support/test_paths.hpp"
 
@@ -14,6 +15,7 @@ namespace telegrasp {
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
+namespace rf = record_field;
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -29,14 +31,14 @@ void spit(const fs::path& p, const std::string& text) {
 
 std::vector<json> sample_records(int n) {
   std::vector<json> r;
-  r.push_back({{"k", "header"}, {"format", kSessionFormat}, {"hand", "robotiq_3f"}, {"rate_hz", 1000}, {"margin_m", 0.001},
-               {"operator", "simulated \"quoted\" ünïcode\nnewline"}, {"objects", json::array()}});
+  r.push_back({{rf::kKind, record_kind::kHeader}, {rf::kFormat, kSessionFormat}, {rf::kHand, "robotiq_3f"}, {rf::kRateHz, 1000}, {rf::kMarginM, 0.001},
+               {rf::kOperator, "simulated \"quoted\" ünïcode\nnewline"}, {rf::kObjects, json::array()}});
   for (int i = 0; i < n; ++i) {
-    json t = {{"k", i % 3 == 0 ? "sample" : "tick"}, {"t", i * 1e-3 + 1e-12}, {"a", {0.1 * i, 1e-300, -2.5, 255.0}},
-              {"mode", "basic"}, {"grasping", i % 2 == 0}, {"d_hat", {0.01, nullptr, 0.03, 1.0 / 3.0}}};
+    json t = {{rf::kKind, i % 3 == 0 ? record_kind::kSample : record_kind::kTick}, {rf::kTime, i * 1e-3 + 1e-12}, {rf::kActuators, {0.1 * i, 1e-300, -2.5, 255.0}},
+              {rf::kMode, "basic"}, {rf::kGrasping, i % 2 == 0}, {rf::kDHat, {0.01, nullptr, 0.03, 1.0 / 3.0}}};
     r.push_back(t);
   }
-  r.push_back({{"k", "summary"}, {"ticks", n}});
+  r.push_back({{rf::kKind, record_kind::kSummary}, {"ticks", n}});
   return r;
 }
 
@@ -62,13 +64,13 @@ TEST(SessionLog, RoundTrip) {
     EXPECT_EQ(log.record_lines[i], i + 1);
   }
   // Doubles survive exactly (the validator's continuity test relies on it).
-  EXPECT_EQ(log.records[2]["t"].get<double>(), 1 * 1e-3 + 1e-12);
-  EXPECT_EQ(log.records[4]["d_hat"][3].get<double>(), 1.0 / 3.0);
+  EXPECT_EQ(log.records[2][rf::kTime].get<double>(), 1 * 1e-3 + 1e-12);
+  EXPECT_EQ(log.records[4][rf::kDHat][3].get<double>(), 1.0 / 3.0);
 }
 
 TEST(SessionLog, CrcIsZlibCrc32OfTheJsonText) {
   const auto dir = test::temp_dir("session_log_crc");
-  const json rec = {{"k", "event"}, {"t", 1.25}, {"what", "estop"}, {"detail", "button ✋"}};
+  const json rec = {{rf::kKind, record_kind::kEvent}, {rf::kTime, 1.25}, {rf::kWhat, "estop"}, {rf::kDetail, "button ✋"}};
   const fs::path p = write_log(dir, {rec});
   const std::string text = slurp(p);
   ASSERT_FALSE(text.empty());
@@ -179,11 +181,11 @@ TEST(SessionLog, CorruptMiddleRecordNamesTheLine) {
 
 TEST(SessionLog, RecordsWithoutKindOrTimeAreCorrupt) {
   const auto dir = test::temp_dir("session_log_kt");
-  for (const json& bad : {json{{"t", 1.0}}, json{{"k", "tick"}}, json{{"k", 3}, {"t", 1.0}}, json::array({1, 2})}) {
+  for (const json& bad : {json{{rf::kTime, 1.0}}, json{{rf::kKind, record_kind::kTick}}, json{{rf::kKind, 3}, {rf::kTime, 1.0}}, json::array({1, 2})}) {
     const fs::path p = dir / "kt.log";
-    std::string text = format_session_line({{"k", "header"}, {"format", kSessionFormat}});
+    std::string text = format_session_line({{rf::kKind, record_kind::kHeader}, {rf::kFormat, kSessionFormat}});
     text += format_session_line(bad);  // format_session_line itself does not judge
-    text += format_session_line({{"k", "future_kind"}, {"t", 2.0}, {"x", 1}});
+    text += format_session_line({{rf::kKind, "future_kind"}, {rf::kTime, 2.0}, {"x", 1}});
     spit(p, text);
     try {
       read_session(p);
@@ -194,8 +196,8 @@ TEST(SessionLog, RecordsWithoutKindOrTimeAreCorrupt) {
   }
   // Unknown kinds with a time are fine; header and summary need no time.
   const fs::path p = dir / "ok.log";
-  spit(p, format_session_line({{"k", "header"}}) + format_session_line({{"k", "future_kind"}, {"t", 2.0}}) +
-              format_session_line({{"k", "summary"}}));
+  spit(p, format_session_line({{rf::kKind, record_kind::kHeader}}) + format_session_line({{rf::kKind, "future_kind"}, {rf::kTime, 2.0}}) +
+              format_session_line({{rf::kKind, record_kind::kSummary}}));
   EXPECT_EQ(read_session(p).records.size(), 3u);
 }
 
@@ -215,7 +217,7 @@ TEST(SessionLog, ErrorsNameThePath) {
   } catch (const SessionLogError& e) {
     EXPECT_NE(std::string(e.what()).find(missing.string()), std::string::npos) << e.what();
   }
-  EXPECT_THROW(w.append({{"k", "tick"}, {"t", 0.0}}), SessionLogError);
+  EXPECT_THROW(w.append({{rf::kKind, record_kind::kTick}, {rf::kTime, 0.0}}), SessionLogError);
   EXPECT_THROW(read_session(dir), SessionLogError);
   // A file that is not a session log: error on line 1.
   spit(dir / "text.log", "hello\nworld\n");
@@ -236,11 +238,11 @@ TEST(SessionLog, FlushPolicy) {
     lazy.max_interval_s = 1e9;
     SessionLogWriter w(lazy);
     w.open(p);
-    for (int i = 0; i < 10; ++i) w.append({{"k", "tick"}, {"t", i * 1e-3}});
+    for (int i = 0; i < 10; ++i) w.append({{rf::kKind, record_kind::kTick}, {rf::kTime, i * 1e-3}});
     EXPECT_EQ(fs::file_size(p), 0u);  // still buffered
     w.flush();
     EXPECT_EQ(read_session(p).records.size(), 10u);
-    w.append({{"k", "tick"}, {"t", 1.0}});
+    w.append({{rf::kKind, record_kind::kTick}, {rf::kTime, 1.0}});
   }  // the destructor closes (and flushes)
   EXPECT_EQ(read_session(p).records.size(), 11u);
   {
@@ -248,7 +250,7 @@ TEST(SessionLog, FlushPolicy) {
     eager.max_buffered_bytes = 1;
     SessionLogWriter w(eager);
     w.open(p);  // truncates
-    w.append({{"k", "tick"}, {"t", 0.0}});
+    w.append({{rf::kKind, record_kind::kTick}, {rf::kTime, 0.0}});
     EXPECT_EQ(read_session(p).records.size(), 1u);
     EXPECT_EQ(w.records_written(), 1u);
     w.close();
