@@ -112,7 +112,9 @@ telegrasp_module(runtime
 
 # ---- analysis: offline validation of a session log and its HTML report ----
 telegrasp_module(analysis
-  SOURCES analysis/validate.cpp analysis/report.cpp
+  SOURCES analysis/validate.cpp analysis/validation_input.cpp analysis/actuator_limits.cpp analysis/collision_recheck.cpp
+          analysis/command_check.cpp analysis/transition_check.cpp analysis/hold_replay.cpp analysis/problems.cpp
+          analysis/validation_report.cpp analysis/report.cpp
   PUBLIC telegrasp::model telegrasp::session nlohmann_json::nlohmann_json
   PRIVATE telegrasp::collision telegrasp::sim)
 

@@ -3,6 +3,11 @@
 // CollisionChecker that produced it (IndependentCollisionCheck) — for self-collision, at the commands
 // and densely between them; every solved transition plan re-checked along its waypoints; holds that
 // overlapped a transition replayed in Bullet. docs/session_log.md describes the checks and the figures.
+//
+// The log is read into the schema's typed records first (telegrasp/session/record_reader.hpp); the
+// checks live beside validate.cpp, one file each: validation_input (header, hand, commands, holds,
+// transitions), actuator_limits (limits, speed), collision_recheck (the independent check, dense along
+// motions), command_check, transition_check, hold_replay; problems collects what they find.
 #pragma once
 
 #include <Eigen/Core>
@@ -13,6 +18,7 @@
 #include <vector>
 
 #include "telegrasp/model/hand_model.hpp"
+#include "telegrasp/session/records.hpp"
 #include "telegrasp/session/session_log.hpp"
 
 namespace telegrasp {
@@ -80,14 +86,17 @@ struct ValidationReport {
   std::string to_text() const;
 };
 
-/// Validates the records of a session log. Throws SessionLogError "SOURCE:LINE: field: why" for a
-/// corrupt or unusable log: no header first, a wrong format, an unknown hand, a tick with the wrong
-/// number of actuators, a field of the wrong type.
+/// Validates the records of a session log. Throws SessionLogError "SOURCE:LINE: KIND.FIELD: why" for a
+/// corrupt or unusable log: no header first, a wrong format, an unknown hand, a record that does not
+/// follow the schema (a field missing or of the wrong type), a tick with the wrong number of actuators.
 ValidationReport validate_session(const std::vector<nlohmann::json>& records, const ValidationOptions& options = {});
 /// The same for a log read by read_session (source, lines and truncated taken from it).
 ValidationReport validate_session(const SessionLog& log, ValidationOptions options = {});
 
-/// The hand a header names ("hand": bundled name, or "actuation": path). Throws SessionLogError.
+/// The hand a header names (hand: a bundled name, or actuation: a path). Throws SessionLogError naming
+/// `where` (the header's SOURCE:LINE).
+HandModel load_session_hand(const HeaderRecord& header, const std::string& where, const std::string& robots_dir = {});
+/// The same for a header record still in JSON (it must follow the schema).
 HandModel load_session_hand(const nlohmann::json& header, const std::string& where, const std::string& robots_dir = {});
 
 }  // namespace telegrasp

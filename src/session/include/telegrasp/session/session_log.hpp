@@ -30,9 +30,6 @@ class SessionLogError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The header's format name (defined with the record schema, telegrasp/session/records.hpp).
-extern const char* const kSessionFormat;
-
 /// zlib's crc32 of the bytes.
 std::uint32_t session_crc32(std::string_view bytes);
 /// One log line for a record: "xxxxxxxx {json}\n". Invalid UTF-8 in strings is replaced (U+FFFD), never thrown.

@@ -14,8 +14,10 @@
 #include "telegrasp/collision/collision_checker.hpp"
 #include "telegrasp/collision/independent_check.hpp"
 #include "telegrasp/analysis/report.hpp"
-#include "telegrasp/session/session_log.hpp"
 #include "telegrasp/analysis/validate.hpp"
+#include "telegrasp/model/random_actuators.hpp"
+#include "telegrasp/session/records.hpp"
+#include "telegrasp/session/session_log.hpp"
 #include "telegrasp/sim/hold.hpp"
 #include "support/cli_run.hpp"
 #include "support/test_paths.hpp"
@@ -24,22 +26,52 @@ namespace telegrasp {
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
+namespace rf = record_field;
 
-json to_json(const Eigen::VectorXd& a) {
-  json j = json::array();
-  for (int i = 0; i < a.size(); ++i) j.push_back(a[i]);
-  return j;
-}
+std::vector<double> values(const Eigen::VectorXd& a) { return {a.data(), a.data() + a.size()}; }
 
-json header(const std::string& hand, double margin, json objects = json::array()) {
-  return {{"k", "header"},       {"format", kSessionFormat}, {"hand", hand},       {"rate_hz", 1000},
-          {"margin_m", margin},  {"operator", "simulated"},  {"objects", objects}, {"started_utc", "2024-01-01T00:00:00Z"}};
+json header(const std::string& hand, double margin, std::vector<SessionObject> objects = {}) {
+  HeaderRecord h;
+  h.hand = hand;
+  h.rate_hz = 1000;
+  h.margin_m = margin;
+  h.operator_device = "simulated";
+  h.objects = std::move(objects);
+  h.started_utc = "2024-01-01T00:00:00Z";
+  return h;
 }
 
 json tick(double t, const Eigen::VectorXd& a, const std::string& mode = "basic", const std::string& state = "tracking") {
-  return {{"k", "tick"},          {"t", t},        {"a", to_json(a)},          {"target", to_json(a)}, {"measured", json::array()},
-          {"mode", mode},         {"state", state}, {"clearance_m", 0.004},    {"grasping", false},   {"area_hat", 1e-3},
-          {"area_rate", std::sin(7 * t)}, {"d_hat", {0.05, 0.04 + 0.01 * std::sin(t), 0.03, 0.02}}, {"work_us", 12.5}};
+  TickRecord r;
+  r.t = t;
+  r.a = r.target = values(a);
+  r.mode = mode;
+  r.state = state;
+  r.clearance_m = 0.004;
+  r.area_hat = 1e-3;
+  r.area_rate = std::sin(7 * t);
+  r.d_hat = {0.05, 0.04 + 0.01 * std::sin(t), 0.03, 0.02};
+  r.work_us = 12.5;
+  return r;
+}
+
+json sample(double t, std::uint64_t seq, bool missing_tip) {
+  SampleRecord r;
+  r.t = t;
+  r.seq = seq;
+  for (int f = 0; f < 5; ++f)
+    r.tips.push_back(missing_tip && f == 4 ? std::nullopt : std::optional<std::array<double, 3>>({0.01 * f, 0.1, 0.02}));
+  return r;
+}
+
+json hold(double t, bool active, const Eigen::VectorXd& a) {
+  HoldRecord r;
+  r.t = t;
+  r.object = "can";
+  r.grasp = "medium_wrap";
+  r.active = active;
+  r.a = values(a);
+  return r;
 }
 
 // A fixture per hand: the model, the allowed pairs, the independent check and the project's checker.
@@ -67,11 +99,7 @@ struct Hand {
   Eigen::VectorXd colliding(std::uint32_t seed) {
     std::mt19937 rng(seed);
     for (int tries = 0; tries < 20000; ++tries) {
-      Eigen::VectorXd a(model.num_actuators());
-      for (int i = 0; i < a.size(); ++i) {
-        const auto& act = model.actuators[static_cast<std::size_t>(i)];
-        a[i] = std::uniform_real_distribution<double>(act.min, act.max)(rng);
-      }
+      const Eigen::VectorXd a = random_actuators(model, rng);
       checker.set_configuration(a);
       if (check.collides(a) && checker.in_collision(0.0)) return a;
     }
@@ -138,19 +166,15 @@ std::vector<json> clean_records(Hand& h, double& t_end) {
   std::size_t seq = 0;
   for (const auto& [t, a] : ticks) {
     r.push_back(tick(t, a));
-    if (seq % 4 == 0) {
-      json tips = json::array();
-      for (int f = 0; f < 5; ++f) tips.push_back(f == 4 ? json(nullptr) : json::array({0.01 * f, 0.1, 0.02}));
-      r.push_back({{"k", "sample"}, {"t", t}, {"seq", seq}, {"tips", tips}, {"glove", json::array()}});
-    }
+    if (seq % 4 == 0) r.push_back(sample(t, seq, true));
     ++seq;
   }
   t_end = ticks.back().first;
-  r.push_back({{"k", "intent"}, {"t", 0.5}, {"event", "grasp_start"}, {"mode", "basic"}});
-  r.push_back({{"k", "event"}, {"t", 0.6}, {"what", "overrun"}, {"detail", "tick took 1.2 ms"}});
-  r.push_back({{"k", "feedback"}, {"t", 0.7}, {"forces", json::array()}, {"vibration", {0, 0, 0, 0, 0}}});
-  r.push_back({{"k", "some_future_kind"}, {"t", 0.8}, {"whatever", {1, 2, 3}}});
-  r.push_back({{"k", "summary"}, {"ticks", ticks.size()}});
+  r.push_back(IntentRecord{0.5, record_value::kGraspStart, "basic"});
+  r.push_back(EventRecord{0.6, "overrun", "tick took 1.2 ms"});
+  r.push_back(FeedbackRecord{0.7, {}, {0, 0, 0, 0, 0}});
+  r.push_back({{rf::kKind, "some_future_kind"}, {rf::kTime, 0.8}, {"whatever", {1, 2, 3}}});
+  r.push_back(SummaryRecord{{{"ticks", ticks.size()}}});
   return r;
 }
 
@@ -281,14 +305,7 @@ TEST_P(Validate, InjectedLimitViolationIsALimitViolation) {
   std::vector<Eigen::VectorXd> bases;
   for (const auto& mode : h.model.modes) bases.push_back(mode.ready);
   std::mt19937 rng(9);
-  for (int k = 0; k < 200; ++k) {
-    Eigen::VectorXd a(h.model.num_actuators());
-    for (int i = 0; i < a.size(); ++i) {
-      const auto& act = h.model.actuators[static_cast<std::size_t>(i)];
-      a[i] = std::uniform_real_distribution<double>(act.min, act.max)(rng);
-    }
-    bases.push_back(a);
-  }
+  for (int k = 0; k < 200; ++k) bases.push_back(random_actuators(h.model, rng));
   int chosen = -1;
   Eigen::VectorXd bad, base;
   for (std::size_t b = 0; b < bases.size() && chosen < 0; ++b) {
@@ -395,14 +412,24 @@ TEST_P(Validate, SolvedPlansAreRecheckedAlongTheirWaypoints) {
   const auto dir = test::temp_dir("validate_plan");
   const auto pts = clean_path(h);
   auto plan = [&](double t, const std::vector<Eigen::VectorXd>& wps) {
-    json w = json::array(), ts = json::array();
-    for (std::size_t k = 0; k < wps.size(); ++k) w.push_back(to_json(wps[k])), ts.push_back(0.5 * static_cast<double>(k));
-    return json{{"k", "plan"}, {"t", t}, {"from_mode", "basic"}, {"to_mode", "pinch"}, {"status", "solved"}, {"reason", ""},
-                {"waypoints", w}, {"times_s", ts}, {"min_clearance_m", 0.002}, {"planning_s", 0.01}};
+    PlanRecord p;
+    p.t = t;
+    p.from_mode = "basic";
+    p.to_mode = "pinch";
+    p.status = record_value::kPlanSolved;
+    for (std::size_t k = 0; k < wps.size(); ++k) p.waypoints.push_back(values(wps[k])), p.times_s.push_back(0.5 * static_cast<double>(k));
+    p.min_clearance_m = 0.002;
+    p.planning_s = 0.01;
+    return json(p);
   };
   std::vector<json> recs{header(h.name, 0.001), tick(0.0, pts[0]), plan(0.0, pts)};
-  recs.push_back({{"k", "plan"}, {"t", 0.1}, {"from_mode", "basic"}, {"to_mode", "wide"}, {"status", "refused"},
-                  {"reason", "goal in collision"}});
+  PlanRecord refused;
+  refused.t = 0.1;
+  refused.from_mode = "basic";
+  refused.to_mode = "wide";
+  refused.status = record_value::kPlanRefused;
+  refused.reason = "goal in collision";
+  recs.push_back(refused);
   const ValidationReport clean = validate_file(write(dir, "plan.log", recs));
   expect_only(clean, {});
   EXPECT_EQ(clean.transitions, 1u);
@@ -436,10 +463,10 @@ TEST_P(Validate, BadInputIsAnErrorNamingLineAndField) {
   expect_error({header("no_such_hand", 0.001), tick(0.0, a)}, ":1: header.hand: unknown hand 'no_such_hand'");
   expect_error({header(h.name, 0.001), tick(0.0, a), tick(0.001, a.head(a.size() - 1))}, ":3: tick.a: expected");
   json t = tick(0.0, a);
-  t["a"][0] = "x";
+  t[rf::kActuators][0] = "x";
   expect_error({header(h.name, 0.001), t}, ":2: tick.a[0]: expected a number");
   json hd = header(h.name, 0.001);
-  hd["format"] = "something-else/2";
+  hd[rf::kFormat] = "something-else/2";
   expect_error({hd}, ":1: header.format");
   // A file that is not a session log at all.
   std::ofstream(dir / "notes.txt") << "just some notes\n";
@@ -455,11 +482,7 @@ TEST(IndependentCheck, AgreesWithTheProjectCheckerAwayFromTheBoundary) {
     std::mt19937 rng(3);
     int collide = 0, disagree = 0, margin_disagree = 0, n = 600;
     for (int k = 0; k < n; ++k) {
-      Eigen::VectorXd a(h.model.num_actuators());
-      for (int i = 0; i < a.size(); ++i) {
-        const auto& act = h.model.actuators[static_cast<std::size_t>(i)];
-        a[i] = std::uniform_real_distribution<double>(act.min, act.max)(rng);
-      }
+      const Eigen::VectorXd a = random_actuators(h.model, rng);
       const IndependentResult r = h.check.check(a);
       h.checker.set_configuration(a);
       const CollisionQuery q = h.checker.query(0.001);
@@ -482,18 +505,20 @@ TEST(Holds, HoldOverlappingATransitionIsReplayedInBullet) {
   const HandModel m = test::bundled("robotiq_3f");
   const SimObject can = make_cylinder("can", 0.033, 0.12, 0.3);
   const HoldCase c = make_hold_case(m, "medium_wrap", can);
-  auto pose = [](const Pose& X) {
-    json R = json::array();
-    for (int i = 0; i < 9; ++i) R.push_back(X.R(i / 3, i % 3));
-    return json{{"p", {X.p.x(), X.p.y(), X.p.z()}}, {"R", R}};
-  };
   auto session = [&](const Pose& X_BO) {
-    json obj = {{"name", "can"}, {"shape", "cylinder"}, {"radius", 0.033}, {"length", 0.12}, {"mass", 0.3}, {"X_BO", pose(X_BO)}};
-    std::vector<json> recs{header("robotiq_3f", 0.001, json::array({obj}))};
-    recs.push_back({{"k", "hold"}, {"t", 0.0}, {"object", "can"}, {"grasp", "medium_wrap"}, {"active", true}, {"a", to_json(c.a_close)}});
+    SessionObject obj;
+    obj.name = "can";
+    obj.shape = record_value::kShapeCylinder;
+    obj.radius = 0.033;
+    obj.length = 0.12;
+    obj.mass = 0.3;
+    obj.X_BO.p = {X_BO.p.x(), X_BO.p.y(), X_BO.p.z()};
+    for (int i = 0; i < 9; ++i) obj.X_BO.R[static_cast<std::size_t>(i)] = X_BO.R(i / 3, i % 3);
+    std::vector<json> recs{header("robotiq_3f", 0.001, {obj})};
+    recs.push_back(hold(0.0, true, c.a_close));
     // A "transition" of 0.3 s during the hold in which the command stays at the grasp.
     for (int k = 0; k <= 500; ++k) recs.push_back(tick(k * 1e-3, c.a_close, "basic", k >= 100 && k < 400 ? "transition" : "tracking"));
-    recs.push_back({{"k", "hold"}, {"t", 0.5}, {"object", "can"}, {"grasp", "medium_wrap"}, {"active", false}, {"a", to_json(c.a_close)}});
+    recs.push_back(hold(0.5, false, c.a_close));
     return recs;
   };
   const auto dir = test::temp_dir("validate_hold");
@@ -515,7 +540,7 @@ TEST(Holds, HoldOverlappingATransitionIsReplayedInBullet) {
   // A hold with no transition during it is not replayed.
   auto recs = session(c.X_HO);
   for (auto& r : recs)
-    if (r["k"] == "tick") r["state"] = "tracking";
+    if (r[rf::kKind] == record_kind::kTick) r[rf::kState] = "tracking";
   EXPECT_EQ(validate_file(write(dir, "no_transition.log", recs)).holds_checked, 0u);
 }
 
@@ -592,9 +617,7 @@ TEST_P(Performance, SixtySecondSessionValidatesQuickly) {
   std::size_t seq = 0;
   for (const auto& [tt, a] : ticks) {
     recs.push_back(tick(tt, a));
-    json tips = json::array();
-    for (int f = 0; f < 5; ++f) tips.push_back({0.01 * f, 0.1, 0.02});
-    recs.push_back({{"k", "sample"}, {"t", tt}, {"seq", seq++}, {"tips", tips}, {"glove", json::array()}});
+    recs.push_back(sample(tt, seq++, false));
   }
   const auto dir = test::temp_dir("validate_perf");
   const auto w0 = std::chrono::steady_clock::now();
