@@ -114,7 +114,7 @@ telegrasp_module(runtime
 telegrasp_module(analysis
   SOURCES analysis/validate.cpp analysis/validation_input.cpp analysis/actuator_limits.cpp analysis/collision_recheck.cpp
           analysis/command_check.cpp analysis/transition_check.cpp analysis/hold_replay.cpp analysis/problems.cpp
-          analysis/validation_report.cpp analysis/report.cpp
+          analysis/validation_report.cpp analysis/report.cpp analysis/svg_plot.cpp
   PUBLIC telegrasp::model telegrasp::session nlohmann_json::nlohmann_json
   PRIVATE telegrasp::collision telegrasp::sim)
 
