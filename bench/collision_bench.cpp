@@ -1,6 +1,7 @@
-// Collision benchmarks: discrete self-check, minimum distance with closest pair, and the continuous
-// step check between consecutive commands, at seeded random collision-free configurations (and
-// steps of a typical 1 kHz command size). Per-call latency counters: p50_ns, p99_ns, max_ns.
+// Collision benchmarks: discrete self-check, minimum distance with closest pair, per-link clearances,
+// and the continuous step check between consecutive commands, at seeded random collision-free
+// configurations (and steps of a typical 1 kHz command size). Per-call latency counters: p50_ns,
+// p99_ns, max_ns.
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include "telegrasp/collision/collision_checker.hpp"
 #include "latency.hpp"
 #include "telegrasp/model/loader.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 
 namespace telegrasp {
 namespace {
@@ -30,11 +32,8 @@ Scene& scene(const std::string& name) {
     s->acm = compute_allowed_collisions(s->model);
     s->cc = std::make_unique<CollisionChecker>(s->model, s->acm);
     std::mt19937 rng(3);
-    Eigen::VectorXd a(s->model.num_actuators());
     while (s->free_configs.size() < 512) {
-      for (int i = 0; i < a.size(); ++i)
-        a[i] = std::uniform_real_distribution<double>(s->model.actuators[static_cast<size_t>(i)].min,
-                                                      s->model.actuators[static_cast<size_t>(i)].max)(rng);
+      const Eigen::VectorXd a = random_actuators(s->model, rng);
       if (s->cc->valid(a, 0.0)) s->free_configs.push_back(a);
     }
   }
@@ -58,6 +57,18 @@ void BM_MinimumDistance(benchmark::State& state, const std::string& name) {
   timed(state, lat, [&] {
     s.cc->set_configuration(s.free_configs[k++ & 511]);
     benchmark::DoNotOptimize(s.cc->query(0.001).min_distance_m);
+  });
+}
+
+void BM_LinkClearances(benchmark::State& state, const std::string& name) {
+  Scene& s = scene(name);
+  size_t k = 0;
+  Latency lat;
+  std::vector<LinkClearance> out;
+  timed(state, lat, [&] {
+    s.cc->set_configuration(s.free_configs[k++ & 511]);
+    s.cc->link_clearances(out);
+    benchmark::DoNotOptimize(out.data());
   });
 }
 
@@ -86,6 +97,8 @@ BENCHMARK_CAPTURE(BM_DiscreteSelfCheck, robotiq, std::string("robotiq_3f"));
 BENCHMARK_CAPTURE(BM_DiscreteSelfCheck, svh, std::string("schunk_svh"));
 BENCHMARK_CAPTURE(BM_MinimumDistance, robotiq, std::string("robotiq_3f"));
 BENCHMARK_CAPTURE(BM_MinimumDistance, svh, std::string("schunk_svh"));
+BENCHMARK_CAPTURE(BM_LinkClearances, robotiq, std::string("robotiq_3f"));
+BENCHMARK_CAPTURE(BM_LinkClearances, svh, std::string("schunk_svh"));
 BENCHMARK_CAPTURE(BM_StepCheck, robotiq, std::string("robotiq_3f"));
 BENCHMARK_CAPTURE(BM_StepCheck, svh, std::string("schunk_svh"));
 

@@ -61,7 +61,8 @@ telegrasp_module(mapping
 
 # ---- collision: FCL checks, allowed-collision matrix, continuous step check, the independent check ----
 telegrasp_module(collision
-  SOURCES collision/collision_checker.cpp collision/independent_check.cpp
+  SOURCES collision/allowed_collisions.cpp collision/narrow_phase.cpp collision/fcl_geometry.cpp
+          collision/collision_checker.cpp collision/independent_check.cpp
   PUBLIC telegrasp::kinematics
   PRIVATE telegrasp::dep_fcl)
 

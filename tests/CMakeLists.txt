@@ -4,7 +4,8 @@ include(GoogleTest)
 # Test support: a small xacro subset expander (to read the upstream reference descriptions) and paths.
 add_library(telegrasp_test_support STATIC support/mini_xacro.cpp support/test_paths.cpp support/reference_models.cpp
             support/reference_collision.cpp support/independent_check.cpp support/cli_run.cpp)
-target_include_directories(telegrasp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(telegrasp_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           PRIVATE ${PROJECT_SOURCE_DIR}/src/collision)  # the FCL geometry factory
 target_link_libraries(telegrasp_test_support PUBLIC telegrasp::mapping telegrasp::planning tinyxml2::tinyxml2
                                               urdfdom::urdfdom_model PRIVATE telegrasp::dep_fcl telegrasp::warnings)
 target_compile_definitions(telegrasp_test_support PUBLIC
@@ -44,6 +45,7 @@ target_link_libraries(teleop_no_alloc_test PRIVATE telegrasp_alloc_counter)
 telegrasp_test(collision_conservative_test collision/conservative_test.cpp)
 telegrasp_test(collision_checker_test collision/collision_checker_test.cpp)
 target_link_libraries(collision_checker_test PRIVATE telegrasp::dep_fcl)
+target_include_directories(collision_checker_test PRIVATE ${PROJECT_SOURCE_DIR}/src/collision)
 telegrasp_test(planner_test planning/planner_test.cpp)
 telegrasp_test(supervisor_test planning/supervisor_test.cpp)
 telegrasp_test(async_supervisor_test planning/async_supervisor_test.cpp)

@@ -1,68 +1,23 @@
+// The collision checker (contract in collision_checker.hpp): bodies and pairs, culling by lower bounds,
+// the exact narrow phase (narrow_phase.hpp for boxes, capsules and spheres; FCL for cylinders and
+// meshes), the queries and the conservative-advancement step check.
 #include "telegrasp/collision/collision_checker.hpp"
 
-#include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/capsule.h>
-#include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <map>
-#include <random>
-#include <set>
-#include <stdexcept>
+#include <tuple>
+
+#include "fcl_geometry.hpp"
 
 namespace telegrasp {
 
-// ------------------------------------------------------------------------------ allowed collisions
-bool AllowedCollisions::allowed(int a, int b) const {
-  if (a > b) std::swap(a, b);
-  for (const Entry& e : entries)
-    if (e.link_a == a && e.link_b == b) return true;
-  return false;
-}
-
-const char* AllowedCollisions::to_string(Reason r) {
-  switch (r) {
-    case Reason::kAdjacent: return "adjacent";
-    case Reason::kDefault: return "default";
-    case Reason::kAlways: return "always";
-  }
-  return "?";
-}
-
 namespace {
 
-using fcl::CollisionGeometryd;
 using fcl::CollisionObjectd;
-
-std::shared_ptr<CollisionGeometryd> make_geometry(const CollisionShape& s) {
-  using K = CollisionShape::Kind;
-  switch (s.kind) {
-    case K::kBox: return std::make_shared<fcl::Boxd>(s.box_size.x(), s.box_size.y(), s.box_size.z());
-    case K::kSphere: return std::make_shared<fcl::Sphered>(s.radius);
-    case K::kCylinder: return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
-    case K::kCapsule: return std::make_shared<fcl::Capsuled>(s.radius, s.length);
-    case K::kMesh: {
-      if (s.vertices_S.empty() || s.triangles.empty())
-        throw ModelError("collision mesh " + s.mesh_uri + ": no vertices loaded (load the model with meshes)");
-      auto m = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      m->beginModel(static_cast<int>(s.triangles.size()), static_cast<int>(s.vertices_S.size()));
-      std::vector<Eigen::Vector3d> v(s.vertices_S.begin(), s.vertices_S.end());
-      std::vector<fcl::Triangle> t;
-      for (const auto& tri : s.triangles) t.emplace_back(tri[0], tri[1], tri[2]);
-      m->addSubModel(v, t);
-      m->endModel();
-      return m;
-    }
-  }
-  throw ModelError("unknown collision shape kind");
-}
 
 // Bounding sphere of a shape about its own frame origin.
 double shape_radius(const CollisionShape& s) {
@@ -81,99 +36,7 @@ double shape_radius(const CollisionShape& s) {
   return 0;
 }
 
-// Distance between segments p0 + s·u and q0 + t·v, s, t ∈ [−1, 1] (Ericson, Real-Time Collision Detection 5.1.9).
-double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& u, const Eigen::Vector3d& q, const Eigen::Vector3d& v) {
-  // Parametrise as P(s) = p − u + s·2u, s ∈ [0, 1].
-  const Eigen::Vector3d p1 = p - u, d1 = 2 * u, q1 = q - v, d2 = 2 * v, r = p1 - q1;
-  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
-  double s = 0, t = 0;
-  if (a <= 1e-18 && e <= 1e-18) return r.norm();
-  if (a <= 1e-18) {
-    t = std::clamp(f / e, 0.0, 1.0);
-  } else {
-    const double c = d1.dot(r);
-    if (e <= 1e-18) {
-      s = std::clamp(-c / a, 0.0, 1.0);
-    } else {
-      const double b = d1.dot(d2), denom = a * e - b * b;
-      s = denom > 1e-18 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
-      t = (b * s + f) / e;
-      if (t < 0) {
-        t = 0;
-        s = std::clamp(-c / a, 0.0, 1.0);
-      } else if (t > 1) {
-        t = 1;
-        s = std::clamp((b - c) / a, 0.0, 1.0);
-      }
-    }
-  }
-  return ((p1 + s * d1) - (q1 + t * d2)).norm();
-}
-
-// Distance from point p to an oriented box (centre c, axes R columns, half extents h); 0 inside.
-double point_box_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Matrix3d& R, const Eigen::Vector3d& h) {
-  const Eigen::Vector3d q = R.transpose() * (p - c);
-  return (q.cwiseAbs() - h).cwiseMax(0.0).norm();
-}
-
-// Exact distance between two separated oriented boxes: the closest points of two disjoint convex
-// polyhedra lie on a vertex–face, edge–edge (or lower-dimensional) pair, so the minimum over the 16
-// vertex-to-box distances and the 144 edge–edge segment distances is the distance.
-double box_box_distance(const Eigen::Vector3d& ca, const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha,
-                        const Eigen::Vector3d& cb, const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb) {
-  std::array<Eigen::Vector3d, 8> va, vb;
-  for (int k = 0; k < 8; ++k) {
-    const Eigen::Vector3d s((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0, (k & 4) ? 1.0 : -1.0);
-    va[static_cast<size_t>(k)] = ca + Ra * s.cwiseProduct(ha);
-    vb[static_cast<size_t>(k)] = cb + Rb * s.cwiseProduct(hb);
-  }
-  double d = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < 8; ++k) {
-    d = std::min(d, point_box_distance(va[static_cast<size_t>(k)], cb, Rb, hb));
-    d = std::min(d, point_box_distance(vb[static_cast<size_t>(k)], ca, Ra, ha));
-  }
-  // Edges: vertex pairs differing in one bit; as (midpoint, half vector) for segment_distance.
-  auto edges = [](const std::array<Eigen::Vector3d, 8>& v, std::array<std::pair<Eigen::Vector3d, Eigen::Vector3d>, 12>& e) {
-    int n = 0;
-    for (int k = 0; k < 8; ++k)
-      for (int bit : {1, 2, 4})
-        if (!(k & bit)) {
-          const Eigen::Vector3d& a = v[static_cast<size_t>(k)];
-          const Eigen::Vector3d& b = v[static_cast<size_t>(k | bit)];
-          e[static_cast<size_t>(n++)] = {0.5 * (a + b), 0.5 * (b - a)};
-        }
-  };
-  std::array<std::pair<Eigen::Vector3d, Eigen::Vector3d>, 12> ea, eb;
-  edges(va, ea);
-  edges(vb, eb);
-  for (const auto& x : ea)
-    for (const auto& y : eb) d = std::min(d, segment_distance(x.first, x.second, y.first, y.second));
-  return d;
-}
-
-// Distance from the segment c ± u to an oriented box: the point–box distance is convex along the
-// segment, so a ternary search converges to its minimum (to ~1e-12 of the segment length).
-double segment_box_distance(const Eigen::Vector3d& c, const Eigen::Vector3d& u, const Eigen::Vector3d& cb,
-                            const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb) {
-  double lo = -1.0, hi = 1.0;
-  for (int it = 0; it < 80; ++it) {
-    const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
-    if (point_box_distance(c + m1 * u, cb, Rb, hb) < point_box_distance(c + m2 * u, cb, Rb, hb)) hi = m2;
-    else lo = m1;
-  }
-  return point_box_distance(c + 0.5 * (lo + hi) * u, cb, Rb, hb);
-}
-
-fcl::Transform3d to_fcl(const Pose& X) {
-  fcl::Transform3d T = fcl::Transform3d::Identity();
-  T.linear() = X.R;
-  T.translation() = X.p;
-  return T;
-}
-
-}  // namespace
-
-namespace {
+// The oriented bounding box (and, for capsules and spheres, the segment and radius) of a body.
 template <class B>
 void set_obb(B& b, const CollisionShape& s) {
   using K = CollisionShape::Kind;
@@ -233,7 +96,6 @@ struct CollisionChecker::Impl {
   explicit Impl(const HandModel& m) : model(m), data(m) {}
 
   const HandModel& model;
-  const AllowedCollisions* acm = nullptr;
   AllowedCollisions acm_copy;
   KinematicsData data;
   std::vector<Body> bodies;
@@ -252,7 +114,7 @@ struct CollisionChecker::Impl {
   Eigen::VectorXd link_step, link_piece;    // links, per step
   std::vector<double> group_piece;
   std::vector<int> q_actuator; // nq
-  std::vector<int> witness;  // last separating axis per box pair
+  std::vector<unsigned char> hint;  // per pair: the separating axis to try first (speed only; see lower_bound)
   fcl::DistanceRequestd dreq;
   fcl::DistanceResultd dres;
 
@@ -290,7 +152,7 @@ struct CollisionChecker::Impl {
     }
     group_bound.assign(groups.size(), 0.0);
     group_piece.assign(groups.size(), 0.0);
-    witness.assign(pairs.size(), 0);
+    hint.assign(pairs.size(), 0);
   }
 
   void pose_bodies() {
@@ -325,61 +187,52 @@ struct CollisionChecker::Impl {
     return (ca - cb).norm() - ra - rb;
   }
 
-  // Lower bound on the distance of a shape pair: bounding spheres; two capsules their exact segment
-  // distance less the radii; otherwise the largest gap along the 15 separating axes of the shapes'
-  // oriented bounding boxes (a projection gap of enclosing boxes never exceeds the distance). Returns as soon as the
-  // bound exceeds `enough`; the pair's last separating axis is tried first (temporal coherence).
-  double box_gap(const Body& A, const Body& B, const Eigen::Vector3d& t, int axis) const {
-    const Eigen::Vector3d& a = A.half;
-    const Eigen::Vector3d& b = B.half;
-    Eigen::Vector3d L;
-    if (axis < 3) {
-      L = A.R_BS.col(axis);
-    } else if (axis < 6) {
-      L = B.R_BS.col(axis - 3);
-    } else {
-      L = A.R_BS.col((axis - 6) / 3).cross(B.R_BS.col((axis - 6) % 3));
-      const double n = L.norm();
-      if (n < 1e-9) return -1e9;
-      L /= n;
-    }
-    const double ra = a.x() * std::abs(L.dot(A.R_BS.col(0))) + a.y() * std::abs(L.dot(A.R_BS.col(1))) +
-                      a.z() * std::abs(L.dot(A.R_BS.col(2)));
-    const double rb = b.x() * std::abs(L.dot(B.R_BS.col(0))) + b.y() * std::abs(L.dot(B.R_BS.col(1))) +
-                      b.z() * std::abs(L.dot(B.R_BS.col(2)));
-    return std::abs(L.dot(t)) - ra - rb;
-  }
+  // Lower bound on the distance of a shape pair, B: the larger of the bounding-sphere gap and — for two
+  // capsules — their exact segment distance less the radii, or — for two shapes with oriented bounding
+  // boxes — the largest separating-axis gap of those boxes (box_separation; a projection gap of
+  // enclosing boxes never exceeds the distance). Meshes: the sphere gap only.
+  //
+  // Returns B when B <= enough, else +infinity ("beyond enough"). So the value is a function of the
+  // configuration and `enough` only: callers compare it with `enough` or use it when it is within.
+  // hint[k] (the axis with the largest gap when pair k was last bounded) is tried first: it only
+  // decides how soon an axis beyond `enough` is found; when none is, every axis is evaluated and B is
+  // their maximum, whatever the order.
   double lower_bound(const Pair& p, double enough = std::numeric_limits<double>::infinity()) {
+    constexpr double kBeyond = std::numeric_limits<double>::infinity();
     const Body& A = bodies[static_cast<size_t>(p.i)];
     const Body& B = bodies[static_cast<size_t>(p.j)];
     const Eigen::Vector3d t = B.c_B - A.c_B;
     const double lb = t.norm() - A.radius - B.radius;
-    if (lb > enough || !A.is_box || !B.is_box) return lb;
-    if (A.is_capsule && B.is_capsule)  // exact: segment distance minus the radii
-      return std::max(lb, segment_distance(A.c_B, A.cap_half * A.R_BS.col(2), B.c_B, B.cap_half * B.R_BS.col(2)) -
-                              A.cap_r - B.cap_r);
-    const size_t k = static_cast<size_t>(&p - pairs.data());
-    int& cached = witness[k];
-    double gap = box_gap(A, B, t, cached);
-    if (gap > enough) return std::max(lb, gap);
-    for (int axis = 0; axis < 15; ++axis) {
-      if (axis == cached) continue;
-      const double g = box_gap(A, B, t, axis);
+    if (lb > enough) return kBeyond;
+    if (!A.is_box || !B.is_box) return lb;
+    if (A.is_capsule && B.is_capsule) {  // exact: segment distance minus the radii
+      const double d = std::max(lb, segment_distance(A.c_B, A.cap_half * A.R_BS.col(2), B.c_B, B.cap_half * B.R_BS.col(2)) -
+                                        A.cap_r - B.cap_r);
+      return d > enough ? kBeyond : d;
+    }
+    unsigned char& first = hint[static_cast<size_t>(&p - pairs.data())];
+    double gap = box_axis_gap(A.R_BS, A.half, B.R_BS, B.half, t, first);
+    if (gap > enough) return kBeyond;
+    int best = first;
+    for (int axis = 0; axis < kBoxAxes; ++axis) {
+      if (axis == first) continue;
+      const double g = box_axis_gap(A.R_BS, A.half, B.R_BS, B.half, t, axis);
       if (g > gap) {
-        gap = g;
-        cached = axis;
-        if (gap > enough) break;
+        gap = g, best = axis;
+        if (gap > enough) {
+          first = static_cast<unsigned char>(axis);
+          return kBeyond;
+        }
       }
     }
+    first = static_cast<unsigned char>(best);  // the largest gap: the likeliest to separate next time
     return std::max(lb, gap);
   }
 
-  // The narrow phase. Boxes, capsules and spheres are decided exactly here: FCL 0.7's default
-  // (libccd GJK) box–box distance can come out millimetres too large near contact (upstream
-  // fcl#508; seen on the Robotiq's boxes), which would let a step check pass a pair that is within
-  // the margin. Box–box: SAT decides overlap exactly, otherwise vertex–face and edge–edge distances;
-  // capsule/sphere–box: a convex 1-D minimisation of the point–box distance; capsule–capsule and
-  // spheres: segment distances. Cylinders and meshes go to FCL.
+  // The narrow phase: the exact distance of a pair (0 when touching or interpenetrating). Boxes,
+  // capsules and spheres by narrow_phase.hpp (box–box: the separating-axis test decides overlap, else
+  // vertex–face and edge–edge distances; capsule/sphere–box: the segment–box distance less the radius;
+  // capsules and spheres: segment distances); cylinders and meshes by FCL's distance.
   double exact(const Pair& p) {
     const Body& A = bodies[static_cast<size_t>(p.i)];
     const Body& B = bodies[static_cast<size_t>(p.j)];
@@ -388,10 +241,7 @@ struct CollisionChecker::Impl {
     if (a_seg && b_seg)
       return std::max(0.0, segment_distance(A.c_B, A.cap_half * A.R_BS.col(2), B.c_B, B.cap_half * B.R_BS.col(2)) - A.cap_r - B.cap_r);
     if (a_box && b_box) {
-      const Eigen::Vector3d t = B.c_B - A.c_B;
-      double gap = -1e9;
-      for (int axis = 0; axis < 15; ++axis) gap = std::max(gap, box_gap(A, B, t, axis));
-      if (gap <= 0.0) return 0.0;  // no separating axis: the boxes intersect
+      if (box_separation(A.R_BS, A.half, B.R_BS, B.half, B.c_B - A.c_B) <= 0.0) return 0.0;  // no separating axis: they intersect
       return box_box_distance(A.c_B, A.R_BS, A.half, B.c_B, B.R_BS, B.half);
     }
     if ((a_seg && b_box) || (a_box && b_seg)) {
@@ -399,15 +249,17 @@ struct CollisionChecker::Impl {
       const Body& X = a_seg ? B : A;
       return std::max(0.0, segment_box_distance(S.c_B, S.cap_half * S.R_BS.col(2), X.c_B, X.R_BS, X.half) - S.cap_r);
     }
-    for (const Body* b : {&A, &B}) {
-      fcl::Transform3d T = fcl::Transform3d::Identity();
-      T.linear() = b->R_BS;
-      T.translation() = b->c_B;
-      b->obj->setTransform(T);
-    }
+    for (const Body* b : {&A, &B}) b->obj->setTransform(to_fcl(Pose{b->R_BS, b->c_B}));
     dres.clear();
     const double d = fcl::distance(A.obj.get(), B.obj.get(), dreq, dres);
     return std::isfinite(d) ? std::max(d, 0.0) : 0.0;  // FCL: −1 when overlapping (GJK path) → contact
+  }
+
+  // The group (tested link or object pair) of report indices a < b, or −1.
+  int find_group(int a, int b) const {
+    for (size_t g = 0; g < groups.size(); ++g)
+      if (groups[g].la == a && groups[g].lb == b) return static_cast<int>(g);
+    return -1;
   }
 
   // Slope bound of coupling c over [lo, hi]: the pieces overlapping the open interval (a piece that only
@@ -474,7 +326,7 @@ CollisionChecker::CollisionChecker(const HandModel& model, const AllowedCollisio
     b.link = s.link;
     b.X_LS = s.X_LS;
     b.radius = shape_radius(s) * (1.0 + 1e-9) + 1e-9;
-    b.obj = std::make_unique<CollisionObjectd>(make_geometry(s));
+    b.obj = std::make_unique<CollisionObjectd>(make_fcl_geometry(s, "collision shape on link " + model.links[static_cast<size_t>(s.link)].name));
     set_obb(b, s);
     I.bodies.push_back(std::move(b));
     link_radius[static_cast<size_t>(s.link)] =
@@ -528,7 +380,7 @@ int CollisionChecker::add_object(const std::string& name, const CollisionShape& 
   b.object = static_cast<int>(I.objects.size());
   b.X_LS = X_BO;
   b.radius = shape_radius(shape) * (1.0 + 1e-9) + 1e-9;
-  b.obj = std::make_unique<CollisionObjectd>(make_geometry(shape));
+  b.obj = std::make_unique<CollisionObjectd>(make_fcl_geometry(shape, "object " + name));
   b.obj->setTransform(to_fcl(X_BO));
   b.c_B = X_BO.p;
   b.R_BS = X_BO.R;
@@ -635,6 +487,47 @@ CollisionQuery CollisionChecker::query(double margin) {
   return q;
 }
 
+double CollisionChecker::pair_distance(int body_a, int body_b) {
+  Impl& I = *impl_;
+  if (body_a > body_b) std::swap(body_a, body_b);
+  const int gi = I.find_group(body_a, body_b);
+  if (gi < 0) return std::numeric_limits<double>::infinity();
+  const Impl::LinkGroup& g = I.groups[static_cast<size_t>(gi)];
+  double d = std::numeric_limits<double>::infinity();
+  for (int k = g.first; k < g.first + g.count; ++k) {
+    const Impl::Pair& p = I.pairs[static_cast<size_t>(k)];
+    if (I.lower_bound(p, d) >= d) continue;  // cannot be closer than the pair's closest so far
+    d = std::min(d, I.exact(p));
+  }
+  return d;
+}
+
+void CollisionChecker::link_clearances(std::vector<LinkClearance>& out) {
+  Impl& I = *impl_;
+  out.assign(model_->links.size(), LinkClearance{std::numeric_limits<double>::infinity(), -1, -1});
+  // What a pair must beat to lower one of its links' clearances (objects have none of their own).
+  auto need = [&](int la, int lb) {
+    const double a = la >= 0 ? out[static_cast<size_t>(la)].min_distance_m : -1.0;
+    return std::max(a, out[static_cast<size_t>(lb)].min_distance_m);
+  };
+  auto update = [&](int l, double d, int la, int lb) {
+    if (l < 0) return;
+    LinkClearance& c = out[static_cast<size_t>(l)];
+    if (d < c.min_distance_m) c = LinkClearance{d, la, lb};
+  };
+  for (const Impl::LinkGroup& g : I.groups) {
+    if (I.group_lower_bound(g) >= need(g.la, g.lb)) continue;
+    for (int k = g.first; k < g.first + g.count; ++k) {
+      const Impl::Pair& p = I.pairs[static_cast<size_t>(k)];
+      const double enough = need(p.la, p.lb);
+      if (I.lower_bound(p, enough) >= enough) continue;
+      const double d = I.exact(p);
+      update(p.la, d, p.la, p.lb);
+      update(p.lb, d, p.la, p.lb);
+    }
+  }
+}
+
 void CollisionChecker::colliding_pairs(std::vector<std::pair<int, int>>& out, double margin) {
   Impl& I = *impl_;
   out.clear();
@@ -704,7 +597,10 @@ StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& 
       if (glb > need) continue;
       for (int k = g.first; k < g.first + g.count; ++k) {
         const Impl::Pair& p = I.pairs[static_cast<size_t>(k)];
-        double d = I.lower_bound(p, margin + (advance <= piece ? bp : b) * advance);
+        // Farther than `need` (lower_bound's +infinity) the pair cannot shorten the advance.
+        const double need_pair = margin + (advance <= piece ? bp : b) * advance;
+        double d = I.lower_bound(p, need_pair);
+        if (d > need_pair) continue;
         if (d <= margin) {
           // The bound cannot exclude a contact within the margin: the exact distance decides.
           d = I.exact(p);
@@ -737,89 +633,6 @@ StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& 
   }
   out.reached = s;
   return out;
-}
-
-double box_distance(const Pose& X_A, const Eigen::Vector3d& size_A, const Pose& X_B, const Eigen::Vector3d& size_B) {
-  const Eigen::Vector3d ha = 0.5 * size_A, hb = 0.5 * size_B;
-  // Separating-axis test for overlap (exact for boxes).
-  const Eigen::Vector3d t = X_B.p - X_A.p;
-  double gap = -1e9;
-  auto test = [&](Eigen::Vector3d L) {
-    const double n = L.norm();
-    if (n < 1e-9) return;
-    L /= n;
-    const double ra = ha.x() * std::abs(L.dot(X_A.R.col(0))) + ha.y() * std::abs(L.dot(X_A.R.col(1))) + ha.z() * std::abs(L.dot(X_A.R.col(2)));
-    const double rb = hb.x() * std::abs(L.dot(X_B.R.col(0))) + hb.y() * std::abs(L.dot(X_B.R.col(1))) + hb.z() * std::abs(L.dot(X_B.R.col(2)));
-    gap = std::max(gap, std::abs(L.dot(t)) - ra - rb);
-  };
-  for (int i = 0; i < 3; ++i) test(X_A.R.col(i)), test(X_B.R.col(i));
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) test(X_A.R.col(i).cross(X_B.R.col(j)));
-  if (gap <= 0.0) return 0.0;
-  return box_box_distance(X_A.p, X_A.R, ha, X_B.p, X_B.R, hb);
-}
-
-// ------------------------------------------------------------------------------ the ACM by sampling
-AllowedCollisions compute_allowed_collisions(const HandModel& model, const AllowedCollisionOptions& options) {
-  AllowedCollisions acm;
-  const int nl = static_cast<int>(model.links.size());
-  // Rigid groups: links joined through fixed joints.
-  std::vector<int> group(static_cast<size_t>(nl));
-  for (int l = 0; l < nl; ++l) {
-    int g = l;
-    while (g > 0) {
-      const Joint& j = model.joints[static_cast<size_t>(model.links[static_cast<size_t>(g)].parent_joint)];
-      if (j.movable()) break;
-      g = j.parent_link;
-    }
-    group[static_cast<size_t>(l)] = g;
-  }
-  auto parent_group = [&](int g) {
-    if (g == 0) return -1;
-    const Joint& j = model.joints[static_cast<size_t>(model.links[static_cast<size_t>(g)].parent_joint)];
-    return group[static_cast<size_t>(j.parent_link)];
-  };
-  std::set<std::pair<int, int>> done;
-  auto add = [&](int a, int b, AllowedCollisions::Reason r) {
-    if (a > b) std::swap(a, b);
-    if (a == b || done.count({a, b})) return;
-    done.insert({a, b});
-    acm.entries.push_back({a, b, r});
-  };
-  for (int a = 0; a < nl; ++a)
-    for (int b = a + 1; b < nl; ++b) {
-      const int ga = group[static_cast<size_t>(a)], gb = group[static_cast<size_t>(b)];
-      if (ga == gb || parent_group(ga) == gb || parent_group(gb) == ga) add(a, b, AllowedCollisions::Reason::kAdjacent);
-    }
-  // Which link pairs have shapes at all.
-  std::vector<char> has_shape(static_cast<size_t>(nl), 0);
-  for (const auto& s : model.collision) has_shape[static_cast<size_t>(s.link)] = 1;
-  CollisionChecker cc(model, acm);
-  std::vector<std::pair<int, int>> pairs;
-  auto contacts = [&](const Eigen::VectorXd& a, std::map<std::pair<int, int>, int>& count) {
-    cc.set_configuration(a);
-    cc.colliding_pairs(pairs, 0.0);
-    for (const auto& pr : pairs) ++count[pr];
-  };
-  std::map<std::pair<int, int>, int> at_home, sampled;
-  cc.set_configuration(model.home_actuators());
-  cc.colliding_pairs(pairs, options.default_margin_m);
-  for (const auto& pr : pairs) ++at_home[pr];
-  for (const auto& [pr, c] : at_home) add(pr.first, pr.second, AllowedCollisions::Reason::kDefault);
-  std::mt19937_64 rng(options.seed);
-  Eigen::VectorXd a(model.num_actuators());
-  for (int n = 0; n < options.samples; ++n) {
-    for (int i = 0; i < a.size(); ++i)
-      a[i] = std::uniform_real_distribution<double>(model.actuators[static_cast<size_t>(i)].min,
-                                                    model.actuators[static_cast<size_t>(i)].max)(rng);
-    contacts(a, sampled);
-  }
-  for (const auto& [pr, c] : sampled)
-    if (c >= options.always_fraction * options.samples) add(pr.first, pr.second, AllowedCollisions::Reason::kAlways);
-  std::sort(acm.entries.begin(), acm.entries.end(), [](const auto& x, const auto& y) {
-    return std::tie(x.link_a, x.link_b) < std::tie(y.link_a, y.link_b);
-  });
-  return acm;
 }
 
 }  // namespace telegrasp

@@ -1,18 +1,14 @@
 #include "telegrasp/collision/independent_check.hpp"
 
-#include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/capsule.h>
-#include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/sphere.h>
-#include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "fcl_geometry.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 
 namespace telegrasp {
@@ -24,30 +20,6 @@ struct IndependentCollisionCheck::Impl {
 };
 
 namespace {
-
-std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const CollisionShape& s, std::size_t index) {
-  switch (s.kind) {
-    case CollisionShape::Kind::kBox: return std::make_shared<fcl::Boxd>(s.box_size);
-    case CollisionShape::Kind::kSphere: return std::make_shared<fcl::Sphered>(s.radius);
-    case CollisionShape::Kind::kCapsule: return std::make_shared<fcl::Capsuled>(s.radius, s.length);
-    case CollisionShape::Kind::kCylinder: return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
-    case CollisionShape::Kind::kMesh: {
-      if (s.vertices_S.empty() || s.triangles.empty())
-        throw ModelError("collision shape " + std::to_string(index) + " (" + s.mesh_uri +
-                         "): mesh has no loaded vertices (load the hand with meshes)");
-      auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      std::vector<fcl::Triangle> tris;
-      tris.reserve(s.triangles.size());
-      for (const auto& t : s.triangles)
-        tris.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]), static_cast<std::size_t>(t[2]));
-      bvh->beginModel();
-      bvh->addSubModel(s.vertices_S, tris);
-      bvh->endModel();
-      return bvh;
-    }
-  }
-  throw ModelError("collision shape " + std::to_string(index) + ": unknown kind");
-}
 
 // Largest gap between two AABBs along a world axis: a lower bound on the distance of what they enclose.
 double aabb_gap(const fcl::AABBd& a, const fcl::AABBd& b) {
@@ -66,7 +38,7 @@ IndependentCollisionCheck::IndependentCollisionCheck(const HandModel& model, con
     const auto& s = model.collision[k];
     if (s.link < 0 || s.link >= static_cast<int>(model.links.size()))
       throw ModelError("collision shape " + std::to_string(k) + ": link index out of range");
-    impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(make_geometry(s, k)));
+    impl_->objects.push_back(std::make_unique<fcl::CollisionObjectd>(make_fcl_geometry(s, "collision shape " + std::to_string(k))));
   }
   for (std::size_t i = 0; i < model.collision.size(); ++i)
     for (std::size_t j = i + 1; j < model.collision.size(); ++j) {
@@ -107,6 +79,29 @@ bool IndependentCollisionCheck::pair_collides(const Eigen::Ref<const Eigen::Vect
   return false;
 }
 
+double IndependentCollisionCheck::pair_distance(const Eigen::Ref<const Eigen::VectorXd>& a, int link_a, int link_b) {
+  pose(a);
+  Impl& I = *impl_;
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [i, j] : pairs_) {
+    const int la = model_.collision[static_cast<std::size_t>(i)].link;
+    const int lb = model_.collision[static_cast<std::size_t>(j)].link;
+    if (!((la == link_a && lb == link_b) || (la == link_b && lb == link_a))) continue;
+    const auto& oi = *I.objects[static_cast<std::size_t>(i)];
+    const auto& oj = *I.objects[static_cast<std::size_t>(j)];
+    fcl::CollisionRequestd creq;
+    fcl::CollisionResultd cres;
+    if (fcl::collide(&oi, &oj, creq, cres) > 0) return 0.0;
+    fcl::DistanceRequestd dreq;
+    dreq.enable_nearest_points = false;
+    dreq.distance_tolerance = 1e-8;
+    fcl::DistanceResultd dres;
+    const double d = fcl::distance(&oi, &oj, dreq, dres);
+    if (std::isfinite(d)) best = std::min(best, std::max(d, 0.0));
+  }
+  return best;
+}
+
 // Every shape posed at actuators a, with its AABB.
 void IndependentCollisionCheck::pose(const Eigen::Ref<const Eigen::VectorXd>& a) {
   Impl& I = *impl_;
@@ -115,10 +110,7 @@ void IndependentCollisionCheck::pose(const Eigen::Ref<const Eigen::VectorXd>& a)
   for (std::size_t k = 0; k < model_.collision.size(); ++k) {
     const auto& s = model_.collision[k];
     const Pose X = I.data.X_BL[static_cast<std::size_t>(s.link)] * s.X_LS;
-    fcl::Transform3d T = fcl::Transform3d::Identity();
-    T.linear() = X.R;
-    T.translation() = X.p;
-    I.objects[k]->setTransform(T);
+    I.objects[k]->setTransform(to_fcl(X));
     I.objects[k]->computeAABB();
   }
 }

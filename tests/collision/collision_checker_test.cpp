@@ -1,20 +1,22 @@
 // The collision checker against independent re-checks: culling never changes an answer (all pairs
 // through FCL with no culling), the step check is sound against dense sampling and refuses to step
-// through a 2 mm plate that endpoint checks miss, objects and the allowed-collision matrix.
+// through a 2 mm plate that endpoint checks miss, answers do not depend on call history, per-link
+// clearances, objects and the allowed-collision matrix. (The contract every backend shares is
+// conformance_test.cpp.)
 #include <gtest/gtest.h>
 
-#include <fcl/geometry/shape/box.h>
-#include <fcl/geometry/shape/capsule.h>
-#include <fcl/geometry/shape/cylinder.h>
-#include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 
+#include <limits>
+#include <memory>
 #include <random>
 
 #include "telegrasp/collision/collision_checker.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 #include "telegrasp/planning/transition_planner.hpp"
+#include "fcl_geometry.hpp"  // src/collision's private FCL geometry factory
 #include "support/independent_check.hpp"
 #include "support/test_paths.hpp"
 
@@ -24,28 +26,14 @@ namespace {
 // Brute force on a separate path: every non-allowed shape pair, FCL distance, no culling.
 struct BruteForce {
   explicit BruteForce(const HandModel& m, const AllowedCollisions& acm) : model(m), allowed(acm), data(m) {
-    for (const auto& s : m.collision) {
-      std::shared_ptr<fcl::CollisionGeometryd> g;
-      switch (s.kind) {
-        case CollisionShape::Kind::kBox: g = std::make_shared<fcl::Boxd>(s.box_size); break;
-        case CollisionShape::Kind::kSphere: g = std::make_shared<fcl::Sphered>(s.radius); break;
-        case CollisionShape::Kind::kCapsule: g = std::make_shared<fcl::Capsuled>(s.radius, s.length); break;
-        case CollisionShape::Kind::kCylinder: g = std::make_shared<fcl::Cylinderd>(s.radius, s.length); break;
-        case CollisionShape::Kind::kMesh: break;
-      }
-      objects.push_back(std::make_unique<fcl::CollisionObjectd>(g));
-    }
+    for (const auto& s : m.collision) objects.push_back(std::make_unique<fcl::CollisionObjectd>(make_fcl_geometry(s)));
   }
   double min_distance(const Eigen::VectorXd& a) {
     actuators_to_joints(model, a, data);
     forward_kinematics(model, data);
     for (size_t k = 0; k < model.collision.size(); ++k) {
       const auto& s = model.collision[k];
-      const Pose X = data.X_BL[static_cast<size_t>(s.link)] * s.X_LS;
-      fcl::Transform3d T = fcl::Transform3d::Identity();
-      T.linear() = X.R;
-      T.translation() = X.p;
-      objects[k]->setTransform(T);
+      objects[k]->setTransform(to_fcl(data.X_BL[static_cast<size_t>(s.link)] * s.X_LS));
     }
     double best = 1e9;
     for (size_t i = 0; i < objects.size(); ++i)
@@ -87,12 +75,7 @@ struct BruteForce {
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
 };
 
-Eigen::VectorXd random_config(const HandModel& m, std::mt19937_64& rng) {
-  Eigen::VectorXd a(m.num_actuators());
-  for (int i = 0; i < a.size(); ++i)
-    a[i] = std::uniform_real_distribution<double>(m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max)(rng);
-  return a;
-}
+Eigen::VectorXd random_config(const HandModel& m, std::mt19937_64& rng) { return random_actuators(m, rng); }
 
 class CheckerTest : public ::testing::TestWithParam<std::string> {};
 
@@ -144,13 +127,12 @@ TEST(BoxDistance, ExactAgainstDenseSurfaceSamplingAndFclIntersection) {
     const Eigen::Vector3d sa(size(rng), size(rng), size(rng)), sb(size(rng), size(rng), size(rng));
     const double d = box_distance(A, sa, B, sb);
     // FCL's collide decides intersection exactly for boxes.
-    fcl::CollisionObjectd oa(std::make_shared<fcl::Boxd>(sa)), ob(std::make_shared<fcl::Boxd>(sb));
-    fcl::Transform3d Ta = fcl::Transform3d::Identity(), Tb = fcl::Transform3d::Identity();
-    Ta.linear() = A.R;
-    Tb.linear() = B.R;
-    Tb.translation() = B.p;
-    oa.setTransform(Ta);
-    ob.setTransform(Tb);
+    CollisionShape box_a, box_b;
+    box_a.box_size = sa;
+    box_b.box_size = sb;
+    fcl::CollisionObjectd oa(make_fcl_geometry(box_a)), ob(make_fcl_geometry(box_b));
+    oa.setTransform(to_fcl(A));
+    ob.setTransform(to_fcl(B));
     fcl::CollisionRequestd req;
     fcl::CollisionResultd res;
     const bool hit = fcl::collide(&oa, &ob, req, res) > 0;
@@ -197,6 +179,110 @@ TEST_P(CheckerTest, ASafeStepIsCollisionFreeAtEveryDenseSample) {
     for (int k = 0; k <= 40; ++k) ASSERT_GT(bf.min_distance(a0 + (k / 40.0) * (a1 - a0)), 0.001 - 1e-9) << tried << " " << k;
   }
   EXPECT_GT(safe, 25);
+}
+
+// Results do not depend on call history: the same queries, run on a fresh checker in one order and on
+// another after unrelated queries and in the reverse order, give bit-identical answers (minimum
+// distance, closest pair, step-check verdict, safe fraction, blocking pair, advances).
+struct HistoryRecord {
+  double min_distance;
+  int closest_a, closest_b;
+  bool step_safe;
+  double reached, start_clearance, motion_bound;
+  int advances, blocking_a, blocking_b;
+  bool operator==(const HistoryRecord&) const = default;
+};
+
+TEST_P(CheckerTest, ResultsDoNotDependOnCallHistory) {
+  const HandModel m = test::bundled(GetParam());
+  const AllowedCollisions acm = compute_allowed_collisions(m);
+  std::mt19937_64 rng(21);
+  std::vector<Eigen::VectorXd> from, to;
+  {
+    CollisionChecker probe(m, acm);
+    while (from.size() < 400) {
+      const Eigen::VectorXd a0 = random_actuators(m, rng);
+      probe.set_configuration(a0);
+      if (probe.in_collision(0.001)) continue;
+      from.push_back(a0);
+      to.push_back(a0 + 0.3 * (random_actuators(m, rng) - a0));
+    }
+  }
+  auto run = [&](CollisionChecker& cc, size_t i) {
+    cc.set_configuration(from[i]);
+    const CollisionQuery q = cc.query(0.001);
+    const StepCheck s = cc.check_step(from[i], to[i], 0.001, 60);
+    return HistoryRecord{q.min_distance_m, q.closest_a, q.closest_b, s.safe, s.reached, s.start_clearance_m,
+                         s.motion_bound_m, s.advances, s.blocking_a, s.blocking_b};
+  };
+  CollisionChecker forward(m, acm), shuffled(m, acm);
+  std::vector<HistoryRecord> in_order;
+  for (size_t i = 0; i < from.size(); ++i) in_order.push_back(run(forward, i));
+  // Unrelated queries first: random configurations and steps (many of them blocked).
+  for (int k = 0; k < 300; ++k) {
+    const Eigen::VectorXd a = random_actuators(m, rng), b = random_actuators(m, rng);
+    shuffled.set_configuration(a);
+    (void)shuffled.query(0.0);
+    (void)shuffled.check_step(a, b, 0.002, 40);
+  }
+  int blocked = 0;
+  for (size_t n = from.size(); n-- > 0;) {
+    const HistoryRecord r = run(shuffled, n);
+    EXPECT_TRUE(r == in_order[n]) << "query " << n << ": reached " << r.reached << " vs " << in_order[n].reached
+                                  << ", distance " << r.min_distance << " vs " << in_order[n].min_distance;
+    blocked += !r.step_safe;
+  }
+  EXPECT_GT(blocked, 10);  // the queries include blocked steps (where the safe fraction is computed)
+}
+
+// The per-link clearance query against its definition: one checker per link in which every pair not
+// involving the link is allowed (what the regression suite forged before): the same distances bit
+// for bit, with a pair of that distance involving the link; pair_distance agrees with both.
+TEST_P(CheckerTest, LinkClearancesAreOneCheckerPerLinkInOnePass) {
+  const HandModel m = test::bundled(GetParam());
+  const AllowedCollisions acm = compute_allowed_collisions(m);
+  CollisionChecker cc(m, acm);
+  const int nl = static_cast<int>(m.links.size());
+  std::vector<std::unique_ptr<CollisionChecker>> per_link(static_cast<size_t>(nl));
+  for (int l = 0; l < nl; ++l) {
+    AllowedCollisions only = acm;
+    for (int x = 0; x < nl; ++x)
+      for (int y = x + 1; y < nl; ++y)
+        if (x != l && y != l && !acm.allowed(x, y)) only.entries.push_back({x, y, AllowedCollisions::Reason::kAlways});
+    auto c = std::make_unique<CollisionChecker>(m, only);
+    if (c->num_tested_pairs() > 0) per_link[static_cast<size_t>(l)] = std::move(c);
+  }
+  std::mt19937_64 rng(12);
+  std::vector<LinkClearance> clear;
+  int touching = 0;
+  for (int n = 0; n < 200; ++n) {
+    const Eigen::VectorXd a = random_config(m, rng);
+    cc.set_configuration(a);
+    cc.link_clearances(clear);
+    ASSERT_EQ(clear.size(), m.links.size());
+    const CollisionQuery q = cc.query(0.0);
+    double least = std::numeric_limits<double>::infinity();
+    for (int l = 0; l < nl; ++l) {
+      const LinkClearance& c = clear[static_cast<size_t>(l)];
+      CollisionChecker* ref = per_link[static_cast<size_t>(l)].get();
+      if (!ref) {
+        EXPECT_EQ(c.min_distance_m, std::numeric_limits<double>::infinity()) << m.links[static_cast<size_t>(l)].name;
+        EXPECT_EQ(c.closest_a, -1);
+        continue;
+      }
+      ref->set_configuration(a);
+      EXPECT_EQ(c.min_distance_m, ref->query(0.0).min_distance_m) << n << " " << m.links[static_cast<size_t>(l)].name;
+      EXPECT_TRUE(c.closest_a == l || c.closest_b == l) << n;
+      EXPECT_LT(c.closest_a, c.closest_b);
+      EXPECT_EQ(cc.pair_distance(c.closest_a, c.closest_b), c.min_distance_m) << n;
+      EXPECT_EQ(cc.pair_distance(c.closest_b, c.closest_a), c.min_distance_m) << n;
+      least = std::min(least, c.min_distance_m);
+    }
+    EXPECT_EQ(least, q.min_distance_m) << n;  // the hand's clearance is the least link clearance
+    touching += q.min_distance_m == 0.0;
+  }
+  EXPECT_GT(touching, 10);  // contacts included
+  EXPECT_EQ(cc.pair_distance(0, 0), std::numeric_limits<double>::infinity());  // not a tested pair
 }
 
 INSTANTIATE_TEST_SUITE_P(Hands, CheckerTest, ::testing::Values("robotiq_3f", "schunk_svh"));

@@ -1,7 +1,5 @@
 #include "support/reference_collision.hpp"
 
-#include <fcl/geometry/bvh/BVH_model.h>
-#include <fcl/math/bv/OBBRSS.h>
 #include <fcl/narrowphase/collision.h>
 #include <fcl/narrowphase/collision_object.h>
 
@@ -9,6 +7,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "fcl_geometry.hpp"  // src/collision's private FCL geometry factory (meshes as BVHs)
 #include "telegrasp/model/loader.hpp"
 #include "support/reference_models.hpp"
 
@@ -51,13 +50,7 @@ ReferenceCollision::ReferenceCollision(const std::string& robot, const std::file
       std::vector<Eigen::Vector3d> v;
       std::vector<std::array<int, 3>> t;
       load_mesh_file(package_root / rel, Eigen::Vector3d(mesh->scale.x, mesh->scale.y, mesh->scale.z), v, t);
-      auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      std::vector<fcl::Triangle> tris;
-      for (const auto& tri : t) tris.emplace_back(tri[0], tri[1], tri[2]);
-      bvh->beginModel();
-      bvh->addSubModel(v, tris);
-      bvh->endModel();
-      I.objects[static_cast<int>(li)].push_back(std::make_unique<fcl::CollisionObjectd>(bvh));
+      I.objects[static_cast<int>(li)].push_back(std::make_unique<fcl::CollisionObjectd>(make_fcl_mesh(v, t)));
       const auto& o = col->origin;
       Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
       X.linear() = Eigen::Quaterniond(o.rotation.w, o.rotation.x, o.rotation.y, o.rotation.z).toRotationMatrix();

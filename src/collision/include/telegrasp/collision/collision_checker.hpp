@@ -1,15 +1,24 @@
-// Collision checking of a hand (FCL 0.7 narrow phase): self-collision, environment and grasped-object
-// shapes; discrete checks with a margin, minimum distance and closest pair, and a continuous check of
-// the step between two consecutive commands with a conservative-advancement guarantee.
+// Collision checking of a hand: self-collision, environment and grasped-object shapes; discrete checks
+// with a margin, minimum distance and closest pair, per-link clearances, and a continuous check of the
+// step between two consecutive commands with a conservative-advancement guarantee.
 //
 // Frames: every pose is in the hand's base frame B. Units: m. Configurations are actuator values in
-// the actuation file's units (the coupling gives the joints).
+// the actuation file's units (the coupling gives the joints); set_configuration clamps them to the
+// actuator limits.
 //
 // Pairs tested: every pair of shapes on different links whose link pair is not in the allowed-collision
-// matrix, and every (object, link shape) pair unless the object allows that link to touch it. Culling
-// is a bounding-sphere test per pair (centre and radius of each shape about its frame origin): at the
-// ~15 shapes of a gripper a broadphase tree does not pay (docs/collision.md has the measurements). FCL
-// computes the exact distance (capsules, spheres, boxes, cylinders, meshes) for the survivors.
+// matrix (allowed_collisions.hpp), and every (object, link shape) pair unless the object allows that
+// link to touch it. Distances are exact (to rounding): boxes, capsules and spheres by the narrow phase
+// (narrow_phase.hpp), cylinders and meshes by FCL 0.7; 0 when touching or interpenetrating (no
+// penetration depth). Culling never changes an answer: each pair is skipped only on a lower bound of
+// its distance (the two links' bounding spheres, then the shapes' — for two capsules the exact segment
+// distance less the radii, otherwise the separating-axis gaps of the shapes' oriented bounding boxes).
+// At ~15–35 shapes a broadphase tree does not pay (docs/collision.md has the measurements).
+//
+// Results are independent of call history: every answer is a function of the current configuration,
+// the objects and the arguments only. (A per-pair hint — the separating axis that last proved the pair
+// apart — is tried first in the bound search; it decides how soon a bound beyond the caller's threshold
+// is found, never the value returned: see lower_bound in collision_checker.cpp.)
 //
 // Continuous check (check_step): along the straight actuator-space step a0 → a1, the displacement of
 // any point of link L is at most  Σ_j |Δa_act(j)|·s_j·R_jL  (s_j the largest coupling slope of joint j
@@ -20,12 +29,14 @@
 // (the couplings are piecewise linear, so within a piece each joint turns at a constant rate).
 // A pair's distance can shrink by at most the sum of its two links' bounds. Starting at s = 0, the
 // step advances by (d_pair − margin)/bound_pair for the tightest pair (conservative advancement; the
-// piece bound's advance is capped at the knot) and is
-// accepted only if it reaches s = 1 within max_advances; so no point of any link can have crossed
-// into another link or object along the step — whatever the sampling, a 2 mm plate cannot be jumped.
+// piece bound's advance is capped at the knot) and is accepted only if it reaches s = 1 within
+// max_advances; so no point of any link can have crossed into another link or object along the step —
+// whatever the sampling, a 2 mm plate cannot be jumped. Conservative: "safe" is a proof; "not safe"
+// may be a step that was in fact clear.
 //
-// Set-up allocates; set_configuration, in_collision, query and check_step do not (FCL's capsule, sphere
-// and box paths included; tests/collision counts) and never throw.
+// Set-up allocates; set_configuration, in_collision, query, pair_distance, link_clearances (with a
+// vector already sized) and check_step do not (FCL's capsule, sphere and box paths included) and never
+// throw. Not thread-safe: one checker per thread.
 #pragma once
 
 #include <Eigen/Core>
@@ -35,43 +46,26 @@
 #include <utility>
 #include <vector>
 
+#include "telegrasp/collision/allowed_collisions.hpp"
+#include "telegrasp/collision/narrow_phase.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/model/hand_model.hpp"
 
 namespace telegrasp {
 
-/// Link pairs that are never checked against each other, each with the reason.
-struct AllowedCollisions {
-  enum class Reason { kAdjacent, kDefault, kAlways };
-  struct Entry {
-    int link_a, link_b;  ///< link indices, link_a < link_b
-    Reason reason;
-  };
-  std::vector<Entry> entries;
-  bool allowed(int link_a, int link_b) const;
-  static const char* to_string(Reason r);
-};
-
-struct AllowedCollisionOptions {
-  int samples = 4000;            ///< random configurations (uniform in actuator space)
-  double always_fraction = 0.95; ///< a pair in contact in at least this fraction is "always" allowed
-  double default_margin_m = 0.001; ///< "in contact at the default configuration" means closer than this
-  std::uint64_t seed = 1;
-};
-
-/// MoveIt setup assistant's rule: adjacent links (joint parent–child, and links joined only through
-/// fixed joints), pairs in contact at the default configuration (home actuators; closer than
-/// default_margin_m, so the planning margin does not make the home pose invalid), and pairs in
-/// contact in nearly every sampled configuration. Pairs that merely never collide are NOT allowed.
-AllowedCollisions compute_allowed_collisions(const HandModel& model, const AllowedCollisionOptions& options = {});
-
 struct CollisionQuery {
   bool collision = false;        ///< some tested pair closer than the margin
-  double min_distance_m = 0.0;   ///< over tested pairs; 0 when touching or penetrating
-  int closest_a = -1, closest_b = -1;  ///< link indices of the closest pair (−1 − object id for objects)
+  double min_distance_m = 0.0;   ///< over tested pairs; 0 when touching or penetrating (and when nothing is tested)
+  int closest_a = -1, closest_b = -1;  ///< report indices of the closest pair, closest_a < closest_b (links; −1 − id for objects)
   static constexpr int kMaxReported = 16;
   int num_colliding = 0;         ///< pairs closer than the margin (the first kMaxReported listed)
   std::array<std::pair<int, int>, kMaxReported> colliding{};
+};
+
+/// The clearance of one link: the smallest distance over the tested pairs that involve it.
+struct LinkClearance {
+  double min_distance_m = 0.0;   ///< 0 when touching or penetrating; +infinity when the link has no tested pair
+  int closest_a = -1, closest_b = -1;  ///< that pair's report indices (closest_a < closest_b; one is the link); −1 when none
 };
 
 struct StepCheck {
@@ -82,11 +76,6 @@ struct StepCheck {
   int advances = 0;
   int blocking_a = -1, blocking_b = -1;  ///< the pair that stopped the step (links, −1 − id for objects)
 };
-
-/// Exact distance between two boxes (full edge lengths size_A, size_B, posed in a common frame); 0 when
-/// they intersect. The checker's own box narrow phase (FCL 0.7's GJK box distance is not accurate
-/// enough near contact: upstream fcl#508).
-double box_distance(const Pose& X_A, const Eigen::Vector3d& size_A, const Pose& X_B, const Eigen::Vector3d& size_B);
 
 class CollisionChecker {
  public:
@@ -113,6 +102,15 @@ class CollisionChecker {
   bool in_collision(double margin_m = 0.0);
   /// Minimum distance, closest pair and colliding pairs at the current configuration.
   CollisionQuery query(double margin_m = 0.0);
+  /// The distance between bodies a and b (report indices: links, −1 − id for objects) at the current
+  /// configuration, the same in either order; 0 when touching; +infinity when the pair is not tested
+  /// (allowed, the same link, a link without shapes, an object the link may touch).
+  double pair_distance(int body_a, int body_b);
+  /// Per link (out[l] for link l; out is resized to the number of links): the smallest distance over
+  /// the tested pairs involving it, with that pair, at the current configuration. One pass over the
+  /// pairs: each pair's exact distance is computed at most once, and only if it could lower the
+  /// clearance of one of its two links.
+  void link_clearances(std::vector<LinkClearance>& out);
   /// Conservative-advancement check of the straight step a0 → a1 (leaves the configuration at a1 when
   /// safe, else at the last proven-safe point).
   StepCheck check_step(const Eigen::Ref<const Eigen::VectorXd>& a0, const Eigen::Ref<const Eigen::VectorXd>& a1,

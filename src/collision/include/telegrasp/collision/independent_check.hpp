@@ -7,7 +7,11 @@
 // margin is set, fcl::distance (libccd GJK) against the margin.
 //
 // Frames: the hand base B; lengths m; configurations in actuator units (used as given, not clamped:
-// the couplings hold the joints at their limits beyond the knot tables).
+// the couplings hold the joints at their limits beyond the knot tables). Distances are FCL's (libccd
+// GJK for boxes and capsules: its accuracy near contact is what tests/collision/conformance_test
+// measures); contact is FCL's exact collide. Results depend only on the configuration.
+//
+// The FCL objects come from the collision module's one FCL geometry factory (fcl_geometry.hpp).
 //
 // Not thread-safe (one per thread). Allocation-light but not real-time: an offline tool.
 #pragma once
@@ -47,6 +51,10 @@ class IndependentCollisionCheck {
   bool collides(const Eigen::Ref<const Eigen::VectorXd>& a);
   /// Whether a shape of link_a and one of link_b (a non-allowed pair) interpenetrate at actuators a.
   bool pair_collides(const Eigen::Ref<const Eigen::VectorXd>& a, int link_a, int link_b);
+  /// Distance between links link_a and link_b (either order) at actuators a: 0 when a shape pair
+  /// touches or interpenetrates (fcl::collide), else the smallest fcl::distance over their shape pairs
+  /// (no culling); +infinity when the pair is not tested (allowed, the same link, no shapes).
+  double pair_distance(const Eigen::Ref<const Eigen::VectorXd>& a, int link_a, int link_b);
 
   double margin_m() const { return margin_; }
   int num_pairs() const { return static_cast<int>(pairs_.size()); }
