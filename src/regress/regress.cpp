@@ -361,9 +361,9 @@ struct RegressRunner::Hand {
   std::unique_ptr<AllowedCollisions> acm;
   std::unique_ptr<TransitionPlanner> planner;
   std::unique_ptr<ModeRoadmap> roadmap;
-  std::unique_ptr<CollisionChecker> verify;  // an independent checker instance for the re-checks
-  // Per link L: a checker testing only L's pairs (every pair without L allowed), for L's clearance.
-  std::vector<std::pair<std::string, std::unique_ptr<CollisionChecker>>> link_checkers;
+  // The re-checks' checker: its own instance (the planner owns one), though answers depend only on the
+  // configuration, never on what was asked before; its link_clearances give the per-link metrics.
+  std::unique_ptr<CollisionChecker> verify;
   double load_s = 0.0, setup_s = 0.0;
   bool ready = false;
 };
@@ -455,18 +455,6 @@ RegressRunner::Hand& RegressRunner::hand(int index) {
     h.planner = std::make_unique<TransitionPlanner>((*h.model), *h.acm, po);
     h.roadmap = std::make_unique<ModeRoadmap>(*h.planner);
     h.verify = std::make_unique<CollisionChecker>((*h.model), *h.acm);
-    const int nl = static_cast<int>(h.model->links.size());
-    std::vector<char> has_shape(static_cast<size_t>(nl), 0);
-    for (const CollisionShape& cs : h.model->collision) has_shape[static_cast<size_t>(cs.link)] = 1;
-    for (int l = 0; l < nl; ++l) {
-      if (!has_shape[static_cast<size_t>(l)]) continue;
-      AllowedCollisions only = *h.acm;
-      for (int x = 0; x < nl; ++x)
-        for (int y = x + 1; y < nl; ++y)
-          if (x != l && y != l && !h.acm->allowed(x, y)) only.entries.push_back({x, y, AllowedCollisions::Reason::kAlways});
-      auto cc = std::make_unique<CollisionChecker>((*h.model), only);
-      if (cc->num_tested_pairs() > 0) h.link_checkers.emplace_back(h.model->links[static_cast<size_t>(l)].name, std::move(cc));
-    }
     h.setup_s = h.load_s + seconds_since(t0);
     h.ready = true;
   }
@@ -495,17 +483,16 @@ CaseResult RegressRunner::run_pair(Hand& h, const RegressCase& c) {
   int collisions = 0;
   const int n = options_.dense_samples;
   CollisionChecker& cc = *h.verify;
-  std::vector<double> link_clear(h.link_checkers.size(), std::numeric_limits<double>::infinity());
+  // Per link: the smallest distance over the pairs involving it, over the samples (+inf: no tested pair).
+  std::vector<double> link_clear(m.links.size(), std::numeric_limits<double>::infinity());
+  std::vector<LinkClearance> per_link;
   auto sample = [&](const Eigen::VectorXd& a) {
     cc.set_configuration(a);
     const CollisionQuery q = cc.query(0.0);
     min_clear = std::min(min_clear, q.min_distance_m);
     collisions += q.collision || q.min_distance_m <= 0.0;
-    for (size_t l = 0; l < h.link_checkers.size(); ++l) {
-      CollisionChecker& lc = *h.link_checkers[l].second;
-      lc.set_configuration(a);
-      link_clear[l] = std::min(link_clear[l], lc.query(0.0).min_distance_m);
-    }
+    cc.link_clearances(per_link);
+    for (size_t l = 0; l < per_link.size(); ++l) link_clear[l] = std::min(link_clear[l], per_link[l].min_distance_m);
   };
   Eigen::VectorXd a(m.num_actuators());
   for (size_t k = 0; k + 1 < t.waypoints.size(); ++k) {
@@ -519,8 +506,8 @@ CaseResult RegressRunner::run_pair(Hand& h, const RegressCase& c) {
     }
   }
   if (t.waypoints.size() == 1) sample(t.waypoints[0]);  // start = goal
-  for (size_t l = 0; l < h.link_checkers.size(); ++l)
-    if (std::isfinite(link_clear[l])) r.metrics["link_clearance_m." + h.link_checkers[l].first] = link_clear[l];
+  for (size_t l = 0; l < link_clear.size(); ++l)
+    if (std::isfinite(link_clear[l])) r.metrics["link_clearance_m." + m.links[l].name] = link_clear[l];
   r.metrics["duration_s"] = t.duration();
   r.metrics["path_length"] = length;
   r.metrics["min_clearance_m"] = std::isfinite(min_clear) ? min_clear : 0.0;
@@ -546,8 +533,9 @@ CaseResult RegressRunner::run_session(Hand& h, const RegressCase& c) {
   const std::vector<OperatorSample> samples = op.generate();
   if (samples.empty()) throw std::runtime_error("the simulated operator produced no samples");
 
-  // The teleoperation pipeline `telegrasp run` ticks (here without a hand to watch or feedback), with a
-  // planner and roadmap of the session's own.
+  // The teleoperation pipeline `telegrasp run` ticks (here without a hand to watch or feedback). It
+  // builds its own planner and roadmap; repeatability does not rest on that: collision answers depend
+  // only on the configuration, never on the cases checked before in this process.
   PipelineOptions po;
   po.supervisor.margin_m = options_.margin_m;
   po.watch_hand = false;
