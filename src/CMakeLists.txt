@@ -88,7 +88,8 @@ telegrasp_module(pipeline
 # ---- sim: the Bullet world (hand btMultiBody, objects), hold validation, grasp planning, simulated gripper ----
 telegrasp_module(sim
   SOURCES sim/grasp_planner.cpp sim/grasp_quality.cpp sim/grasping_test.cpp sim/hold.cpp sim/object_file.cpp
-          sim/sim_driver.cpp sim/sim_world.cpp sim/tactile.cpp sim/simulated_task.cpp
+          sim/sim_driver.cpp sim/sim_world.cpp sim/tactile.cpp sim/simulated_task.cpp sim/bullet_shapes.cpp
+          sim/bullet_distance.cpp
   PUBLIC telegrasp::kinematics telegrasp::driver telegrasp::operator telegrasp::pipeline
   PRIVATE telegrasp::dep_bullet urdfdom::urdfdom_model Qhull::qhull_r)
 

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "bullet_shapes.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 
 namespace telegrasp {
@@ -20,7 +21,6 @@ namespace telegrasp {
 namespace {
 
 constexpr double kStopImpulse = 100.0;  // N·s (N·m·s): a joint stop's impulse bound per step (Bullet's default; a hard stop)
-constexpr double kShapeMargin = 0.0005;  // m: Bullet's collision margin on every convex shape (default 4 cm is hand-sized)
 
 btVector3 bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
 Eigen::Vector3d eig(const btVector3& v) { return Eigen::Vector3d(v.x(), v.y(), v.z()); }
@@ -35,29 +35,6 @@ Pose from_bt(const btTransform& T) {
   X.R = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
   X.p = eig(T.getOrigin());
   return X;
-}
-
-std::unique_ptr<btCollisionShape> make_bt_shape(const CollisionShape& s, const std::string& where) {
-  std::unique_ptr<btCollisionShape> out;
-  switch (s.kind) {
-    case CollisionShape::Kind::kBox: out = std::make_unique<btBoxShape>(bt(0.5 * s.box_size)); break;
-    case CollisionShape::Kind::kSphere: out = std::make_unique<btSphereShape>(s.radius); break;
-    case CollisionShape::Kind::kCylinder:
-      out = std::make_unique<btCylinderShapeZ>(btVector3(s.radius, s.radius, 0.5 * s.length));
-      break;
-    case CollisionShape::Kind::kCapsule: out = std::make_unique<btCapsuleShapeZ>(s.radius, s.length); break;
-    case CollisionShape::Kind::kMesh: {
-      if (s.vertices_S.size() < 4) throw ModelError(where + ": a convex piece needs at least 4 vertices");
-      auto hull = std::make_unique<btConvexHullShape>();
-      for (const auto& v : s.vertices_S) hull->addPoint(bt(v), false);
-      hull->recalcLocalAabb();
-      hull->optimizeConvexHull();
-      out = std::move(hull);
-      break;
-    }
-  }
-  if (s.kind != CollisionShape::Kind::kSphere && s.kind != CollisionShape::Kind::kCapsule) out->setMargin(kShapeMargin);
-  return out;
 }
 
 }  // namespace
