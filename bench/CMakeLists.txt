@@ -4,7 +4,7 @@ target_link_libraries(kinematics_bench PRIVATE telegrasp::kinematics benchmark::
 target_compile_definitions(kinematics_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
 
 add_executable(teleop_bench teleop_bench.cpp)
-target_link_libraries(teleop_bench PRIVATE telegrasp::mapping benchmark::benchmark telegrasp::warnings)
+target_link_libraries(teleop_bench PRIVATE telegrasp::mapping telegrasp::pipeline benchmark::benchmark telegrasp::warnings)
 target_compile_definitions(teleop_bench PRIVATE TELEGRASP_BENCH_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
 
 add_executable(collision_bench collision_bench.cpp)

@@ -14,7 +14,7 @@
 #include "telegrasp/driver/robotiq_driver.hpp"
 #include "telegrasp/driver/svh_driver.hpp"
 #include "telegrasp/model/loader.hpp"
-#include "telegrasp/sim/sim_driver.hpp"
+#include "telegrasp/runtime/driver_factory.hpp"
 
 namespace telegrasp::cli {
 namespace {
@@ -38,43 +38,20 @@ HandModel bundled(const std::string& name) {
   return load_hand(r, false);
 }
 
-// The model is built first and then moved into place: the drivers keep a pointer to it, so the driver
-// is constructed only once the model sits in its final home (Opened lives on the caller's stack).
+// One URI parser and driver factory (telegrasp/runtime/driver_factory.hpp); the device-specific
+// diagnostics (Robotiq status registers, SVH homing, firmware modes) use the concrete driver.
 void open_driver(const std::string& uri, Opened& o) {
-  if (uri.rfind("robotiq_3f_tcp://", 0) == 0 || uri.rfind("robotiq_3f_rtu://", 0) == 0) {
-    RobotiqDriverOptions ro;
-    try {
-      ro = parse_robotiq_uri(uri);
-    } catch (const DriverError& e) {
-      throw InputError(std::string("--gripper: ") + e.what());
-    }
-    o.kind = Kind::kRobotiq;
-    o.model = bundled("robotiq_3f");
-    auto d = std::make_unique<RobotiqDriver>(o.model, ro);
-    o.robotiq = d.get();
-    o.driver = std::move(d);
-    return;
+  GripperUri g;
+  try {
+    g = parse_gripper_uri(uri);
+  } catch (const GripperUriError& e) {
+    throw InputError(std::string("--gripper: ") + e.what());
   }
-  if (uri.rfind("schunk_svh://", 0) == 0) {
-    SvhDriverOptions so;
-    so.device = uri.substr(std::string("schunk_svh://").size());
-    if (so.device.empty() || so.device[0] != '/') throw InputError("--gripper: " + uri + ": expected schunk_svh:///dev/DEVICE");
-    o.kind = Kind::kSvh;
-    o.model = bundled("schunk_svh");
-    auto d = std::make_unique<SvhDriver>(o.model, so);
-    o.svh = d.get();
-    o.driver = std::move(d);
-    return;
-  }
-  if (uri == "sim" || uri.rfind("sim://", 0) == 0) {
-    const std::string hand = uri == "sim" ? "robotiq_3f" : uri.substr(6);
-    if (hand != "robotiq_3f" && hand != "schunk_svh") throw InputError("--gripper: " + uri + ": expected sim, sim://robotiq_3f or sim://schunk_svh");
-    o.kind = Kind::kSim;
-    o.model = bundled(hand);
-    o.driver = std::make_unique<SimHandDriver>(o.model);
-    return;
-  }
-  throw InputError("--gripper: '" + uri + "': expected robotiq_3f_tcp://HOST[:PORT], robotiq_3f_rtu:///dev/DEVICE, schunk_svh:///dev/DEVICE or sim");
+  o.kind = g.kind == GripperUri::Kind::kSim ? Kind::kSim : g.kind == GripperUri::Kind::kSvh ? Kind::kSvh : Kind::kRobotiq;
+  o.model = bundled(g.hand);
+  o.driver = make_hand_driver(g, share(o.model));
+  o.robotiq = dynamic_cast<RobotiqDriver*>(o.driver.get());
+  o.svh = dynamic_cast<SvhDriver*>(o.driver.get());
 }
 
 bool wait_state(HandDriver& d, HandDriverState& s, double timeout_s) {

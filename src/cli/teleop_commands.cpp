@@ -76,18 +76,26 @@ std::string teleop_tour(bool as_json) {
     LoadOptions lo;
     lo.load_meshes = false;
     const HandModel hand = load_robot(robot, std::nullopt, lo);
-    IntentDetector det;
-    auto mapper = make_mapper("contact_sphere", hand);
-    Eigen::VectorXd a = hand.modes[static_cast<size_t>(mapper->hand_mode(ControlMode::kBasic))].ready;
+    // The teleoperation pipeline without the supervisor (as `telegrasp map`): the mapped targets.
+    PipelineOptions po;
+    po.supervise = false;
+    po.watch_hand = false;
+    TeleopPipeline pipeline(share(hand), AllowedCollisions{}, po);
+    Eigen::VectorXd a = hand.modes[static_cast<size_t>(pipeline.mapper().hand_mode(ControlMode::kBasic))].ready;
+    pipeline.reset(a, samples.front().t);
     Eigen::VectorXd lo_a = Eigen::VectorXd::Constant(a.size(), INFINITY), hi_a = -lo_a;
     std::vector<std::string> detected;
     const auto t0 = std::chrono::steady_clock::now();
     for (const OperatorSample& s : samples) {
-      const IntentState& st = det.update(s);
-      if (st.event.kind == IntentEvent::Kind::kGraspStart) detected.emplace_back(to_string(st.event.mode));
-      (void)mapper->map(s, st, a);
-      lo_a = lo_a.cwiseMin(a);
-      hi_a = hi_a.cwiseMax(a);
+      PipelineInput in;
+      in.t = s.t;
+      in.samples = std::span<const OperatorSample>(&s, 1);
+      const PipelineStep& st = pipeline.step(in);
+      for (int e = 0; e < st.num_intent_events; ++e)
+        if (st.intent_events[static_cast<size_t>(e)].kind == IntentEvent::Kind::kGraspStart)
+          detected.emplace_back(to_string(st.intent_events[static_cast<size_t>(e)].mode));
+      lo_a = lo_a.cwiseMin(pipeline.target());
+      hi_a = hi_a.cwiseMax(pipeline.target());
     }
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
                       static_cast<double>(samples.size());

@@ -60,8 +60,9 @@ RobotiqDriverOptions parse_robotiq_uri(const std::string& uri) {
   throw DriverError(uri + ": expected robotiq_3f_tcp://HOST[:PORT] or robotiq_3f_rtu:///dev/DEVICE");
 }
 
-RobotiqDriver::RobotiqDriver(const HandModel& model, const RobotiqDriverOptions& options)
-    : model_(&model), options_(options), link_(std::make_unique<Link>()) {
+RobotiqDriver::RobotiqDriver(HandModelPtr model_ptr, const RobotiqDriverOptions& options)
+    : model_(std::move(model_ptr)), options_(options), link_(std::make_unique<Link>()) {
+  const HandModel& model = *model_;
   const char* names[4] = {"finger_a", "finger_b", "finger_c", "scissor"};
   if (model.num_actuators() != 4)
     throw DriverError("robotiq driver: hand '" + model.name + "': expected 4 actuators (finger_a, finger_b, finger_c, scissor), got " +

@@ -34,8 +34,9 @@ std::array<double, kSvhChannels> svh_default_current_limits_ma() noexcept {
   return out;
 }
 
-SvhDriver::SvhDriver(const HandModel& model, SvhDriverOptions options)
-    : model_(&model), options_(std::move(options)), home_settings_(svh_default_home_settings()) {
+SvhDriver::SvhDriver(HandModelPtr model_ptr, SvhDriverOptions options)
+    : model_(std::move(model_ptr)), options_(std::move(options)), home_settings_(svh_default_home_settings()) {
+  const HandModel& model = *model_;
   const std::string where = model.actuation_path.empty() ? model.name : model.actuation_path.string();
   if (model.num_actuators() != kSvhChannels)
     throw ModelError(where + ": actuators: the SVH driver expects the 9 hardware channels, the model has " +

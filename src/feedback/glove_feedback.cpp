@@ -12,8 +12,10 @@ int vibration_level(double force_n, const std::vector<double>& thresholds_n) noe
   return level;
 }
 
-GloveFeedback::GloveFeedback(const HandModel& robot, const HandModel& human, const GloveFeedbackOptions& o)
-    : robot_(&robot), human_(&human), options_(o), data_(human) {
+GloveFeedback::GloveFeedback(HandModelPtr robot_ptr, HandModelPtr human_ptr, const GloveFeedbackOptions& o)
+    : robot_(std::move(robot_ptr)), human_(std::move(human_ptr)), options_(o), data_(*human_) {
+  const HandModel& robot = *robot_;
+  const HandModel& human = *human_;
   if (!(o.damping_m > 0) || !(o.max_rate_n_per_s > 0) || !(o.scale >= 0) || !std::isfinite(o.scale))
     throw ModelError("glove feedback options: damping_m and max_rate_n_per_s must be > 0, scale >= 0");
   for (size_t i = 0; i < o.levels_n.size(); ++i)

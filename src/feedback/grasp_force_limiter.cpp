@@ -5,8 +5,9 @@
 
 namespace telegrasp {
 
-GraspForceLimiter::GraspForceLimiter(const HandModel& m, double max_force_n, double margin, double backoff_fraction)
-    : model_(&m), max_force_(max_force_n), margin_(margin), backoff_fraction_(backoff_fraction) {
+GraspForceLimiter::GraspForceLimiter(HandModelPtr m_ptr, double max_force_n, double margin, double backoff_fraction)
+    : model_(std::move(m_ptr)), max_force_(max_force_n), margin_(margin), backoff_fraction_(backoff_fraction) {
+  const HandModel& m = *model_;
   if (!(backoff_fraction >= 0 && backoff_fraction <= 0.1)) throw ModelError("grasp force limiter: backoff_fraction must be in [0, 0.1]");
   if (!(max_force_n > 0) || !std::isfinite(max_force_n)) throw ModelError("grasp force limiter: max_force_n must be > 0");
   if (!(margin >= 0 && margin < 1)) throw ModelError("grasp force limiter: margin must be in [0, 1)");

@@ -14,7 +14,8 @@ const char* to_string(ContactGrasp g) {
   return "none";
 }
 
-GraspTypeClassifier::GraspTypeClassifier(const HandModel& m, const GraspTypeOptions& o) : model_(&m), options_(o) {
+GraspTypeClassifier::GraspTypeClassifier(HandModelPtr m_ptr, const GraspTypeOptions& o) : model_(std::move(m_ptr)), options_(o) {
+  const HandModel& m = *model_;
   if (!m.palm.declared)
     throw ModelError("grasp type classifier: hand '" + m.name + "' declares no palm (actuation file: `palm: {point, normal}`)");
   if (!(o.press_cos > -1.0 && o.press_cos < 1.0)) throw ModelError("grasp type classifier: press_cos expected in (-1, 1)");

@@ -27,8 +27,10 @@ void contact_generalized_forces(const HandModel& m, const KinematicsData& data, 
   }
 }
 
-MasterFeedback::MasterFeedback(const HandModel& robot, const HandModel& master, const MasterFeedbackOptions& o)
-    : robot_(&robot), master_(&master), options_(o), data_(robot) {
+MasterFeedback::MasterFeedback(HandModelPtr robot_ptr, HandModelPtr master_ptr, const MasterFeedbackOptions& o)
+    : robot_(std::move(robot_ptr)), master_(std::move(master_ptr)), options_(o), data_(*robot_) {
+  const HandModel& robot = *robot_;
+  const HandModel& master = *master_;
   if (!(o.max_rate_n_per_s > 0)) throw ModelError("master feedback options: max_rate_n_per_s must be > 0");
   if (!o.R_MB.allFinite() || !(o.R_MB.transpose() * o.R_MB).isIdentity(1e-9) || !(o.R_MB.determinant() > 0))
     throw ModelError("master feedback options: R_MB must be a rotation");

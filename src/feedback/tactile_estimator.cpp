@@ -6,7 +6,8 @@
 
 namespace telegrasp {
 
-TactileEstimator::TactileEstimator(const HandModel& model, const TactileCalibration& c) : model_(&model), cal_(c) {
+TactileEstimator::TactileEstimator(HandModelPtr model_ptr, const TactileCalibration& c) : model_(std::move(model_ptr)), cal_(c) {
+  const HandModel& model = *model_;
   if (!(c.counts_per_newton > 0) || !(c.spread_m > 0) || !(c.pitch_m > 0) || !(c.contact_threshold_counts > 0) || !(c.max_offset_m > 0) ||
       !(c.friction_coefficient >= 0) || c.stuck_frames < 2 || !(c.stuck_motion_counts > 0) || !(c.stale_s > 0) || !(c.max_force_rate_n_per_s > 0))
     throw ModelError("tactile calibration: counts_per_newton, spread_m, pitch_m, contact_threshold_counts, max_offset_m, stale_s, "

@@ -36,8 +36,9 @@ double joint_value(const HandModel& model, const Joint& j, const Eigen::Ref<cons
 // ------------------------------------------------------------------------------------------------
 // FingerIk
 
-FingerIk::FingerIk(const HandModel& model, int fingertip, int actuator, int table_samples)
-    : model_(&model), fingertip_(fingertip), actuator_(actuator) {
+FingerIk::FingerIk(HandModelPtr model_ptr, int fingertip, int actuator, int table_samples)
+    : model_(std::move(model_ptr)), fingertip_(fingertip), actuator_(actuator) {
+  const HandModel& model = *model_;
   if (fingertip < 0 || fingertip >= model.num_fingertips()) throw ModelError("FingerIk: fingertip index out of range");
   if (actuator < 0 || actuator >= model.num_actuators()) throw ModelError("FingerIk: actuator index out of range");
   if (table_samples < 3) throw ModelError("FingerIk: table_samples: expected >= 3");
@@ -210,22 +211,23 @@ IkResult FingerIk::solve(const Eigen::Vector3d& p_BF_target, Eigen::Ref<Eigen::V
 // ------------------------------------------------------------------------------------------------
 // HandIk
 
-HandIk::HandIk(const HandModel& model)
-    : model_(&model),
-      data_(model),
-      lo_(model.num_actuators()),
-      hi_(model.num_actuators()),
-      a_try_(model.num_actuators()),
-      a_best_(model.num_actuators()),
-      x_(model.num_actuators()),
-      start_(model.num_actuators()),
-      step_(model.num_actuators()),
-      g_(model.num_actuators()),
-      r_(3 * model.num_fingertips()),
-      J_(3 * model.num_fingertips(), model.num_actuators()),
-      H_(model.num_actuators(), model.num_actuators()),
-      ldlt_(model.num_actuators()),
-      active_(model.num_actuators(), 0) {
+HandIk::HandIk(HandModelPtr model_ptr)
+    : model_(std::move(model_ptr)),
+      data_(*model_),
+      lo_(model_->num_actuators()),
+      hi_(model_->num_actuators()),
+      a_try_(model_->num_actuators()),
+      a_best_(model_->num_actuators()),
+      x_(model_->num_actuators()),
+      start_(model_->num_actuators()),
+      step_(model_->num_actuators()),
+      g_(model_->num_actuators()),
+      r_(3 * model_->num_fingertips()),
+      J_(3 * model_->num_fingertips(), model_->num_actuators()),
+      H_(model_->num_actuators(), model_->num_actuators()),
+      ldlt_(model_->num_actuators()),
+      active_(model_->num_actuators(), 0) {
+  const HandModel& model = *model_;
   for (int i = 0; i < model.num_actuators(); ++i) {
     lo_[i] = model.actuators[i].min;
     hi_[i] = model.actuators[i].max;

@@ -13,8 +13,9 @@
 namespace telegrasp {
 
 // ------------------------------------------------------------------------------------------ base
-Mapper::Mapper(const HandModel& hand, const MapperOptions& options)
-    : hand_(&hand), options_(options), guard_(options.guard), scratch_(hand.num_actuators()) {
+Mapper::Mapper(HandModelPtr hand_ptr, const MapperOptions& options)
+    : hand_(std::move(hand_ptr)), options_(options), guard_(options.guard), scratch_(hand_->num_actuators()) {
+  const HandModel& hand = *hand_;
   const int basic = hand.find_mode("basic");
   if (basic < 0)
     throw ModelError(hand.actuation_path.string() + ": modes: the mappers need a mode named 'basic' (and use pinch, "
@@ -75,8 +76,8 @@ namespace {
 // ------------------------------------------------------------------------------- contact sphere
 class ContactSphereMapper final : public Mapper {
  public:
-  ContactSphereMapper(const HandModel& hand, const MapperOptions& options)
-      : Mapper(hand, options), data_(hand), hand_ik_(hand) {
+  ContactSphereMapper(HandModelPtr hand_ptr, const MapperOptions& options)
+      : Mapper(std::move(hand_ptr), options), data_(*hand_), hand_ik_(hand_) {
     for (ControlMode cm : {ControlMode::kBasic, ControlMode::kPinch, ControlMode::kScissor, ControlMode::kRing})
       setup(cm);
   }
@@ -186,7 +187,7 @@ class ContactSphereMapper final : public Mapper {
     mm.use_hand_ik = !per_finger;
     if (per_finger) {
       for (size_t k = 0; k < mm.tips.size(); ++k) {
-        finger_iks_.push_back(std::make_unique<FingerIk>(h, mm.tips[k], owner[k]));
+        finger_iks_.push_back(std::make_unique<FingerIk>(hand_, mm.tips[k], owner[k]));
         mm.finger_ik.push_back(static_cast<int>(finger_iks_.size()) - 1);
       }
     }
@@ -280,7 +281,8 @@ class ContactSphereMapper final : public Mapper {
 // ------------------------------------------------------------------------------------ joint
 class JointMapper final : public Mapper {
  public:
-  JointMapper(const HandModel& hand, const MapperOptions& options) : Mapper(hand, options) {
+  JointMapper(HandModelPtr hand_ptr, const MapperOptions& options) : Mapper(std::move(hand_ptr), options) {
+    const HandModel& hand = *hand_;
     if (hand.joint_mapping.empty())
       throw ModelError(hand.actuation_path.string() +
                        ": no joint_mapping table; the joint mapper needs one (schema: robots/README.md)");
@@ -327,7 +329,8 @@ class JointMapper final : public Mapper {
 // ------------------------------------------------------------------------------------- pose
 class PoseMapper final : public Mapper {
  public:
-  PoseMapper(const HandModel& hand, const MapperOptions& options) : Mapper(hand, options) {
+  PoseMapper(HandModelPtr hand_ptr, const MapperOptions& options) : Mapper(std::move(hand_ptr), options) {
+    const HandModel& hand = *hand_;
     for (const GraspPose& p : hand.grasp_poses)
       if (!find_grasp(p.grasp)) throw ModelError(p.where + ".grasp: unknown grasp '" + p.grasp + "' (seed 001 Table 1 names)");
     const GraspDefinition* chosen = nullptr;
@@ -376,7 +379,7 @@ class PoseMapper final : public Mapper {
 
 std::vector<std::string> mapper_names() { return {"contact_sphere", "joint", "pose"}; }
 
-std::unique_ptr<Mapper> make_mapper(std::string_view name, const HandModel& hand, const MapperOptions& options) {
+std::unique_ptr<Mapper> make_mapper(std::string_view name, HandModelPtr hand, const MapperOptions& options) {
   if (name == "contact_sphere") return std::make_unique<ContactSphereMapper>(hand, options);
   if (name == "joint") return std::make_unique<JointMapper>(hand, options);
   if (name == "pose") return std::make_unique<PoseMapper>(hand, options);

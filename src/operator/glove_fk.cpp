@@ -5,7 +5,8 @@
 
 namespace telegrasp {
 
-GloveFk::GloveFk(const HandModel& human_hand) : model_(&human_hand), data_(human_hand), a_(human_hand.num_actuators()) {
+GloveFk::GloveFk(HandModelPtr human_hand_ptr) : model_(std::move(human_hand_ptr)), data_(*model_), a_(model_->num_actuators()) {
+  const HandModel& human_hand = *model_;
   if (human_hand.num_actuators() != kNumGloveJoints)
     throw ModelError(human_hand.name + ": a glove needs the human_hand model with 20 joints, this has " +
                      std::to_string(human_hand.num_actuators()) + " actuators");

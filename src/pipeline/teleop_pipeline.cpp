@@ -25,17 +25,17 @@ TeleopPipeline::TeleopPipeline(std::shared_ptr<const HandModel> robot, const All
     : robot_(std::move(robot)), options_(options), detector_(options.intent, options.calibration) {
   if (!robot_) throw std::invalid_argument("TeleopPipeline: no hand model");
   const HandModel& m = *robot_;
-  mapper_ = make_mapper(options_.mapper, m, options_.mapping);
+  mapper_ = make_mapper(options_.mapper, robot_, options_.mapping);
   if (options_.supervise) {
     PlanOptions po;
     po.margin_m = options_.supervisor.margin_m;
-    planner_ = std::make_unique<TransitionPlanner>(m, allowed, po);
+    planner_ = std::make_unique<TransitionPlanner>(robot_, allowed, po);
     roadmap_ = std::make_unique<ModeRoadmap>(*planner_);
     supervisor_ = std::make_unique<TransitionSupervisor>(*roadmap_, *planner_, options_.supervisor);
   }
   if (options_.master) {
-    estimator_ = std::make_unique<TactileEstimator>(m);
-    master_feedback_ = std::make_unique<MasterFeedback>(m, *options_.master);
+    estimator_ = std::make_unique<TactileEstimator>(robot_);
+    master_feedback_ = std::make_unique<MasterFeedback>(robot_, options_.master);
     for (const Fingertip& tip : options_.master->fingertips)
       operator_finger_of_master_.push_back(tip.name == "thumb" ? kThumb : tip.name == "index" ? kIndex : tip.name == "middle" ? kMiddle : -1);
   }

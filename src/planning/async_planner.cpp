@@ -4,14 +4,14 @@
 
 namespace telegrasp {
 
-AsyncTransitionPlanner::AsyncTransitionPlanner(const HandModel& model, const AllowedCollisions& allowed, const PlanOptions& plan,
+AsyncTransitionPlanner::AsyncTransitionPlanner(HandModelPtr model, const AllowedCollisions& allowed, const PlanOptions& plan,
                                                const RoadmapOptions& roadmap, ResultHook hook)
     : hook_(std::move(hook)) {
   const auto t0 = std::chrono::steady_clock::now();
-  planner_ = std::make_unique<TransitionPlanner>(model, allowed, plan);
+  planner_ = std::make_unique<TransitionPlanner>(std::move(model), allowed, plan);
   roadmap_ = std::make_unique<ModeRoadmap>(*planner_, roadmap);
   build_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  from_ = goal_ = Eigen::VectorXd::Zero(model.num_actuators());
+  from_ = goal_ = Eigen::VectorXd::Zero(planner_->model_ptr()->num_actuators());
   thread_ = std::thread([this] { run(); });
 }
 

@@ -35,7 +35,7 @@ int ModeRoadmap::add_node(const Eigen::VectorXd& a, int mode, double closure) {
 }
 
 ModeRoadmap::ModeRoadmap(TransitionPlanner& planner, const RoadmapOptions& options)
-    : planner_(&planner), model_(&planner.checker().model()), options_(options) {
+    : planner_(&planner), model_(planner.model_ptr()), options_(options) {
   const auto t0 = std::chrono::steady_clock::now();
   const HandModel& m = *model_;
   CollisionChecker& cc = planner.checker();

@@ -18,7 +18,7 @@ const char* to_string(SupervisorState s) {
 }
 
 TransitionSupervisor::TransitionSupervisor(ModeRoadmap& roadmap, TransitionPlanner& planner, const SupervisorOptions& options)
-    : roadmap_(&roadmap), planner_(&planner), cc_(&planner.checker()), model_(&planner.checker().model()), options_(options) {
+    : roadmap_(&roadmap), planner_(&planner), cc_(&planner.checker()), model_(planner.model_ptr()), options_(options) {
   if (!(options.margin_m >= 0.0 && options.margin_m <= 0.1))
     throw std::invalid_argument("supervisor margin: expected 0..0.1 m, got " + std::to_string(options.margin_m));
   if (!(options.blend_s >= 0.0 && options.blend_s <= 10.0))

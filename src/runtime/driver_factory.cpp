@@ -49,22 +49,23 @@ GripperUri parse_gripper_uri(const std::string& uri) {
   throw GripperUriError("'" + uri + "': expected " + gripper_uri_forms());
 }
 
-std::unique_ptr<HandDriver> make_hand_driver(const GripperUri& g, const HandModel& m, const DriverFactoryOptions& options) {
+std::unique_ptr<HandDriver> make_hand_driver(const GripperUri& g, HandModelPtr model, const DriverFactoryOptions& options) {
+  const HandModel& m = *model;
   switch (g.kind) {
     case GripperUri::Kind::kSim: {
       SimDriverOptions sdo;
       sdo.real_time_factor = options.sim_real_time_factor;
-      return std::make_unique<SimHandDriver>(m, SimOptions{}, sdo);
+      return std::make_unique<SimHandDriver>(model, SimOptions{}, sdo);
     }
     case GripperUri::Kind::kRobotiqTcp:
     case GripperUri::Kind::kRobotiqRtu:
       if (m.num_actuators() != 4) throw GripperUriError("gripper '" + g.uri + "' is a Robotiq 3F: set hand: robotiq_3f");
-      return std::make_unique<RobotiqDriver>(m, parse_robotiq_uri(g.uri));
+      return std::make_unique<RobotiqDriver>(model, parse_robotiq_uri(g.uri));
     case GripperUri::Kind::kSvh: {
       if (m.num_actuators() != 9) throw GripperUriError("gripper '" + g.uri + "' is a Schunk SVH: set hand: schunk_svh");
       SvhDriverOptions o;
       o.device = g.device;
-      return std::make_unique<SvhDriver>(m, o);
+      return std::make_unique<SvhDriver>(model, o);
     }
   }
   throw GripperUriError("'" + g.uri + "': expected " + gripper_uri_forms());

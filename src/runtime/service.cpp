@@ -160,7 +160,7 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   PlanOptions plan;
   plan.margin_m = config.margin_m;
   I.async = std::make_unique<AsyncTransitionPlanner>(
-      m, I.acm, plan, RoadmapOptions{}, [this](std::uint64_t, int to, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, const PlanResult& r) {
+      I.robot, I.acm, plan, RoadmapOptions{}, [this](std::uint64_t, int to, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, const PlanResult& r) {
         Impl& J = *impl_;
         json wp = json::array();
         for (const auto& w : r.trajectory.waypoints) wp.push_back(std::vector<double>(w.data(), w.data() + w.size()));
@@ -179,7 +179,7 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   DriverFactoryOptions dfo;
   dfo.sim_real_time_factor = config.sim_real_time_factor;
   try {
-    I.driver = make_hand_driver(uri, m, dfo);
+    I.driver = make_hand_driver(uri, I.robot, dfo);
   } catch (const GripperUriError& e) {
     throw ConfigError(config.where + ": " + e.what());
   }
@@ -190,7 +190,7 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   if (I.task_hand && config.task_objects && !I.labels.empty()) {
     SimulatedTaskOptions to;
     to.hold_validation = config.hold_validation;
-    I.task = std::make_unique<SimulatedTask>(m, I.labels, to);
+    I.task = std::make_unique<SimulatedTask>(I.robot, I.labels, to);
     I.pipeline->set_scenario(I.task.get());
   }
   I.stats.detected.reserve(4096);

@@ -7,8 +7,9 @@
 
 namespace telegrasp {
 
-SimHandDriver::SimHandDriver(const HandModel& model, const SimOptions& sim, const SimDriverOptions& options)
-    : model_(&model), options_(options), world_(std::make_unique<SimWorld>(model, sim)), tactile_(model, options.tactile) {
+SimHandDriver::SimHandDriver(HandModelPtr model_ptr, const SimOptions& sim, const SimDriverOptions& options)
+    : model_(std::move(model_ptr)), options_(options), world_(std::make_unique<SimWorld>(model_, sim)), tactile_(model_, options.tactile) {
+  const HandModel& model = *model_;
   if (!(options.rate_hz > 0 && options.rate_hz <= 10000) ||
       !(options.real_time_factor == 0.0 || (options.real_time_factor >= 0.01 && options.real_time_factor <= 1000)))
     throw ModelError("sim driver options: rate_hz in (0, 10000] and real_time_factor 0 or 0.01 .. 1000 expected");

@@ -190,8 +190,9 @@ void SimWorld::collect_contacts(double dt) {
   }
 }
 
-SimWorld::SimWorld(const HandModel& model, const SimOptions& options)
-    : model_(&model), options_(options), impl_(std::make_unique<Impl>()) {
+SimWorld::SimWorld(HandModelPtr model_ptr, const SimOptions& options)
+    : model_(std::move(model_ptr)), options_(options), impl_(std::make_unique<Impl>()) {
+  const HandModel& model = *model_;
   Impl& I = *impl_;
   if (!(options.time_step_s > 0 && options.time_step_s <= 0.01))
     throw ModelError("sim options: time_step_s: expected in (0, 0.01] s, got " + std::to_string(options.time_step_s));

@@ -22,8 +22,9 @@ Scripted scripted_object(ControlMode m) {
 
 }  // namespace
 
-SimulatedTask::SimulatedTask(const HandModel& hand, std::vector<GestureLabel> labels, const SimulatedTaskOptions& options)
-    : hand_(&hand), labels_(std::move(labels)), options_(options) {
+SimulatedTask::SimulatedTask(HandModelPtr hand_ptr, std::vector<GestureLabel> labels, const SimulatedTaskOptions& options)
+    : hand_(std::move(hand_ptr)), labels_(std::move(labels)), options_(options) {
+  const HandModel& hand = *hand_;
   for (size_t i = 0; i < labels_.size(); ++i) {
     Scripted s = scripted_object(labels_[i].mode);
     HoldCase c;

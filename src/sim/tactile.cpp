@@ -7,7 +7,8 @@
 
 namespace telegrasp {
 
-TactileSim::TactileSim(const HandModel& model, const TactileOptions& o) : model_(&model), options_(o), rng_(o.seed) {
+TactileSim::TactileSim(HandModelPtr model_ptr, const TactileOptions& o) : model_(std::move(model_ptr)), options_(o), rng_(o.seed) {
+  const HandModel& model = *model_;
   if (!(o.rate_hz > 0) || !(o.counts_per_newton > 0) || !(o.spread_m > 0) || !(o.pitch_m > 0) || !(o.noise_counts >= 0) ||
       !(o.drift_walk_counts_per_sqrt_s >= 0) || !std::isfinite(o.drift_counts_per_s) || !std::isfinite(o.baseline_counts))
     throw ModelError("tactile options: rate_hz, counts_per_newton, spread_m and pitch_m must be > 0, noise and drift finite and >= 0");

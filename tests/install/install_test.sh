@@ -38,9 +38,11 @@ cmake --build "$work/consumer" -j2 >"$work/consumer-build.log" 2>&1 || { tail -5
 
 # The installed CLI finds its robots beside its executable.
 out="$("$p/bin/telegrasp" robots --json)"
-dir="$(printf '%s' "$out" | python3 -c 'import json,sys; print(json.load(sys.stdin)["dir"])')"
+dir="$(printf '%s' "$out" | sed -n 's/^ *"dir": *"\(.*\)",\{0,1\}$/\1/p')"
+[ -n "$dir" ] || fail "telegrasp robots --json names no directory"
 [ "$(realpath "$dir")" = "$(realpath "$p/share/telegrasp/robots")" ] || fail "the installed telegrasp read its robots from $dir"
-printf '%s' "$out" | python3 -c 'import json,sys; n=[r["name"] for r in json.load(sys.stdin)["robots"]]; sys.exit(0 if {"robotiq_3f","schunk_svh","human_hand","haptic_3f"} <= set(n) else 1)' \
-  || fail "the installed telegrasp lists the wrong hands"
+for hand in robotiq_3f schunk_svh human_hand haptic_3f; do
+  printf '%s' "$out" | grep -q "\"name\": \"$hand\"" || fail "the installed telegrasp does not list $hand"
+done
 "$p/bin/telegrasp" check --robot robotiq_3f --json >/dev/null || fail "the installed telegrasp check failed"
 echo "install_test: ok"

@@ -67,7 +67,9 @@ class RobotiqDriver final : public HandDriver {
  public:
   /// model: the robotiq_3f hand (actuators finger_a, finger_b, finger_c, scissor in counts). Throws
   /// DriverError for another actuator layout or out-of-range options.
-  RobotiqDriver(const HandModel& model, const RobotiqDriverOptions& options);
+  RobotiqDriver(HandModelPtr model, const RobotiqDriverOptions& options);
+  /// Shares a copy of model.
+  RobotiqDriver(const HandModel& model, const RobotiqDriverOptions& options) : RobotiqDriver(share(model), options) {}
   ~RobotiqDriver() override;
 
   std::string name() const override;
@@ -103,7 +105,7 @@ class RobotiqDriver final : public HandDriver {
   void note_fault(const std::string& reason);
   void wait_for(const char* what, double timeout_s, const std::function<bool(const robotiq::Status&)>& done, bool fault_aborts = true);
 
-  const HandModel* model_;
+  HandModelPtr model_;
   RobotiqDriverOptions options_;
   double rate_hz_ = 0.0;
   std::unique_ptr<Link> link_;

@@ -100,7 +100,9 @@ class SvhDriver final : public HandDriver {
  public:
   /// model: the schunk_svh hand (9 actuators named as the hardware channels, in rad). Throws ModelError
   /// naming the actuation file and the actuator, or the option and its range.
-  SvhDriver(const HandModel& model, SvhDriverOptions options);
+  SvhDriver(HandModelPtr model, SvhDriverOptions options);
+  /// Shares a copy of model.
+  SvhDriver(const HandModel& model, SvhDriverOptions options) : SvhDriver(share(model), options) {}
   ~SvhDriver() override;
   SvhDriver(const SvhDriver&) = delete;
   SvhDriver& operator=(const SvhDriver&) = delete;
@@ -149,7 +151,7 @@ class SvhDriver final : public HandDriver {
   SvhPositionSettings position_settings(int channel, bool homing_speed) const noexcept;
   SvhCurrentSettings current_settings(int channel) const noexcept;
 
-  const HandModel* model_;
+  HandModelPtr model_;
   SvhDriverOptions options_;
   std::array<SvhHomeSettings, kSvhChannels> home_settings_;
 

@@ -39,7 +39,10 @@ class GloveFeedback {
  public:
   /// robot: the hand with tactile fingertips; human: the operator hand model (human_hand). Throws
   /// ModelError for unsorted or non-positive levels, non-positive damping/rate, or no mapped finger.
-  GloveFeedback(const HandModel& robot, const HandModel& human, const GloveFeedbackOptions& options = {});
+  GloveFeedback(HandModelPtr robot, HandModelPtr human, const GloveFeedbackOptions& options = {});
+  /// Shares copies of robot and human.
+  GloveFeedback(const HandModel& robot, const HandModel& human, const GloveFeedbackOptions& options = {})
+      : GloveFeedback(share(robot), share(human), options) {}
 
   /// Robot generalised forces F_q (robot q order, e.g. MasterFeedback::generalized_forces()) and the
   /// glove's joint angles q_h (human_hand q order, rad); dt in s. Never throws.
@@ -54,8 +57,8 @@ class GloveFeedback {
   int human_fingertip_of(int finger) const { return human_tip_[static_cast<size_t>(finger)]; }
 
  private:
-  const HandModel* robot_;
-  const HandModel* human_;
+  HandModelPtr robot_;
+  HandModelPtr human_;
   GloveFeedbackOptions options_;
   KinematicsData data_;
   std::vector<int> robot_tip_, human_tip_;                 // per operator finger

@@ -35,14 +35,16 @@ struct GraspTypeOptions {
 class GraspTypeClassifier {
  public:
   /// Throws ModelError when the hand declares no palm or an option is out of range.
-  explicit GraspTypeClassifier(const HandModel& model, const GraspTypeOptions& options = {});
+  explicit GraspTypeClassifier(HandModelPtr model, const GraspTypeOptions& options = {});
+  /// Shares a copy of model.
+  explicit GraspTypeClassifier(const HandModel& model, const GraspTypeOptions& options = {}) : GraspTypeClassifier(share(model), options) {}
   /// data: the measured configuration (data.X_BL from forward_kinematics). Never throws.
   ContactGrasp classify(const KinematicsData& data, const std::vector<FingertipContact>& contacts) const;
   /// Σ F_i (n_i · n_P) / Σ F_i over the counted contacts; NaN when there are none.
   double palm_press(const KinematicsData& data, const std::vector<FingertipContact>& contacts) const;
 
  private:
-  const HandModel* model_;
+  HandModelPtr model_;
   GraspTypeOptions options_;
 };
 

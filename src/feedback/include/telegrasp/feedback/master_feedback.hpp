@@ -46,7 +46,10 @@ class MasterFeedback {
  public:
   /// Throws ModelError when the master has no thumb/index/middle fingertips or the robot maps none of
   /// them, or for a non-rotation R_MB or a non-positive rate.
-  MasterFeedback(const HandModel& robot, const HandModel& master, const MasterFeedbackOptions& options = {});
+  MasterFeedback(HandModelPtr robot, HandModelPtr master, const MasterFeedbackOptions& options = {});
+  /// Shares copies of robot and master.
+  MasterFeedback(const HandModel& robot, const HandModel& master, const MasterFeedbackOptions& options = {})
+      : MasterFeedback(share(robot), share(master), options) {}
 
   /// One feedback tick: robot actuators a (measured), the estimator's contacts, time step dt (s).
   /// Non-finite a keeps the previous configuration; never throws.
@@ -68,8 +71,8 @@ class MasterFeedback {
   int master_finger_of(int robot_fingertip) const { return master_of_[static_cast<size_t>(robot_fingertip)]; }
 
  private:
-  const HandModel* robot_;
-  const HandModel* master_;
+  HandModelPtr robot_;
+  HandModelPtr master_;
   MasterFeedbackOptions options_;
   KinematicsData data_;
   Eigen::VectorXd a_;

@@ -69,7 +69,9 @@ struct FingertipContact {
 class TactileEstimator {
  public:
   /// Throws ModelError for non-positive calibration values.
-  TactileEstimator(const HandModel& model, const TactileCalibration& calibration = {});
+  TactileEstimator(HandModelPtr model, const TactileCalibration& calibration = {});
+  /// Shares a copy of model.
+  TactileEstimator(const HandModel& model, const TactileCalibration& calibration = {}) : TactileEstimator(share(model), calibration) {}
 
   /// Stores the current raw readings as the zero of every cell (call immediately before each grasp).
   void zero(const std::vector<std::array<int, 4>>& raw);
@@ -86,7 +88,7 @@ class TactileEstimator {
  private:
   void relax(size_t f, double target, double dt);
 
-  const HandModel* model_;
+  HandModelPtr model_;
   TactileCalibration cal_;
   std::vector<Eigen::Vector3d> t1_, t2_;
   std::vector<std::array<double, 4>> zero_;

@@ -51,7 +51,9 @@ class FingerIk {
  public:
   /// Throws ModelError when `actuator` does not alone drive the end of the fingertip's chain (every
   /// joint it drives must lie below every other movable joint of the chain).
-  FingerIk(const HandModel& model, int fingertip, int actuator, int table_samples = 129);
+  FingerIk(HandModelPtr model, int fingertip, int actuator, int table_samples = 129);
+  /// Shares a copy of model.
+  FingerIk(const HandModel& model, int fingertip, int actuator, int table_samples = 129) : FingerIk(share(model), fingertip, actuator, table_samples) {}
 
   /// Solves for actuator `actuator()`; the other entries of `a` stay as given and fix the rest of the
   /// chain (e.g. the scissor). On success or unreachable, a[actuator()] holds the best value in range.
@@ -68,7 +70,7 @@ class FingerIk {
   double refine(const Eigen::Vector3d& t, double& x, double lo, double hi, double tol2, int max_iterations,
                 int& iterations) const;
 
-  const HandModel* model_;
+  HandModelPtr model_;
   int fingertip_;
   int actuator_;
   int base_link_;                 // S: parent link of the first joint this actuator drives
@@ -80,7 +82,9 @@ class FingerIk {
 
 class HandIk {
  public:
-  explicit HandIk(const HandModel& model);
+  explicit HandIk(HandModelPtr model);
+  /// Shares a copy of model.
+  explicit HandIk(const HandModel& model) : HandIk(share(model)) {}
 
   /// Moves the free actuators (free[i] true; all when `free` is empty) so the fingertips reach their
   /// targets; `a` is the start point on input and holds the answer on output (within actuator limits).
@@ -92,7 +96,7 @@ class HandIk {
   double run(std::span<const IkTarget> targets, Eigen::VectorXd& a, const IkOptions& options, int& iterations);
   double evaluate(std::span<const IkTarget> targets, const Eigen::VectorXd& a, bool with_jacobian);
 
-  const HandModel* model_;
+  HandModelPtr model_;
   KinematicsData data_;
   Eigen::VectorXd lo_, hi_, a_try_, a_best_, x_, start_, step_, g_;
   Eigen::VectorXd r_;   // 3·nt residual

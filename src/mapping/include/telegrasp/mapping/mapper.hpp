@@ -74,13 +74,13 @@ class Mapper {
   int hand_mode(ControlMode mode) const { return mode_index_[static_cast<size_t>(mode)]; }
 
  protected:
-  Mapper(const HandModel& hand, const MapperOptions& options);
+  Mapper(HandModelPtr hand, const MapperOptions& options);
   virtual MapResult compute(const OperatorSample& s, ControlMode mode, double closure,
                             Eigen::Ref<Eigen::VectorXd> a) = 0;
   /// Distance from ready along the mode's closing direction to the first actuator limit.
   double travel(int hand_mode) const;
 
-  const HandModel* hand_;
+  HandModelPtr hand_;
   MapperOptions options_;
   std::array<int, 5> mode_index_{};  // ControlMode → hand mode
   SampleGuard guard_;
@@ -90,7 +90,11 @@ class Mapper {
 /// "contact_sphere", "joint" or "pose". Throws std::invalid_argument naming the valid mappers for an
 /// unknown name, and ModelError when the hand lacks what the mapper needs (no basic mode; the joint
 /// mapper without a joint_mapping table; a grasp_poses entry with an unknown grasp).
-std::unique_ptr<Mapper> make_mapper(std::string_view name, const HandModel& hand, const MapperOptions& options = {});
+std::unique_ptr<Mapper> make_mapper(std::string_view name, HandModelPtr hand, const MapperOptions& options = {});
+/// Shares a copy of hand.
+inline std::unique_ptr<Mapper> make_mapper(std::string_view name, const HandModel& hand, const MapperOptions& options = {}) {
+  return make_mapper(name, share(hand), options);
+}
 
 /// The mapper names, for help texts.
 std::vector<std::string> mapper_names();

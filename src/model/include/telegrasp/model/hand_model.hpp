@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -199,6 +200,13 @@ class HandModel {
   /// Actuator home values.
   Eigen::VectorXd home_actuators() const;
 };
+
+/// A hand model shared, immutably, by everything built on it: every object that keeps a model (checkers,
+/// planners, mappers, drivers, the Bullet world, the feedback) holds one of these, so no object outlives
+/// its model whatever the destruction order. Their overloads taking `const HandModel&` share a copy.
+using HandModelPtr = std::shared_ptr<const HandModel>;
+/// A shared copy of model (set-up only).
+inline HandModelPtr share(const HandModel& model) { return std::make_shared<const HandModel>(model); }
 
 /// Per link: mass = density × the volume of its collision shapes (at least min_mass_kg), centre of
 /// mass at their volume-weighted centre. The Bullet world builds its links from this; the feedback's

@@ -16,7 +16,9 @@ class GloveFk {
  public:
   /// human_hand: the human-hand model (already scaled to the operator). Throws ModelError when it lacks
   /// the five fingertips or the 20 glove joints.
-  explicit GloveFk(const HandModel& human_hand);
+  explicit GloveFk(HandModelPtr human_hand);
+  /// Shares a copy of human_hand.
+  explicit GloveFk(const HandModel& human_hand) : GloveFk(share(human_hand)) {}
   /// Fills s.p_D for all five fingers from s.glove_q (joint values clamped to the model's limits).
   /// Returns false (s untouched) when s has no glove data, a joint is not finite, or a joint lies more
   /// than kGloveSlack outside the human-hand joint range (a corrupt frame). Allocation-free.
@@ -24,7 +26,7 @@ class GloveFk {
   bool apply(OperatorSample& s);
 
  private:
-  const HandModel* model_;
+  HandModelPtr model_;
   KinematicsData data_;
   Eigen::VectorXd a_;
   std::array<int, kNumOperatorFingers> tip_{};

@@ -26,8 +26,12 @@ class AsyncTransitionPlanner {
   using ResultHook = std::function<void(std::uint64_t id, int tag, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, const PlanResult& result)>;
 
   /// Builds the thread's planner and roadmap (≈ 0.1 s per hand) and starts the thread.
-  AsyncTransitionPlanner(const HandModel& model, const AllowedCollisions& allowed, const PlanOptions& plan = {},
+  AsyncTransitionPlanner(HandModelPtr model, const AllowedCollisions& allowed, const PlanOptions& plan = {},
                          const RoadmapOptions& roadmap = {}, ResultHook hook = {});
+  /// Shares a copy of model.
+  AsyncTransitionPlanner(const HandModel& model, const AllowedCollisions& allowed, const PlanOptions& plan = {},
+                         const RoadmapOptions& roadmap = {}, ResultHook hook = {})
+      : AsyncTransitionPlanner(share(model), allowed, plan, roadmap, std::move(hook)) {}
   ~AsyncTransitionPlanner();
   AsyncTransitionPlanner(const AsyncTransitionPlanner&) = delete;
   AsyncTransitionPlanner& operator=(const AsyncTransitionPlanner&) = delete;

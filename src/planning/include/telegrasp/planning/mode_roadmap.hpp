@@ -65,7 +65,7 @@ class ModeRoadmap {
   void escape(const Eigen::VectorXd& start, std::vector<Eigen::VectorXd>& out, int& checks);
 
   TransitionPlanner* planner_;
-  const HandModel* model_;
+  HandModelPtr model_;
   RoadmapOptions options_;
   std::vector<Node> nodes_;
   std::vector<Eigen::VectorXd> ready_, closed_;

@@ -93,7 +93,7 @@ class TransitionSupervisor {
   ModeRoadmap* roadmap_;
   TransitionPlanner* planner_;
   CollisionChecker* cc_;
-  const HandModel* model_;
+  HandModelPtr model_;
   SupervisorOptions options_;
   SupervisorOutput out_;
   Eigen::VectorXd command_, proposal_, step_, target_;

@@ -53,8 +53,12 @@ void time_parameterize(const HandModel& model, Trajectory& t);
 
 class TransitionPlanner {
  public:
-  TransitionPlanner(const HandModel& model, const AllowedCollisions& allowed, const PlanOptions& options = {});
+  TransitionPlanner(HandModelPtr model, const AllowedCollisions& allowed, const PlanOptions& options = {});
+  /// Shares a copy of model.
+  TransitionPlanner(const HandModel& model, const AllowedCollisions& allowed, const PlanOptions& options = {}) : TransitionPlanner(share(model), allowed, options) {}
   ~TransitionPlanner();
+  /// The hand planned for (shared with everything built on this planner).
+  const HandModelPtr& model_ptr() const { return model_; }
 
   /// Why a configuration cannot be a start or goal ("" when it can): limits, finiteness, collision.
   std::string refuse(const Eigen::VectorXd& a, const char* role);
@@ -67,7 +71,7 @@ class TransitionPlanner {
   const PlanOptions& options() const { return options_; }
 
  private:
-  const HandModel* model_;
+  HandModelPtr model_;
   CollisionChecker checker_;
   PlanOptions options_;
   struct Ompl;

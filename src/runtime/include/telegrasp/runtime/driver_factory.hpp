@@ -38,7 +38,7 @@ struct DriverFactoryOptions {
 };
 
 /// The driver for `uri` on `model` (which must be the hand the device is: GripperUriError otherwise,
-/// compared by actuator count). The driver keeps a pointer to model: it must outlive the driver.
-std::unique_ptr<HandDriver> make_hand_driver(const GripperUri& uri, const HandModel& model, const DriverFactoryOptions& options = {});
+/// compared by actuator count); the driver shares the model.
+std::unique_ptr<HandDriver> make_hand_driver(const GripperUri& uri, HandModelPtr model, const DriverFactoryOptions& options = {});
 
 }  // namespace telegrasp

@@ -32,7 +32,9 @@ struct SimDriverOptions {
 class SimHandDriver final : public HandDriver {
  public:
   /// Throws ModelError for a rate outside (0, 10 kHz] or a real-time factor other than 0 or 0.01 … 1000.
-  SimHandDriver(const HandModel& model, const SimOptions& sim = {}, const SimDriverOptions& options = {});
+  SimHandDriver(HandModelPtr model, const SimOptions& sim = {}, const SimDriverOptions& options = {});
+  /// Shares a copy of model.
+  SimHandDriver(const HandModel& model, const SimOptions& sim = {}, const SimDriverOptions& options = {}) : SimHandDriver(share(model), sim, options) {}
   ~SimHandDriver() override;
 
   /// The world, for set-up before start() (objects, table, gravity). Throws DriverError once started.
@@ -53,7 +55,7 @@ class SimHandDriver final : public HandDriver {
   void run();
   void measure(HandDriverState& s);
 
-  const HandModel* model_;
+  HandModelPtr model_;
   SimDriverOptions options_;
   std::unique_ptr<SimWorld> world_;
   TactileSim tactile_;

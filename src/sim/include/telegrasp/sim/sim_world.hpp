@@ -73,7 +73,9 @@ struct SimContact {
 
 class SimWorld {
  public:
-  SimWorld(const HandModel& model, const SimOptions& options = {});
+  SimWorld(HandModelPtr model, const SimOptions& options = {});
+  /// Shares a copy of model.
+  SimWorld(const HandModel& model, const SimOptions& options = {}) : SimWorld(share(model), options) {}
   ~SimWorld();
   SimWorld(const SimWorld&) = delete;
   SimWorld& operator=(const SimWorld&) = delete;
@@ -143,7 +145,7 @@ class SimWorld {
   /// Fills impl_->contacts from the dispatcher's manifolds (forces = impulse / dt; 0 when dt is 0).
   void collect_contacts(double dt);
 
-  const HandModel* model_;
+  HandModelPtr model_;
   SimOptions options_;
   std::unique_ptr<Impl> impl_;
 };

@@ -52,7 +52,9 @@ class SimulatedTask final : public TaskScenario {
  public:
   /// One object per label (the mode's object; the wrap when the hand lacks the mode). hand must outlive
   /// the task. Throws ModelError when no hold case can be made.
-  SimulatedTask(const HandModel& hand, std::vector<GestureLabel> labels, const SimulatedTaskOptions& options = {});
+  SimulatedTask(HandModelPtr hand, std::vector<GestureLabel> labels, const SimulatedTaskOptions& options = {});
+  /// Shares a copy of hand.
+  SimulatedTask(const HandModel& hand, std::vector<GestureLabel> labels, const SimulatedTaskOptions& options = {}) : SimulatedTask(share(hand), labels, options) {}
   ~SimulatedTask() override;
   SimulatedTask(const SimulatedTask&) = delete;
   SimulatedTask& operator=(const SimulatedTask&) = delete;
@@ -77,7 +79,7 @@ class SimulatedTask final : public TaskScenario {
   void place_loop(SimHandDriver* hand, std::chrono::steady_clock::time_point t0);
   void hold_loop();
 
-  const HandModel* hand_;
+  HandModelPtr hand_;
   std::vector<GestureLabel> labels_;
   SimulatedTaskOptions options_;
   std::vector<TaskObject> objects_;

@@ -57,7 +57,9 @@ struct TactileFrame {
 class TactileSim {
  public:
   /// Throws ModelError for non-positive rate, calibration, spread or pitch.
-  TactileSim(const HandModel& model, const TactileOptions& options = {});
+  TactileSim(HandModelPtr model, const TactileOptions& options = {});
+  /// Shares a copy of model.
+  TactileSim(const HandModel& model, const TactileOptions& options = {}) : TactileSim(share(model), options) {}
 
   /// Samples the world when a sample is due (every 1/rate_hz of simulation time); returns whether a
   /// new frame was produced. Allocates nothing after construction.
@@ -77,7 +79,7 @@ class TactileSim {
   const std::vector<std::array<double, kTactileCells>>& load_counts() const { return load_; }
 
  private:
-  const HandModel* model_;
+  HandModelPtr model_;
   TactileOptions options_;
   std::vector<Eigen::Vector3d> t1_, t2_;
   std::vector<std::array<double, kTactileCells>> baseline_, walk_, load_;
