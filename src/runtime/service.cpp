@@ -145,6 +145,14 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   const HandModel& m = *I.robot;
   if (m.num_actuators() > kMaxActuators) throw ConfigError(config.where + ": hand: at most 16 actuators are supported");
 
+  // The gripper's driver.
+  DriverFactoryOptions dfo;
+  dfo.sim_real_time_factor = config.sim_real_time_factor;
+  try {
+    I.driver = make_hand_driver(uri, I.robot, dfo);
+  } catch (const GripperUriError& e) {
+    throw ConfigError(config.where + ": " + e.what());
+  }
   // The pipeline (the tick's checker, planner and roadmap) and the planning thread's own.
   I.acm = compute_allowed_collisions(m);
   PipelineOptions po;
@@ -156,6 +164,7 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   po.stale_input_s = config.stale_input_s;
   po.halt_after_s = config.halt_after_s;
   po.tick_period_s = 1.0 / config.rate_hz;
+  po.hand_stale_s = std::max(0.1, 5.0 / I.driver->rate_hz());  // five of the device's periods, at least 100 ms
   I.pipeline = std::make_unique<TeleopPipeline>(I.robot, I.acm, po);
   PlanOptions plan;
   plan.margin_m = config.margin_m;
@@ -175,14 +184,7 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
       });
   I.pipeline->use_async_planner(I.async.get());
 
-  // The devices.
-  DriverFactoryOptions dfo;
-  dfo.sim_real_time_factor = config.sim_real_time_factor;
-  try {
-    I.driver = make_hand_driver(uri, I.robot, dfo);
-  } catch (const GripperUriError& e) {
-    throw ConfigError(config.where + ": " + e.what());
-  }
+  // The operator's device.
   I.device = make_operator_device(config, human, I.labels, I.timeline);
 
   // The simulated task: the simulated operator's scripted objects in the simulated gripper.
