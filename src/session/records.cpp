@@ -3,6 +3,7 @@
 #include "telegrasp/session/records.hpp"
 
 #include <limits>
+#include <type_traits>
 
 namespace telegrasp {
 
@@ -103,36 +104,50 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string indexed(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
-// Value conversions; `path` names the value in errors ("tick.a[2]").
-double number(const json& v, const std::string& path) {
-  if (!v.is_number()) throw SessionRecordError(path, "expected a number");
+// Value conversions. `path` names the value in errors ("tick.a[2]"): a string, or a callable giving it
+// (so that the name is only built for an error: a 60 s log has some 10 million values).
+template <class Path>
+std::string name_of(const Path& path) {
+  if constexpr (std::is_invocable_v<const Path&>) return path();
+  else return std::string(path);
+}
+template <class Path>
+double number(const json& v, const Path& path) {
+  if (!v.is_number()) throw SessionRecordError(name_of(path), "expected a number");
   return v.get<double>();
 }
 // A number the writer may have written as null (JSON's spelling of a non-finite double).
-double nullable(const json& v, const std::string& path) {
+template <class Path>
+double nullable(const json& v, const Path& path) {
   if (v.is_null()) return kNaN;
-  if (!v.is_number()) throw SessionRecordError(path, "expected a number (or null)");
+  if (!v.is_number()) throw SessionRecordError(name_of(path), "expected a number (or null)");
   return v.get<double>();
 }
-std::string text(const json& v, const std::string& path) {
-  if (!v.is_string()) throw SessionRecordError(path, "expected a string");
+template <class Path>
+std::string text(const json& v, const Path& path) {
+  if (!v.is_string()) throw SessionRecordError(name_of(path), "expected a string");
   return v.get<std::string>();
 }
-bool boolean(const json& v, const std::string& path) {
-  if (!v.is_boolean()) throw SessionRecordError(path, "expected true or false");
+template <class Path>
+bool boolean(const json& v, const Path& path) {
+  if (!v.is_boolean()) throw SessionRecordError(name_of(path), "expected true or false");
   return v.get<bool>();
 }
-std::vector<double> nullables(const json& v, const std::string& path) {
-  if (!v.is_array()) throw SessionRecordError(path, "expected an array of numbers");
+template <class Path>
+std::vector<double> nullables(const json& v, const Path& path) {
+  if (!v.is_array()) throw SessionRecordError(name_of(path), "expected an array of numbers");
   std::vector<double> out(v.size());
-  for (std::size_t k = 0; k < v.size(); ++k) out[k] = nullable(v[k], indexed(path, k));
+  for (std::size_t k = 0; k < v.size(); ++k) out[k] = nullable(v[k], [&] { return indexed(name_of(path), k); });
   return out;
 }
-template <std::size_t N>
-std::array<double, N> fixed(const json& v, const std::string& path, bool allow_null) {
-  if (!v.is_array() || v.size() != N) throw SessionRecordError(path, "expected " + std::to_string(N) + " numbers");
+template <std::size_t N, class Path>
+std::array<double, N> fixed(const json& v, const Path& path, bool allow_null) {
+  if (!v.is_array() || v.size() != N) throw SessionRecordError(name_of(path), "expected " + std::to_string(N) + " numbers");
   std::array<double, N> out{};
-  for (std::size_t k = 0; k < N; ++k) out[k] = allow_null ? nullable(v[k], indexed(path, k)) : number(v[k], indexed(path, k));
+  for (std::size_t k = 0; k < N; ++k) {
+    auto at = [&] { return indexed(name_of(path), k); };
+    out[k] = allow_null ? nullable(v[k], at) : number(v[k], at);
+  }
   return out;
 }
 
@@ -154,14 +169,22 @@ class Fields {
     if (const json* v = find(field)) return *v;
     throw SessionRecordError(path(field), "missing");
   }
-  double number(const char* field) const { return telegrasp::number(need(field), path(field)); }
-  double nullable(const char* field) const { return telegrasp::nullable(need(field), path(field)); }
-  std::string text(const char* field) const { return telegrasp::text(need(field), path(field)); }
-  bool boolean(const char* field) const { return telegrasp::boolean(need(field), path(field)); }
-  std::vector<double> nullables(const char* field) const { return telegrasp::nullables(need(field), path(field)); }
+  // The field's path, built when an error needs it.
+  auto lazy(const char* field) const {
+    return [this, field] { return path(field); };
+  }
+  double number(const char* field) const { return telegrasp::number(need(field), lazy(field)); }
+  double nullable(const char* field) const { return telegrasp::nullable(need(field), lazy(field)); }
+  std::string text(const char* field) const { return telegrasp::text(need(field), lazy(field)); }
+  bool boolean(const char* field) const { return telegrasp::boolean(need(field), lazy(field)); }
+  std::vector<double> nullables(const char* field) const { return telegrasp::nullables(need(field), lazy(field)); }
+  template <std::size_t N>
+  std::array<double, N> fixed(const char* field, bool allow_null) const {
+    return telegrasp::fixed<N>(need(field), lazy(field), allow_null);
+  }
   std::optional<std::string> opt_text(const char* field) const {
     const json* v = find(field);
-    return v ? std::optional<std::string>(telegrasp::text(*v, path(field))) : std::nullopt;
+    return v ? std::optional<std::string>(telegrasp::text(*v, lazy(field))) : std::nullopt;
   }
   double time() const { return number(f::kTime); }
 
@@ -284,7 +307,7 @@ void from_json(const json& j, TickRecord& r) {
   r.grasping = in.boolean(f::kGrasping);
   r.area_hat = in.nullable(f::kAreaHat);
   r.area_rate = in.nullable(f::kAreaRate);
-  r.d_hat = fixed<4>(in.need(f::kDHat), in.path(f::kDHat), true);
+  r.d_hat = in.fixed<4>(f::kDHat, true);
   r.work_us = in.nullable(f::kWorkUs);
 }
 
@@ -306,7 +329,7 @@ void from_json(const json& j, SampleRecord& r) {
   r.tips.clear();
   for (std::size_t k = 0; k < tips.size(); ++k) {
     if (tips[k].is_null()) r.tips.emplace_back(std::nullopt);
-    else r.tips.emplace_back(fixed<3>(tips[k], indexed(in.path(f::kTips), k), true));
+    else r.tips.emplace_back(fixed<3>(tips[k], [&] { return indexed(in.path(f::kTips), k); }, true));
   }
   r.glove = in.nullables(f::kGlove);
 }
@@ -348,7 +371,8 @@ void from_json(const json& j, PlanRecord& r) {
   if (need || in.find(f::kWaypoints)) {
     const json& wp = in.need(f::kWaypoints);
     if (!wp.is_array()) throw SessionRecordError(in.path(f::kWaypoints), "expected an array of actuator vectors");
-    for (std::size_t k = 0; k < wp.size(); ++k) r.waypoints.push_back(nullables(wp[k], indexed(in.path(f::kWaypoints), k)));
+    for (std::size_t k = 0; k < wp.size(); ++k)
+      r.waypoints.push_back(nullables(wp[k], [&] { return indexed(in.path(f::kWaypoints), k); }));
   }
   r.times_s = need || in.find(f::kTimesS) ? in.nullables(f::kTimesS) : std::vector<double>{};
   r.min_clearance_m = need || in.find(f::kMinClearanceM) ? in.nullable(f::kMinClearanceM) : kNaN;
@@ -365,7 +389,8 @@ void from_json(const json& j, FeedbackRecord& r) {
   const json& forces = in.need(f::kForces);
   if (!forces.is_array()) throw SessionRecordError(in.path(f::kForces), "expected an array of [fx, fy, fz]");
   r.forces.clear();
-  for (std::size_t k = 0; k < forces.size(); ++k) r.forces.push_back(fixed<3>(forces[k], indexed(in.path(f::kForces), k), true));
+  for (std::size_t k = 0; k < forces.size(); ++k)
+    r.forces.push_back(fixed<3>(forces[k], [&] { return indexed(in.path(f::kForces), k); }, true));
   const json& vib = in.need(f::kVibration);
   if (!vib.is_array()) throw SessionRecordError(in.path(f::kVibration), "expected an array of integers");
   r.vibration.clear();
