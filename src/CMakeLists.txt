@@ -122,7 +122,7 @@ telegrasp_module(analysis
 
 # ---- regress: the collision regression suite (golden results, shards, JUnit) ----
 telegrasp_module(regress
-  SOURCES regress/regress.cpp
+  SOURCES regress/shard.cpp regress/golden.cpp regress/runner.cpp regress/results.cpp regress/reports.cpp
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE telegrasp::pipeline telegrasp::planning telegrasp::mapping)
 
