@@ -212,7 +212,7 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   HeaderRecord header;
   if (I.task)
     for (const TaskObject& o : I.task->objects()) names.push_back(o.name), grasps.push_back(o.grasp), header.objects.push_back(session_object(o));
-  I.recorder = std::make_unique<SessionRecorder>(m, I.acm, names, grasps);
+  I.recorder = std::make_unique<SessionRecorder>(I.robot, I.acm, names, grasps);
   header.rate_hz = config.rate_hz;
   header.margin_m = config.margin_m;
   header.operator_device = config.operator_device;

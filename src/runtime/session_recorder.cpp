@@ -6,12 +6,12 @@ namespace telegrasp::runtime_detail {
 
 using json = nlohmann::json;
 
-SessionRecorder::SessionRecorder(const HandModel& robot, const AllowedCollisions& acm, std::vector<std::string> object_names,
+SessionRecorder::SessionRecorder(HandModelPtr robot, const AllowedCollisions& acm, std::vector<std::string> object_names,
                                  std::vector<std::string> object_grasps)
-    : robot_(&robot),
+    : robot_(std::move(robot)),
       object_names_(std::move(object_names)),
       object_grasps_(std::move(object_grasps)),
-      clearance_cc_(std::make_unique<CollisionChecker>(robot, acm)) {}
+      clearance_cc_(std::make_unique<CollisionChecker>(*robot_, acm)) {}
 
 SessionRecorder::~SessionRecorder() { stop(); }
 

@@ -75,7 +75,7 @@ using SideRecord = std::variant<PlanRecord, HoldCheckRecord, EventRecord>;
 class SessionRecorder {
  public:
   /// object_names/object_grasps: the task objects' names and grasps for hold records (may be empty).
-  SessionRecorder(const HandModel& robot, const AllowedCollisions& acm, std::vector<std::string> object_names,
+  SessionRecorder(HandModelPtr robot, const AllowedCollisions& acm, std::vector<std::string> object_names,
                   std::vector<std::string> object_grasps);
   ~SessionRecorder();
 
@@ -101,7 +101,7 @@ class SessionRecorder {
   void drain();
   void loop();
 
-  const HandModel* robot_;
+  HandModelPtr robot_;
   std::vector<std::string> object_names_, object_grasps_;
   std::unique_ptr<CollisionChecker> clearance_cc_;
   Eigen::VectorXd clearance_a_;
