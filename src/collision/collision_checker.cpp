@@ -166,25 +166,39 @@ struct CollisionChecker::Impl {
     for (size_t l = 0; l < link_c_L.size(); ++l) link_c_B[l] = data.X_BL[l] * link_c_L[l];
   }
 
+  // Whether two spheres (centre offset d, radii summing to r) are farther apart than `enough`:
+  // |d| − r > enough, decided on squares (no square root for the many pairs that are far apart).
+  static bool sphere_beyond(const Eigen::Vector3d& d, double r, double enough) {
+    const double reach = enough + r;
+    return reach < 0.0 || d.squaredNorm() > reach * reach;
+  }
+
   // Centre and radius of a group member's bounding sphere in B: links use their link sphere; objects
   // (report index −1 − id) their own shape's.
-  double group_lower_bound(const LinkGroup& g) const {
-    auto sphere = [&](int idx, Eigen::Vector3d& c) -> double {
-      if (idx >= 0) {
-        c = link_c_B[static_cast<size_t>(idx)];
-        return link_r[static_cast<size_t>(idx)];
+  double member_sphere(int idx, Eigen::Vector3d& c) const {
+    if (idx >= 0) {
+      c = link_c_B[static_cast<size_t>(idx)];
+      return link_r[static_cast<size_t>(idx)];
+    }
+    for (const Body& b : bodies)
+      if (b.link < 0 && b.object == -1 - idx) {
+        c = b.c_B;
+        return b.radius;
       }
-      for (const Body& b : bodies)
-        if (b.link < 0 && b.object == -1 - idx) {
-          c = b.c_B;
-          return b.radius;
-        }
-      c.setZero();
-      return 1e9;
-    };
+    c.setZero();
+    return 1e9;
+  }
+  // The gap between the group's two bounding spheres (a lower bound on all its pairs' distances).
+  double group_lower_bound(const LinkGroup& g) const {
     Eigen::Vector3d ca, cb;
-    const double ra = sphere(g.la, ca), rb = sphere(g.lb, cb);
+    const double ra = member_sphere(g.la, ca), rb = member_sphere(g.lb, cb);
     return (ca - cb).norm() - ra - rb;
+  }
+  // group_lower_bound(g) > enough.
+  bool group_beyond(const LinkGroup& g, double enough) const {
+    Eigen::Vector3d ca, cb;
+    const double ra = member_sphere(g.la, ca), rb = member_sphere(g.lb, cb);
+    return sphere_beyond(ca - cb, ra + rb, enough);
   }
 
   // Lower bound on the distance of a shape pair, B: the larger of the bounding-sphere gap and — for two
@@ -202,6 +216,7 @@ struct CollisionChecker::Impl {
     const Body& A = bodies[static_cast<size_t>(p.i)];
     const Body& B = bodies[static_cast<size_t>(p.j)];
     const Eigen::Vector3d t = B.c_B - A.c_B;
+    if (sphere_beyond(t, A.radius + B.radius, enough)) return kBeyond;
     const double lb = t.norm() - A.radius - B.radius;
     if (lb > enough) return kBeyond;
     if (!A.is_box || !B.is_box) return lb;
@@ -445,7 +460,7 @@ bool CollisionChecker::in_collision(double margin) {
   Impl& I = *impl_;
   if (!(margin >= 0.0)) return true;  // NaN or negative margin: nothing is provably clear
   for (const Impl::LinkGroup& g : I.groups) {
-    if (I.group_lower_bound(g) > margin) continue;
+    if (I.group_beyond(g, margin)) continue;
     for (int k = g.first; k < g.first + g.count; ++k) {
       const Impl::Pair& p = I.pairs[static_cast<size_t>(k)];
       if (I.lower_bound(p, margin) > margin) continue;
@@ -463,8 +478,7 @@ CollisionQuery CollisionChecker::query(double margin) {
   // Exact distances only for pairs whose lower bound could beat the current minimum or lies within
   // the margin (link-pair spheres first, then each shape pair's sphere/SAT/segment bound).
   for (const Impl::LinkGroup& g : I.groups) {
-    const double glb = I.group_lower_bound(g);
-    if (glb > margin && glb >= q.min_distance_m) continue;
+    if (I.group_beyond(g, std::max(margin, q.min_distance_m))) continue;
     for (int k = g.first; k < g.first + g.count; ++k) {
       const Impl::Pair& p = I.pairs[static_cast<size_t>(k)];
       const double enough = std::max(margin, std::min(q.min_distance_m, 1e9));
@@ -516,7 +530,7 @@ void CollisionChecker::link_clearances(std::vector<LinkClearance>& out) {
     if (d < c.min_distance_m) c = LinkClearance{d, la, lb};
   };
   for (const Impl::LinkGroup& g : I.groups) {
-    if (I.group_lower_bound(g) >= need(g.la, g.lb)) continue;
+    if (I.group_beyond(g, need(g.la, g.lb))) continue;
     for (int k = g.first; k < g.first + g.count; ++k) {
       const Impl::Pair& p = I.pairs[static_cast<size_t>(k)];
       const double enough = need(p.la, p.lb);
@@ -592,9 +606,13 @@ StepCheck CollisionChecker::check_step(const Eigen::Ref<const Eigen::VectorXd>& 
       const double b = I.group_bound[gi], bp = I.group_piece[gi];
       // A pair farther than this cannot shorten the advance.
       const double need = margin + (advance <= piece ? bp : b) * advance;
-      const double glb = I.group_lower_bound(g);
-      if (it == 0) out.start_clearance_m = std::min(out.start_clearance_m, std::max(glb, 0.0));
-      if (glb > need) continue;
+      if (it == 0) {
+        const double glb = I.group_lower_bound(g);
+        out.start_clearance_m = std::min(out.start_clearance_m, std::max(glb, 0.0));
+        if (glb > need) continue;
+      } else if (I.group_beyond(g, need)) {
+        continue;
+      }
       for (int k = g.first; k < g.first + g.count; ++k) {
         const Impl::Pair& p = I.pairs[static_cast<size_t>(k)];
         // Farther than `need` (lower_bound's +infinity) the pair cannot shorten the advance.

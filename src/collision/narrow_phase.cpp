@@ -41,8 +41,16 @@ double box_box_distance(const Eigen::Vector3d& ca, const Eigen::Matrix3d& Ra, co
   std::array<std::pair<Eigen::Vector3d, Eigen::Vector3d>, 12> ea, eb;
   edges(va, ea);
   edges(vb, eb);
-  for (const auto& x : ea)
-    for (const auto& y : eb) d = std::min(d, segment_distance(x.first, x.second, y.first, y.second));
+  std::array<double, 12> la, lb;  // half lengths
+  for (size_t k = 0; k < 12; ++k) la[k] = ea[k].second.norm(), lb[k] = eb[k].second.norm();
+  for (size_t i = 0; i < 12; ++i)
+    for (size_t j = 0; j < 12; ++j) {
+      // Two edges whose midpoints are farther apart than d plus both half lengths cannot be closer
+      // than d (triangle inequality): skipped, which leaves the minimum as it is.
+      const double reach = d + la[i] + lb[j];
+      if ((ea[i].first - eb[j].first).squaredNorm() > reach * reach) continue;
+      d = std::min(d, segment_distance(ea[i].first, ea[i].second, eb[j].first, eb[j].second));
+    }
   return d;
 }
 

@@ -95,7 +95,8 @@ double box_separation(const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha, cons
 
 /// Exact distance between two DISJOINT boxes: the closest points of two disjoint convex polyhedra lie on
 /// a vertex–face or edge–edge pair, so the minimum over the 16 vertex-to-box and the 144 edge–edge
-/// distances is the distance. (For intersecting boxes the value is meaningless: test box_separation.)
+/// distances is the distance (edge pairs whose midpoints are too far apart to beat the least so far are
+/// skipped). (For intersecting boxes the value is meaningless: test box_separation.)
 double box_box_distance(const Eigen::Vector3d& ca, const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha,
                         const Eigen::Vector3d& cb, const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb);
 
