@@ -236,6 +236,8 @@ TYPED_TEST(CollisionConformance, KnownCollisionsAreDetected) {
   for (const std::string& name : kHands) {
     const HandData& h = hand(name);
     ASSERT_GE(h.deep.size(), 8u) << name << ": too few deeply colliding configurations in the sample";
+    std::printf("%s on %s: %zu configurations with a pair interpenetrating by >= %.0f mm\n", TypeParam::kName, name.c_str(),
+                h.deep.size(), kDeep_m * 1e3);
     TypeParam b(h.model, h.acm);
     for (const ConfigRef& c : h.deep) {
       b.set(c.a);

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "telegrasp/collision/collision_checker.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 #include "support/reference_collision.hpp"
 #include "support/test_paths.hpp"
 
@@ -25,11 +26,9 @@ Rates compare(const std::string& robot, const std::filesystem::path& shared, int
   KinematicsData d(m);
   std::mt19937_64 rng(seed);
   Rates r;
-  Eigen::VectorXd a(m.num_actuators());
   const int nl = static_cast<int>(m.links.size());
   for (int k = 0; k < n; ++k) {
-    for (int i = 0; i < a.size(); ++i)
-      a[i] = std::uniform_real_distribution<double>(m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max)(rng);
+    const Eigen::VectorXd a = random_actuators(m, rng);
     actuators_to_joints(m, a, d);
     ref.set_joints(d.q);
     bool meshes = false;
