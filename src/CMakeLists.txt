@@ -90,7 +90,7 @@ telegrasp_module(sim
   SOURCES sim/grasp_planner.cpp sim/grasp_quality.cpp sim/grasping_test.cpp sim/hold.cpp sim/object_file.cpp
           sim/sim_driver.cpp sim/sim_world.cpp sim/tactile.cpp sim/simulated_task.cpp sim/bullet_shapes.cpp
           sim/bullet_distance.cpp
-  PUBLIC telegrasp::kinematics telegrasp::driver telegrasp::operator telegrasp::pipeline
+  PUBLIC telegrasp::kinematics telegrasp::collision telegrasp::driver telegrasp::operator telegrasp::pipeline
   PRIVATE telegrasp::dep_bullet urdfdom::urdfdom_model Qhull::qhull_r)
 
 # ---- feedback: tactile cells to contact forces, forces back to the operator (seed 000 §4) ----
@@ -108,7 +108,7 @@ telegrasp_module(session
 # ---- runtime: the teleoperation service (telegrasp run) and its configuration ----
 telegrasp_module(runtime
   SOURCES runtime/service.cpp runtime/service_config.cpp runtime/driver_factory.cpp runtime/session_recorder.cpp
-  PUBLIC nlohmann_json::nlohmann_json
+  PUBLIC telegrasp::driver nlohmann_json::nlohmann_json
   PRIVATE telegrasp::pipeline telegrasp::planning telegrasp::mapping telegrasp::feedback telegrasp::driver
           telegrasp::operator telegrasp::sim telegrasp::session yaml-cpp)
 

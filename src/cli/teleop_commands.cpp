@@ -4,6 +4,7 @@
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <limits>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -75,12 +76,13 @@ std::string teleop_tour(bool as_json) {
   for (const char* robot : {"robotiq_3f", "schunk_svh"}) {
     LoadOptions lo;
     lo.load_meshes = false;
-    const HandModel hand = load_robot(robot, std::nullopt, lo);
     // The teleoperation pipeline without the supervisor (as `telegrasp map`): the mapped targets.
     PipelineOptions po;
     po.supervise = false;
     po.watch_hand = false;
-    TeleopPipeline pipeline(share(hand), AllowedCollisions{}, po);
+    po.stale_input_s = std::numeric_limits<double>::infinity();  // a recording: no live-input watchdog
+    TeleopPipeline pipeline(std::make_shared<const HandModel>(load_robot(robot, std::nullopt, lo)), AllowedCollisions{}, po);
+    const HandModel& hand = pipeline.robot();
     Eigen::VectorXd a = hand.modes[static_cast<size_t>(pipeline.mapper().hand_mode(ControlMode::kBasic))].ready;
     pipeline.reset(a, samples.front().t);
     Eigen::VectorXd lo_a = Eigen::VectorXd::Constant(a.size(), INFINITY), hi_a = -lo_a;
@@ -173,7 +175,8 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
             const std::string& output, bool with_flags, bool as_json) {
   return run_guarded([&] {
     const Loaded l = load_stream(a);
-    const HandModel hand = load_hand(r, false);
+    const HandModelPtr model = std::make_shared<const HandModel>(load_hand(r, false));
+    const HandModel& hand = *model;
     MapperOptions mo;
     if (l.calibration) mo.calibration = *l.calibration;
     if (grasp) mo.grasp = *grasp;
@@ -184,7 +187,7 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
     po.calibration = l.calibration;
     po.supervise = false;
     po.watch_hand = false;
-    const auto model = std::make_shared<const HandModel>(hand);
+    po.stale_input_s = std::numeric_limits<double>::infinity();  // a recording: no live-input watchdog
     TeleopPipeline pipeline(model, AllowedCollisions{}, po);
     const Mapper& mapper = pipeline.mapper();
     std::ofstream out(output);

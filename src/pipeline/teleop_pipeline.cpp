@@ -1,6 +1,7 @@
 #include "telegrasp/pipeline/teleop_pipeline.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "telegrasp/feedback/glove_feedback.hpp"
@@ -71,15 +72,15 @@ bool TeleopPipeline::reset(const Eigen::VectorXd& a, double t) {
 
 const Eigen::VectorXd& TeleopPipeline::command() const { return supervisor_ ? supervisor_->command() : target_; }
 
-void TeleopPipeline::add_event(const char* what, const char* detail) noexcept {
-  if (step_.num_events < PipelineStep::kMaxEvents) step_.events[static_cast<size_t>(step_.num_events++)] = {what, detail};
+void TeleopPipeline::add_event(PipelineEvent::Kind kind, const char* what, const char* detail) noexcept {
+  if (step_.num_events < PipelineStep::kMaxEvents) step_.events[static_cast<size_t>(step_.num_events++)] = {kind, what, detail};
 }
 
 void TeleopPipeline::ingest(const OperatorSample& sample, const PipelineInput& in) noexcept {
   const IntentState& st = detector_.update(sample);
   if (st.fault != last_fault_) {
     if (st.fault != SampleFault::kNone) {
-      add_event("sample_fault", to_string(st.fault));
+      add_event(PipelineEvent::Kind::kSampleFault, "sample_fault", to_string(st.fault));
       step_.new_fault = st.fault;
     }
     last_fault_ = st.fault;
@@ -146,7 +147,9 @@ void TeleopPipeline::feedback(const PipelineInput& in) noexcept {
   }
 }
 
-const PipelineStep& TeleopPipeline::step(const PipelineInput& in) noexcept {
+const PipelineStep& TeleopPipeline::step(const PipelineInput& in) {
+  using Clock = std::chrono::steady_clock;
+  const auto t_begin = Clock::now();
   const int na = robot_->num_actuators();
   step_.commanding = false;
   step_.mode_switched = step_.planned = step_.plan_failed = step_.plan_refused = step_.feedback_due = false;
@@ -158,30 +161,31 @@ const PipelineStep& TeleopPipeline::step(const PipelineInput& in) noexcept {
 
   // Operator → intent → mapping.
   for (const OperatorSample& s : in.samples) ingest(s, in);
+  const auto t_mapped = Clock::now();
   PipelineState state = PipelineState::kTracking;
 
   // Stale input → frozen → halted; the e-stop halts.
   const double age = in.t - last_sample_t_;  // since the last accepted sample, or since reset()
   input_age_s_ = age;
-  if (in.estop) {
-    if (!estopped_) add_event("estop", "e-stop: the hand holds its last command for the rest of the run");
+  if (in.estop || estopped_) {
+    if (!estopped_) add_event(PipelineEvent::Kind::kEstop, "estop", "e-stop: the hand holds its last command for the rest of the run");
     estopped_ = true;
     state = PipelineState::kHalted;
   } else if (age > options_.stale_input_s + options_.halt_after_s) {
     if (!halted_) {
       halted_ = true;
       detector_.reset();
-      add_event("halt", "operator input stale: halted until it returns");
+      add_event(PipelineEvent::Kind::kHalt, "halt", "operator input stale: halted until it returns");
     }
     state = PipelineState::kHalted;
   } else if (age > options_.stale_input_s) {
     if (!frozen_) {
       frozen_ = true;
-      add_event("stale_input", "no operator sample: the hand freezes at the last safe command");
+      add_event(PipelineEvent::Kind::kStaleInput, "stale_input", "no operator sample: the hand freezes at the last safe command");
     }
     state = PipelineState::kFrozen;
   } else {
-    if (frozen_ || halted_) add_event("input_resumed", "operator input resumed");
+    if (frozen_ || halted_) add_event(PipelineEvent::Kind::kInputResumed, "input_resumed", "operator input resumed");
     frozen_ = halted_ = false;
   }
 
@@ -195,12 +199,12 @@ const PipelineStep& TeleopPipeline::step(const PipelineInput& in) noexcept {
   if (options_.watch_hand) {
     const bool bad = (in.hand && !in.hand->ready) || in.t - last_hand_t_ > options_.hand_stale_s;
     if (bad) {
-      if (!hand_bad_) add_event("driver_fault", "the gripper reports a fault, is not ready or its state stopped: commanding halted");
+      if (!hand_bad_) add_event(PipelineEvent::Kind::kDriverFault, "driver_fault", "the gripper reports a fault, is not ready or its state stopped: commanding halted");
       hand_bad_ = true;
       state = PipelineState::kHalted;
     } else if (hand_bad_) {
       hand_bad_ = false;
-      add_event("driver_ok", "the gripper's state is good again");
+      add_event(PipelineEvent::Kind::kDriverOk, "driver_ok", "the gripper's state is good again");
     }
   }
 
@@ -232,7 +236,13 @@ const PipelineStep& TeleopPipeline::step(const PipelineInput& in) noexcept {
   step_.requested_mode = requested_mode_;
 
   // Measured state → tactile → feedback.
+  const auto t_supervised = Clock::now();
   feedback(in);
+  const auto t_end = Clock::now();
+  auto us = [](Clock::duration d) { return std::chrono::duration<double, std::micro>(d).count(); };
+  step_.intent_mapping_us = us(t_mapped - t_begin);
+  step_.supervisor_us = us(t_supervised - t_mapped);
+  step_.feedback_us = us(t_end - t_supervised);
   return step_;
 }
 

@@ -215,6 +215,9 @@ CaseResult RegressRunner::run_session(Hand& h, const RegressCase& c) {
   PipelineOptions po;
   po.supervisor.margin_m = options_.margin_m;
   po.watch_hand = false;
+  // No stale-input watchdog: the session's tail (kSessionTail_s after the last sample) lets the hand
+  // settle, as before the pipeline; `run` freezes on stale input, a recording has no live operator.
+  po.stale_input_s = std::numeric_limits<double>::infinity();
   TeleopPipeline pipeline(h.model, *h.acm, po);
   const int basic = pipeline.mapper().hand_mode(ControlMode::kBasic);
   const double t0 = samples.front().t;

@@ -1,6 +1,5 @@
 #include "telegrasp/runtime/driver_factory.hpp"
 
-#include "telegrasp/driver/robotiq_driver.hpp"
 #include "telegrasp/driver/svh_driver.hpp"
 #include "telegrasp/sim/sim_driver.hpp"
 
@@ -22,21 +21,13 @@ GripperUri parse_gripper_uri(const std::string& uri) {
     return g;
   }
   if (starts("robotiq_3f_tcp://") || starts("robotiq_3f_rtu://")) {
-    RobotiqDriverOptions o;
     try {
-      o = parse_robotiq_uri(uri);
+      g.robotiq = parse_robotiq_uri(uri);
     } catch (const DriverError& e) {
       throw GripperUriError(e.what());
     }
     g.hand = "robotiq_3f";
-    if (o.transport == RobotiqDriverOptions::Transport::kTcp) {
-      g.kind = GripperUri::Kind::kRobotiqTcp;
-      g.host = o.host;
-      g.port = o.port;
-    } else {
-      g.kind = GripperUri::Kind::kRobotiqRtu;
-      g.device = o.device;
-    }
+    g.kind = g.robotiq.transport == RobotiqDriverOptions::Transport::kTcp ? GripperUri::Kind::kRobotiqTcp : GripperUri::Kind::kRobotiqRtu;
     return g;
   }
   if (starts("schunk_svh://")) {
@@ -60,7 +51,7 @@ std::unique_ptr<HandDriver> make_hand_driver(const GripperUri& g, HandModelPtr m
     case GripperUri::Kind::kRobotiqTcp:
     case GripperUri::Kind::kRobotiqRtu:
       if (m.num_actuators() != 4) throw GripperUriError("gripper '" + g.uri + "' is a Robotiq 3F: set hand: robotiq_3f");
-      return std::make_unique<RobotiqDriver>(model, parse_robotiq_uri(g.uri));
+      return std::make_unique<RobotiqDriver>(model, g.robotiq);
     case GripperUri::Kind::kSvh: {
       if (m.num_actuators() != 9) throw GripperUriError("gripper '" + g.uri + "' is a Schunk SVH: set hand: schunk_svh");
       SvhDriverOptions o;

@@ -112,19 +112,23 @@ struct TickStats {
   std::vector<IntentEvent> detected;  // grasp starts (reserved up front)
 };
 
+// Members in dependency order, so that destruction (reverse order) is safe by itself: the recorder
+// outlives everything that writes into it (the planning thread's hook, the task's hold checks), the
+// driver outlives the simulated task that places objects in it.
 struct TeleopService::Impl {
   ServiceConfig config;
   std::shared_ptr<const HandModel> robot;
   AllowedCollisions acm;
-  std::unique_ptr<TeleopPipeline> pipeline;
-  std::unique_ptr<AsyncTransitionPlanner> async;
+  std::unique_ptr<SessionRecorder> recorder;
   std::unique_ptr<HandDriver> driver;
   std::unique_ptr<OperatorDevice> device;
   SampleTimeline* timeline = nullptr;  // simulated or CSV operator: its end
   std::vector<GestureLabel> labels;
+  std::unique_ptr<TeleopPipeline> pipeline;
+  std::unique_ptr<AsyncTransitionPlanner> async;
   std::unique_ptr<SimulatedTask> task;   // the simulated task (simulated operator + simulated gripper)
   SimHandDriver* task_hand = nullptr;    // the simulated gripper the task places its objects in
-  std::unique_ptr<SessionRecorder> recorder;
+  HandDriverState hand_state;            // the tick's copy of the hand's state (sized at bring-up)
   TickStats stats;
   std::string end_reason = "duration reached";
 
@@ -169,6 +173,7 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   po.stale_input_s = config.stale_input_s;
   po.halt_after_s = config.halt_after_s;
   po.tick_period_s = 1.0 / config.rate_hz;
+  po.feedback_period_s = 10.0 / config.rate_hz;  // every tenth tick (100 Hz at the default 1 kHz)
   po.hand_stale_s = std::max(0.1, 5.0 / I.driver->rate_hz());  // five of the device's periods, at least 100 ms
   I.pipeline = std::make_unique<TeleopPipeline>(I.robot, I.acm, po);
   PlanOptions plan;
@@ -254,7 +259,7 @@ void TeleopService::Impl::tick_loop(RunControl& control, Clock::time_point) {
     return static_cast<double>(ts.tv_sec - start_ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec - start_ts.tv_nsec);
   };
   OperatorSample sample;
-  HandDriverState ds;
+  HandDriverState& ds = hand_state;  // sized by the bring-up's read: copying into it allocates nothing
   std::uint64_t seq = 0;
   double last_work_us = 0.0;
   long tick_index = 0;
@@ -282,11 +287,15 @@ void TeleopService::Impl::tick_loop(RunControl& control, Clock::time_point) {
 
     // The pipeline.
     const PipelineStep& st = pipeline->step(in);
+    timespec stepped{};
+    clock_gettime(CLOCK_MONOTONIC, &stepped);
     if (st.commanding) driver->command(pipeline->command());
     timespec mark2{};
     clock_gettime(CLOCK_MONOTONIC, &mark2);
-    S.work_input.add(1e6 * (to_s(mark) - to_s(wake)));
-    S.work_supervisor.add(1e6 * (to_s(mark2) - to_s(mark)));
+    // The parts as before the pipeline: input + intent + mapping; safety + supervisor + the command;
+    // tactile + feedback + the operator's device + the records (below).
+    S.work_input.add(1e6 * (to_s(mark) - to_s(wake)) + st.intent_mapping_us);
+    S.work_supervisor.add(st.supervisor_us + 1e6 * (to_s(mark2) - to_s(stepped)));
 
     // Outputs and records.
     for (int k = 0; k < st.num_intent_events; ++k) {
@@ -301,11 +310,13 @@ void TeleopService::Impl::tick_loop(RunControl& control, Clock::time_point) {
     for (int k = 0; k < st.num_events; ++k) {
       const PipelineEvent& e = st.events[static_cast<size_t>(k)];
       recorder->push(EventItem{t, e.what, e.detail});
-      const std::string_view w = e.what;
-      if (w == "stale_input") ++S.stale_events;
-      else if (w == "halt") ++S.halts;
-      else if (w == "driver_fault") ++S.driver_faults_seen;
-      else if (w == "estop") S.estopped = true;
+      switch (e.kind) {
+        case PipelineEvent::Kind::kStaleInput: ++S.stale_events; break;
+        case PipelineEvent::Kind::kHalt: ++S.halts; break;
+        case PipelineEvent::Kind::kDriverFault: ++S.driver_faults_seen; break;
+        case PipelineEvent::Kind::kEstop: S.estopped = true; break;
+        default: break;
+      }
     }
     if (st.hold_ended >= 0) {
       HoldItem h;
@@ -340,7 +351,7 @@ void TeleopService::Impl::tick_loop(RunControl& control, Clock::time_point) {
     S.state_now.store(static_cast<int>(st.state), std::memory_order_relaxed);
     timespec mark3{};
     clock_gettime(CLOCK_MONOTONIC, &mark3);
-    S.work_feedback.add(1e6 * (to_s(mark3) - to_s(mark2)));
+    S.work_feedback.add(st.feedback_us + 1e6 * (to_s(mark3) - to_s(mark2)));
 
     // The tick's record (its clearance is filled in by the recorder's own checker).
     TickItem ti;
@@ -388,7 +399,7 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
   // Bring the hand up and start the pipeline where the hand is.
   I.driver->start();
   I.driver->bring_up();
-  HandDriverState ds;
+  HandDriverState& ds = I.hand_state;
   const auto deadline = Clock::now() + std::chrono::seconds(5);
   while (!I.driver->read_state(ds) && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   if (ds.seq == 0) throw DriverError(I.driver->name() + ": no state from the gripper within 5 s");

@@ -8,9 +8,10 @@
 // `telegrasp map` (mapping only, supervise = false) all run this one pipeline; threads, devices, clocks
 // and logs are the caller's.
 //
-// Real time: step() allocates nothing and never throws once constructed (tested). With an
-// AsyncTransitionPlanner attached (use_async_planner) a mode change posts its planning request to the
-// planner's thread; without one it plans inline in that step (allocating: offline use only).
+// Real time: with an AsyncTransitionPlanner attached (use_async_planner; the service does this) a mode
+// change posts its planning request to the planner's thread and step() allocates nothing and does not
+// throw (tested). Without one a mode change is planned inline in that step: it allocates and may throw
+// (offline use only: regress, map).
 //
 // Units: time in s; actuator values in the hand's actuation-file units; forces in N in the master's
 // base frame M.
@@ -74,8 +75,10 @@ struct PipelineOptions {
   std::vector<double> vibration_levels_n = {};  ///< empty: GloveFeedbackOptions' default thresholds
 };
 
-/// Something that happened at a tick; both strings are static text.
+/// Something that happened at a tick; both strings are static text (`what` is the kind's name).
 struct PipelineEvent {
+  enum class Kind { kSampleFault, kStaleInput, kHalt, kInputResumed, kEstop, kDriverFault, kDriverOk };
+  Kind kind = Kind::kSampleFault;
   const char* what = "";
   const char* detail = "";
 };
@@ -86,7 +89,7 @@ struct PipelineInput {
   std::span<const OperatorSample> samples{};
   /// The hand state read this tick, or null when none could be read.
   const HandDriverState* hand = nullptr;
-  bool estop = false;  ///< halts for as long as it is set
+  bool estop = false;  ///< halts from this step on, for good (until reset())
 };
 
 struct PipelineStep {
@@ -114,6 +117,9 @@ struct PipelineStep {
   /// Feedback for the operator's device, when due this tick (every feedback_period_s).
   bool feedback_due = false;
   OperatorFeedback feedback{};
+  /// Where the step's time went (µs, steady clock): intent and mapping of the samples, the safety
+  /// states and the supervisor, the tactile estimator and the feedback.
+  double intent_mapping_us = 0.0, supervisor_us = 0.0, feedback_us = 0.0;
 };
 
 class TeleopPipeline {
@@ -133,8 +139,8 @@ class TeleopPipeline {
   /// The task's scenario (null: none), consulted at grasp starts. Not owned.
   void set_scenario(TaskScenario* scenario) { scenario_ = scenario; }
 
-  /// One tick. Allocation-free, never throws (after reset).
-  const PipelineStep& step(const PipelineInput& input) noexcept;
+  /// One tick. Allocation-free and not throwing with an asynchronous planner (see above).
+  const PipelineStep& step(const PipelineInput& input);
 
   /// The command for the hand (actuator units), within the limits.
   const Eigen::VectorXd& command() const;
@@ -153,7 +159,7 @@ class TeleopPipeline {
   const ModeRoadmap* roadmap() const { return roadmap_.get(); }
 
  private:
-  void add_event(const char* what, const char* detail) noexcept;
+  void add_event(PipelineEvent::Kind kind, const char* what, const char* detail) noexcept;
   void ingest(const OperatorSample& sample, const PipelineInput& in) noexcept;
   void feedback(const PipelineInput& in) noexcept;
 

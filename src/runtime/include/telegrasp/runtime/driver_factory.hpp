@@ -10,6 +10,7 @@
 #include <string>
 
 #include "telegrasp/driver/hand_driver.hpp"
+#include "telegrasp/driver/robotiq_driver.hpp"
 #include "telegrasp/model/hand_model.hpp"
 
 namespace telegrasp {
@@ -24,9 +25,8 @@ struct GripperUri {
   Kind kind = Kind::kSim;
   std::string uri;   ///< as given
   std::string hand;  ///< the bundled hand the device is: robotiq_3f or schunk_svh
-  std::string host;  ///< Robotiq TCP
-  int port = 502;    ///< Robotiq TCP
-  std::string device;  ///< RTU / SVH serial device
+  RobotiqDriverOptions robotiq;  ///< Robotiq: the transport, host and port or serial device
+  std::string device;            ///< SVH: the serial device
 };
 /// The forms above, for messages.
 const char* gripper_uri_forms();

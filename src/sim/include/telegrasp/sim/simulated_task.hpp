@@ -50,11 +50,11 @@ struct HoldCheck {
 
 class SimulatedTask final : public TaskScenario {
  public:
-  /// One object per label (the mode's object; the wrap when the hand lacks the mode). hand must outlive
-  /// the task. Throws ModelError when no hold case can be made.
+  /// One object per label (the mode's object; the wrap when the hand lacks the mode); the task shares
+  /// the hand. Throws ModelError when no hold case can be made.
   SimulatedTask(HandModelPtr hand, std::vector<GestureLabel> labels, const SimulatedTaskOptions& options = {});
   /// Shares a copy of hand.
-  SimulatedTask(const HandModel& hand, std::vector<GestureLabel> labels, const SimulatedTaskOptions& options = {}) : SimulatedTask(share(hand), labels, options) {}
+  SimulatedTask(const HandModel& hand, std::vector<GestureLabel> labels, const SimulatedTaskOptions& options = {}) : SimulatedTask(share(hand), std::move(labels), options) {}
   ~SimulatedTask() override;
   SimulatedTask(const SimulatedTask&) = delete;
   SimulatedTask& operator=(const SimulatedTask&) = delete;
