@@ -18,17 +18,15 @@ list(LENGTH _headers _n)
 if(_n LESS 40)
   message(FATAL_ERROR "expected the installed headers under ${_inc}/telegrasp, found ${_n}")
 endif()
-set(_tus "")
+# Each compiled with only its own module linked: a public header may include only what its module
+# links publicly.
 foreach(h IN LISTS _headers)
   string(MAKE_C_IDENTIFIER "${h}" _id)
+  string(REGEX REPLACE "^telegrasp/([a-z_]+)/.*" "\\1" _module "${h}")
   set(_tu "${CMAKE_CURRENT_BINARY_DIR}/alone/${_id}.cpp")
   file(WRITE "${_tu}.in" "#include \"${h}\"\n")
   configure_file("${_tu}.in" "${_tu}" COPYONLY)
-  list(APPEND _tus "${_tu}")
+  add_library(alone_${_id} OBJECT "${_tu}")
+  target_compile_options(alone_${_id} PRIVATE -O0)
+  target_link_libraries(alone_${_id} PRIVATE telegrasp::${_module})
 endforeach()
-add_library(headers_alone OBJECT ${_tus})
-target_compile_options(headers_alone PRIVATE -O0)
-target_link_libraries(headers_alone PRIVATE telegrasp::util telegrasp::model telegrasp::kinematics telegrasp::geometry
-  telegrasp::operator telegrasp::intent telegrasp::mapping telegrasp::collision telegrasp::planning telegrasp::driver
-  telegrasp::pipeline telegrasp::sim telegrasp::feedback telegrasp::session telegrasp::runtime telegrasp::analysis
-  telegrasp::regress)
