@@ -321,8 +321,9 @@ struct CollisionChecker::Impl {
   double link_piece_bound(int link) const { return link < 0 ? 0.0 : link_piece[link]; }
 };
 
-CollisionChecker::CollisionChecker(const HandModel& model, const AllowedCollisions& allowed)
-    : model_(&model), impl_(std::make_unique<Impl>(model)) {
+CollisionChecker::CollisionChecker(HandModelPtr model_ptr, const AllowedCollisions& allowed)
+    : model_(std::move(model_ptr)), impl_(std::make_unique<Impl>(*model_)) {
+  const HandModel& model = *model_;
   Impl& I = *impl_;
   I.acm_copy = allowed;
   const int na = model.num_actuators();

@@ -30,9 +30,10 @@ double aabb_gap(const fcl::AABBd& a, const fcl::AABBd& b) {
 
 }  // namespace
 
-IndependentCollisionCheck::IndependentCollisionCheck(const HandModel& model, const AllowedCollisions& allowed,
+IndependentCollisionCheck::IndependentCollisionCheck(HandModelPtr model_ptr, const AllowedCollisions& allowed,
                                                      double margin_m)
-    : model_(model), margin_(margin_m), impl_(std::make_unique<Impl>(model)) {
+    : model_(std::move(model_ptr)), margin_(margin_m), impl_(std::make_unique<Impl>(*model_)) {
+  const HandModel& model = *model_;
   if (!(margin_m >= 0.0) || !std::isfinite(margin_m)) throw ModelError("independent check: margin must be finite and >= 0");
   for (std::size_t k = 0; k < model.collision.size(); ++k) {
     const auto& s = model.collision[k];
@@ -52,7 +53,7 @@ IndependentCollisionCheck::~IndependentCollisionCheck() = default;
 
 std::string IndependentCollisionCheck::pair_name(int link_a, int link_b) const {
   auto name = [&](int l) {
-    return l >= 0 && l < static_cast<int>(model_.links.size()) ? model_.links[static_cast<std::size_t>(l)].name
+    return l >= 0 && l < static_cast<int>(model_->links.size()) ? model_->links[static_cast<std::size_t>(l)].name
                                                               : std::string("?");
   };
   return name(link_a) + " and " + name(link_b);
@@ -66,8 +67,8 @@ bool IndependentCollisionCheck::pair_collides(const Eigen::Ref<const Eigen::Vect
   pose(a);
   Impl& I = *impl_;
   for (const auto& [i, j] : pairs_) {
-    const int la = model_.collision[static_cast<std::size_t>(i)].link;
-    const int lb = model_.collision[static_cast<std::size_t>(j)].link;
+    const int la = model_->collision[static_cast<std::size_t>(i)].link;
+    const int lb = model_->collision[static_cast<std::size_t>(j)].link;
     if (!((la == link_a && lb == link_b) || (la == link_b && lb == link_a))) continue;
     const auto& oi = *I.objects[static_cast<std::size_t>(i)];
     const auto& oj = *I.objects[static_cast<std::size_t>(j)];
@@ -84,8 +85,8 @@ double IndependentCollisionCheck::pair_distance(const Eigen::Ref<const Eigen::Ve
   Impl& I = *impl_;
   double best = std::numeric_limits<double>::infinity();
   for (const auto& [i, j] : pairs_) {
-    const int la = model_.collision[static_cast<std::size_t>(i)].link;
-    const int lb = model_.collision[static_cast<std::size_t>(j)].link;
+    const int la = model_->collision[static_cast<std::size_t>(i)].link;
+    const int lb = model_->collision[static_cast<std::size_t>(j)].link;
     if (!((la == link_a && lb == link_b) || (la == link_b && lb == link_a))) continue;
     const auto& oi = *I.objects[static_cast<std::size_t>(i)];
     const auto& oj = *I.objects[static_cast<std::size_t>(j)];
@@ -105,10 +106,10 @@ double IndependentCollisionCheck::pair_distance(const Eigen::Ref<const Eigen::Ve
 // Every shape posed at actuators a, with its AABB.
 void IndependentCollisionCheck::pose(const Eigen::Ref<const Eigen::VectorXd>& a) {
   Impl& I = *impl_;
-  actuators_to_joints(model_, a, I.data);
-  forward_kinematics(model_, I.data);
-  for (std::size_t k = 0; k < model_.collision.size(); ++k) {
-    const auto& s = model_.collision[k];
+  actuators_to_joints(*model_, a, I.data);
+  forward_kinematics(*model_, I.data);
+  for (std::size_t k = 0; k < model_->collision.size(); ++k) {
+    const auto& s = model_->collision[k];
     const Pose X = I.data.X_BL[static_cast<std::size_t>(s.link)] * s.X_LS;
     I.objects[k]->setTransform(to_fcl(X));
     I.objects[k]->computeAABB();
@@ -124,8 +125,8 @@ IndependentResult IndependentCollisionCheck::run(const Eigen::Ref<const Eigen::V
     const auto& oi = *I.objects[static_cast<std::size_t>(i)];
     const auto& oj = *I.objects[static_cast<std::size_t>(j)];
     if (aabb_gap(oi.getAABB(), oj.getAABB()) > cull) continue;
-    const int la = model_.collision[static_cast<std::size_t>(i)].link;
-    const int lb = model_.collision[static_cast<std::size_t>(j)].link;
+    const int la = model_->collision[static_cast<std::size_t>(i)].link;
+    const int lb = model_->collision[static_cast<std::size_t>(j)].link;
     fcl::CollisionRequestd creq;
     fcl::CollisionResultd cres;
     if (fcl::collide(&oi, &oj, creq, cres) > 0) {

@@ -41,7 +41,7 @@ struct TransitionPlanner::Ompl {
 };
 
 TransitionPlanner::TransitionPlanner(HandModelPtr model_ptr, const AllowedCollisions& allowed, const PlanOptions& options)
-    : model_(std::move(model_ptr)), checker_(*model_, allowed), options_(options), ompl_(std::make_unique<Ompl>()) {
+    : model_(std::move(model_ptr)), checker_(model_, allowed), options_(options), ompl_(std::make_unique<Ompl>()) {
   const HandModel& model = *model_;
   if (!(options.margin_m >= 0.0 && options.margin_m <= 0.1))
     throw std::invalid_argument("planning margin: expected 0..0.1 m, got " + std::to_string(options.margin_m));

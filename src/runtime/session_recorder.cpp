@@ -11,7 +11,7 @@ SessionRecorder::SessionRecorder(HandModelPtr robot, const AllowedCollisions& ac
     : robot_(std::move(robot)),
       object_names_(std::move(object_names)),
       object_grasps_(std::move(object_grasps)),
-      clearance_cc_(std::make_unique<CollisionChecker>(*robot_, acm)) {}
+      clearance_cc_(std::make_unique<CollisionChecker>(robot_, acm)) {}
 
 SessionRecorder::~SessionRecorder() { stop(); }
 

@@ -79,7 +79,9 @@ struct StepCheck {
 
 class CollisionChecker {
  public:
-  CollisionChecker(const HandModel& model, const AllowedCollisions& allowed);
+  CollisionChecker(HandModelPtr model, const AllowedCollisions& allowed);
+  /// Shares a copy of model.
+  CollisionChecker(const HandModel& model, const AllowedCollisions& allowed) : CollisionChecker(share(model), allowed) {}
   ~CollisionChecker();
   CollisionChecker(const CollisionChecker&) = delete;
   CollisionChecker& operator=(const CollisionChecker&) = delete;
@@ -121,13 +123,14 @@ class CollisionChecker {
   bool valid(const Eigen::Ref<const Eigen::VectorXd>& a, double margin_m);
 
   const HandModel& model() const { return *model_; }
+  const HandModelPtr& model_ptr() const { return model_; }
   /// Link or object name for a pair index as reported above.
   std::string body_name(int index) const;
   int num_tested_pairs() const;
 
  private:
   struct Impl;
-  const HandModel* model_;
+  HandModelPtr model_;
   std::unique_ptr<Impl> impl_;
 };
 

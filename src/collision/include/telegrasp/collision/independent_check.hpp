@@ -40,7 +40,10 @@ class IndependentCollisionCheck {
  public:
   /// Throws ModelError for a negative or non-finite margin, a shape on a link out of range, or a mesh
   /// shape without loaded vertices.
-  IndependentCollisionCheck(const HandModel& model, const AllowedCollisions& allowed, double margin_m);
+  IndependentCollisionCheck(HandModelPtr model, const AllowedCollisions& allowed, double margin_m);
+  /// Shares a copy of model.
+  IndependentCollisionCheck(const HandModel& model, const AllowedCollisions& allowed, double margin_m)
+      : IndependentCollisionCheck(share(model), allowed, margin_m) {}
   ~IndependentCollisionCheck();
   IndependentCollisionCheck(const IndependentCollisionCheck&) = delete;
   IndependentCollisionCheck& operator=(const IndependentCollisionCheck&) = delete;
@@ -58,14 +61,14 @@ class IndependentCollisionCheck {
 
   double margin_m() const { return margin_; }
   int num_pairs() const { return static_cast<int>(pairs_.size()); }
-  const HandModel& model() const { return model_; }
+  const HandModel& model() const { return *model_; }
   std::string pair_name(int link_a, int link_b) const;
 
  private:
   IndependentResult run(const Eigen::Ref<const Eigen::VectorXd>& a, bool early_exit);
   void pose(const Eigen::Ref<const Eigen::VectorXd>& a);
   struct Impl;
-  const HandModel& model_;
+  HandModelPtr model_;
   double margin_;
   std::vector<std::pair<int, int>> pairs_;  // shape indices
   std::unique_ptr<Impl> impl_;
