@@ -1,7 +1,6 @@
 #include "telegrasp/pipeline/teleop_pipeline.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "telegrasp/feedback/glove_feedback.hpp"
@@ -76,7 +75,7 @@ void TeleopPipeline::add_event(PipelineEvent::Kind kind, const char* what, const
   if (step_.num_events < PipelineStep::kMaxEvents) step_.events[static_cast<size_t>(step_.num_events++)] = {kind, what, detail};
 }
 
-void TeleopPipeline::ingest(const OperatorSample& sample, const PipelineInput& in) noexcept {
+void TeleopPipeline::ingest_sample(const OperatorSample& sample, const PipelineInput& in) noexcept {
   const IntentState& st = detector_.update(sample);
   if (st.fault != last_fault_) {
     if (st.fault != SampleFault::kNone) {
@@ -115,7 +114,7 @@ void TeleopPipeline::ingest(const OperatorSample& sample, const PipelineInput& i
   requested_mode_ = mapper_->hand_mode(st.grasp_mode);
 }
 
-void TeleopPipeline::feedback(const PipelineInput& in) noexcept {
+void TeleopPipeline::feedback(const PipelineInput& in) {
   if (!master_feedback_ || !in.hand) return;
   const HandDriverState& ds = *in.hand;
   if (ds.tactile_seq != tactile_seq_ && ds.tactile_raw.size() == robot_->fingertips.size()) {
@@ -148,9 +147,13 @@ void TeleopPipeline::feedback(const PipelineInput& in) noexcept {
 }
 
 const PipelineStep& TeleopPipeline::step(const PipelineInput& in) {
-  using Clock = std::chrono::steady_clock;
-  const auto t_begin = Clock::now();
-  const int na = robot_->num_actuators();
+  ingest(in);
+  control(in);
+  feedback(in);
+  return step_;
+}
+
+void TeleopPipeline::ingest(const PipelineInput& in) {
   step_.commanding = false;
   step_.mode_switched = step_.planned = step_.plan_failed = step_.plan_refused = step_.feedback_due = false;
   step_.samples_accepted = 0;
@@ -160,8 +163,11 @@ const PipelineStep& TeleopPipeline::step(const PipelineInput& in) {
   step_.feedback = OperatorFeedback{};
 
   // Operator → intent → mapping.
-  for (const OperatorSample& s : in.samples) ingest(s, in);
-  const auto t_mapped = Clock::now();
+  for (const OperatorSample& s : in.samples) ingest_sample(s, in);
+}
+
+void TeleopPipeline::control(const PipelineInput& in) {
+  const int na = robot_->num_actuators();
   PipelineState state = PipelineState::kTracking;
 
   // Stale input → frozen → halted; the e-stop halts.
@@ -235,15 +241,6 @@ const PipelineStep& TeleopPipeline::step(const PipelineInput& in) {
   step_.hand_mode = last_mode_;
   step_.requested_mode = requested_mode_;
 
-  // Measured state → tactile → feedback.
-  const auto t_supervised = Clock::now();
-  feedback(in);
-  const auto t_end = Clock::now();
-  auto us = [](Clock::duration d) { return std::chrono::duration<double, std::micro>(d).count(); };
-  step_.intent_mapping_us = us(t_mapped - t_begin);
-  step_.supervisor_us = us(t_supervised - t_mapped);
-  step_.feedback_us = us(t_end - t_supervised);
-  return step_;
 }
 
 }  // namespace telegrasp

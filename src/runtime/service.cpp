@@ -282,20 +282,19 @@ void TeleopService::Impl::tick_loop(RunControl& control, Clock::time_point) {
     if (got_sample) in.samples = std::span<const OperatorSample>(&sample, 1);
     in.hand = got_state ? &ds : nullptr;
     in.estop = control.estop.load(std::memory_order_relaxed);
+    // The pipeline, its stages timed as the summary's parts: input + intent + mapping; safety +
+    // supervisor + the command; tactile + feedback + the operator's device + the records (below).
+    pipeline->ingest(in);
     timespec mark{};
     clock_gettime(CLOCK_MONOTONIC, &mark);
-
-    // The pipeline.
-    const PipelineStep& st = pipeline->step(in);
-    timespec stepped{};
-    clock_gettime(CLOCK_MONOTONIC, &stepped);
+    pipeline->control(in);
+    const PipelineStep& st = pipeline->last_step();
     if (st.commanding) driver->command(pipeline->command());
     timespec mark2{};
     clock_gettime(CLOCK_MONOTONIC, &mark2);
-    // The parts as before the pipeline: input + intent + mapping; safety + supervisor + the command;
-    // tactile + feedback + the operator's device + the records (below).
-    S.work_input.add(1e6 * (to_s(mark) - to_s(wake)) + st.intent_mapping_us);
-    S.work_supervisor.add(st.supervisor_us + 1e6 * (to_s(mark2) - to_s(stepped)));
+    S.work_input.add(1e6 * (to_s(mark) - to_s(wake)));
+    S.work_supervisor.add(1e6 * (to_s(mark2) - to_s(mark)));
+    pipeline->feedback(in);
 
     // Outputs and records.
     for (int k = 0; k < st.num_intent_events; ++k) {
@@ -351,7 +350,7 @@ void TeleopService::Impl::tick_loop(RunControl& control, Clock::time_point) {
     S.state_now.store(static_cast<int>(st.state), std::memory_order_relaxed);
     timespec mark3{};
     clock_gettime(CLOCK_MONOTONIC, &mark3);
-    S.work_feedback.add(st.feedback_us + 1e6 * (to_s(mark3) - to_s(mark2)));
+    S.work_feedback.add(1e6 * (to_s(mark3) - to_s(mark2)));
 
     // The tick's record (its clearance is filled in by the recorder's own checker).
     TickItem ti;

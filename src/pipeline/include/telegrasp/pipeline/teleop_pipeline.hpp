@@ -117,9 +117,6 @@ struct PipelineStep {
   /// Feedback for the operator's device, when due this tick (every feedback_period_s).
   bool feedback_due = false;
   OperatorFeedback feedback{};
-  /// Where the step's time went (µs, steady clock): intent and mapping of the samples, the safety
-  /// states and the supervisor, the tactile estimator and the feedback.
-  double intent_mapping_us = 0.0, supervisor_us = 0.0, feedback_us = 0.0;
 };
 
 class TeleopPipeline {
@@ -139,8 +136,15 @@ class TeleopPipeline {
   /// The task's scenario (null: none), consulted at grasp starts. Not owned.
   void set_scenario(TaskScenario* scenario) { scenario_ = scenario; }
 
-  /// One tick. Allocation-free and not throwing with an asynchronous planner (see above).
+  /// One tick. Allocation-free and not throwing with an asynchronous planner (see above). The same
+  /// as its three stages in turn, which a caller may call itself to time them (the service does):
   const PipelineStep& step(const PipelineInput& input);
+  /// Stage 1: starts the tick's step, the samples → intent → mapping (the target, the requested mode).
+  void ingest(const PipelineInput& input);
+  /// Stage 2: the safety states and the supervisor (the command; whether to send it).
+  void control(const PipelineInput& input);
+  /// Stage 3: the hand's tactile frame → contacts → holds → the operator's feedback.
+  void feedback(const PipelineInput& input);
 
   /// The command for the hand (actuator units), within the limits.
   const Eigen::VectorXd& command() const;
@@ -160,8 +164,7 @@ class TeleopPipeline {
 
  private:
   void add_event(PipelineEvent::Kind kind, const char* what, const char* detail) noexcept;
-  void ingest(const OperatorSample& sample, const PipelineInput& in) noexcept;
-  void feedback(const PipelineInput& in) noexcept;
+  void ingest_sample(const OperatorSample& sample, const PipelineInput& in) noexcept;
 
   std::shared_ptr<const HandModel> robot_;
   PipelineOptions options_;
