@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <random>
 
-#include "telegrasp/collision/collision_checker.hpp"
 #include "latency.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
 #include "telegrasp/model/loader.hpp"
 #include "telegrasp/model/random_actuators.hpp"
 

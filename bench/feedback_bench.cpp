@@ -6,10 +6,10 @@
 #include <cmath>
 #include <filesystem>
 
+#include "latency.hpp"
 #include "telegrasp/feedback/glove_feedback.hpp"
 #include "telegrasp/feedback/master_feedback.hpp"
 #include "telegrasp/feedback/tactile_estimator.hpp"
-#include "latency.hpp"
 #include "telegrasp/model/loader.hpp"
 
 namespace telegrasp {

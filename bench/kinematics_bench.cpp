@@ -8,11 +8,11 @@
 #include <chrono>
 #include <random>
 
+#include "latency.hpp"
 #include "telegrasp/kinematics/ik.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/model/loader.hpp"
 #include "telegrasp/model/random_actuators.hpp"
-#include "latency.hpp"
 
 namespace telegrasp {
 namespace {

@@ -45,7 +45,10 @@ void BM_EncodeSample(benchmark::State& state) {
   LinkBuffer buf{};
   std::uint64_t seq = 0;
   Latency lat;
-  timed(state, lat, [&] { ++seq; benchmark::DoNotOptimize(codec.encode_sample(seq, seq, s, buf)); });
+  timed(state, lat, [&] {
+    ++seq;
+    benchmark::DoNotOptimize(codec.encode_sample(seq, seq, s, buf));
+  });
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * kSampleDatagramBytes));
 }
 BENCHMARK(BM_EncodeSample);
@@ -85,7 +88,10 @@ void BM_EncodeFeedback(benchmark::State& state) {
   LinkBuffer buf{};
   std::uint64_t seq = 0;
   Latency lat;
-  timed(state, lat, [&] { ++seq; benchmark::DoNotOptimize(codec.encode_feedback(seq, seq, fb, buf)); });
+  timed(state, lat, [&] {
+    ++seq;
+    benchmark::DoNotOptimize(codec.encode_feedback(seq, seq, fb, buf));
+  });
 }
 BENCHMARK(BM_EncodeFeedback);
 

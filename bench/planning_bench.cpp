@@ -9,8 +9,8 @@
 
 #include "latency.hpp"
 #include "telegrasp/model/loader.hpp"
-#include "telegrasp/planning/mode_roadmap.hpp"
 #include "telegrasp/model/random_actuators.hpp"
+#include "telegrasp/planning/mode_roadmap.hpp"
 
 namespace telegrasp {
 namespace {

@@ -7,9 +7,9 @@
 
 #include <stdexcept>
 
-#include "telegrasp/driver/robotiq_registers.hpp"
 #include "latency.hpp"
 #include "support/robotiq_peer.hpp"
+#include "telegrasp/driver/robotiq_registers.hpp"
 
 namespace telegrasp {
 namespace {

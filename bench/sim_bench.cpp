@@ -66,8 +66,9 @@ BENCHMARK(BM_FreeHandStep)->Unit(benchmark::kMicrosecond);
 // The same hold on a YCB mesh (005 tomato soup can, its V-HACD collision mesh as one convex hull),
 // from ../shared/reference/objects; skipped when absent.
 void BM_HoldMesh(benchmark::State& state) {
-  const std::filesystem::path obj = std::filesystem::path(TELEGRASP_BENCH_SHARED_DIR) /
-                                    "reference/objects/eleramp_pybullet-object-models/pybullet_object_models/ycb_objects/YcbTomatoSoupCan/collision_vhacd.obj";
+  const std::filesystem::path obj =
+      std::filesystem::path(TELEGRASP_BENCH_SHARED_DIR) /
+      "reference/objects/eleramp_pybullet-object-models/pybullet_object_models/ycb_objects/YcbTomatoSoupCan/collision_vhacd.obj";
   if (!std::filesystem::exists(obj)) {
     state.SkipWithError("../shared/reference/objects is absent");
     return;
@@ -94,8 +95,9 @@ void BM_GraspPlan(benchmark::State& state, bool ycb) {
   const HandModel& m = robotiq();
   SimObject o = make_cylinder("can", 0.033, 0.12, 0.3);
   if (ycb) {
-    const std::filesystem::path urdf = std::filesystem::path(TELEGRASP_BENCH_SHARED_DIR) /
-                                       "reference/objects/eleramp_pybullet-object-models/pybullet_object_models/ycb_objects/YcbMustardBottle/model.urdf";
+    const std::filesystem::path urdf =
+        std::filesystem::path(TELEGRASP_BENCH_SHARED_DIR) /
+        "reference/objects/eleramp_pybullet-object-models/pybullet_object_models/ycb_objects/YcbMustardBottle/model.urdf";
     if (!std::filesystem::exists(urdf)) {
       state.SkipWithError("../shared/reference/objects is absent");
       return;
@@ -119,7 +121,8 @@ BENCHMARK_CAPTURE(BM_GraspPlan, ycb_mustard, true)->Unit(benchmark::kMillisecond
 // The whole grasping test (issue 5 target: ≤ 90 s on this 2-core machine): 11 objects × 2 hands ×
 // power and precision, on 2 threads; YCB models from ../shared when present, primitives otherwise.
 void BM_TaxonomyTest(benchmark::State& state) {
-  static const HandModel svh = load_hand(std::filesystem::path(TELEGRASP_BENCH_ROBOTS_DIR) / "schunk_svh" / "actuation.yaml", LoadOptions{});
+  static const HandModel svh =
+      load_hand(std::filesystem::path(TELEGRASP_BENCH_ROBOTS_DIR) / "schunk_svh" / "actuation.yaml", LoadOptions{});
   const std::filesystem::path dir = std::filesystem::path(TELEGRASP_BENCH_SHARED_DIR) / "reference/objects";
   const std::vector<TestObject> objects = cutkosky_test_objects(std::filesystem::exists(dir) ? dir : std::filesystem::path());
   Latency lat;

@@ -6,12 +6,12 @@
 
 #include <filesystem>
 
+#include "latency.hpp"
+#include "support/svh_peer.hpp"
 #include "telegrasp/driver/serial_port.hpp"
 #include "telegrasp/driver/svh_driver.hpp"
 #include "telegrasp/driver/svh_protocol.hpp"
-#include "latency.hpp"
 #include "telegrasp/model/loader.hpp"
-#include "support/svh_peer.hpp"
 
 namespace telegrasp {
 namespace {
@@ -34,7 +34,8 @@ BENCHMARK(BM_SvhEncodeCommandAll);
 
 void BM_SvhParseFeedbackAll(benchmark::State& state) {
   SvhFeedbackAll fb;
-  for (int i = 0; i < kSvhChannels; ++i) fb.position_ticks[static_cast<size_t>(i)] = -1000 * i, fb.current_ma[static_cast<size_t>(i)] = static_cast<std::int16_t>(i);
+  for (int i = 0; i < kSvhChannels; ++i)
+    fb.position_ticks[static_cast<size_t>(i)] = -1000 * i, fb.current_ma[static_cast<size_t>(i)] = static_cast<std::int16_t>(i);
   std::uint8_t data[64];
   const std::size_t n = svh_put_feedback_all(fb, data);
   std::array<std::uint8_t, 64 + kSvhFrameOverhead> frame{};

@@ -7,11 +7,11 @@
 
 #include <filesystem>
 
-#include "telegrasp/intent/intent_detector.hpp"
-#include "telegrasp/operator/simulated_operator.hpp"
 #include "latency.hpp"
+#include "telegrasp/intent/intent_detector.hpp"
 #include "telegrasp/mapping/mapper.hpp"
 #include "telegrasp/model/loader.hpp"
+#include "telegrasp/operator/simulated_operator.hpp"
 #include "telegrasp/pipeline/teleop_pipeline.hpp"
 #include "telegrasp/planning/async_planner.hpp"
 

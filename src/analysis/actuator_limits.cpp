@@ -25,7 +25,8 @@ std::string ActuatorLimits::limit_problem(const Eigen::VectorXd& a) const {
 std::string ActuatorLimits::speed_problem(const Eigen::VectorXd& a0, const Eigen::VectorXd& a1, double dt) const {
   for (int k = 0; k < model_.num_actuators(); ++k) {
     const auto& act = model_.actuators[static_cast<std::size_t>(k)];
-    const double allowed_step = act.max_speed * dt * (1.0 + o_.speed_tolerance) + o_.speed_tolerance_abs * range_[static_cast<std::size_t>(k)];
+    const double allowed_step =
+        act.max_speed * dt * (1.0 + o_.speed_tolerance) + o_.speed_tolerance_abs * range_[static_cast<std::size_t>(k)];
     const double d = std::abs(a1[k] - a0[k]);
     if (d > allowed_step)
       return act.name + " moved " + figure(d) + " " + act.unit + " in " + figure(dt * 1e3, 4) + " ms (speed limit allows " +

@@ -54,8 +54,7 @@ void check_commands(const std::vector<Command>& commands, const SessionRecords& 
         if (mid.collision && !c.collision && !prev_result.collision) {
           ++R.collisions;
           P.add(t_mid, "collision_between", recheck.pair_text(mid) + span());
-        } else if (mid.margin_violation && !c.collision && !c.margin_violation && !prev_result.collision &&
-                   !prev_result.margin_violation) {
+        } else if (mid.margin_violation && !c.collision && !c.margin_violation && !prev_result.collision && !prev_result.margin_violation) {
           ++R.margin_violations;
           P.add(t_mid, "margin_between", recheck.pair_text(mid) + span());
         }

@@ -14,8 +14,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The replay of one hold over [t_begin, t_end]: empty when the object stayed, else why it was lost.
-std::string replay(const HandModel& model, const HoldInterval& h, const HeaderObject& ob, const std::vector<Command>& ticks,
-                   double t_begin, double t_end, const ValidationOptions& o) {
+std::string replay(const HandModel& model, const HoldInterval& h, const HeaderObject& ob, const std::vector<Command>& ticks, double t_begin,
+                   double t_end, const ValidationOptions& o) {
   const int na = model.num_actuators();
   try {
     SimWorld sim(model);

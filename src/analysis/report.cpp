@@ -96,8 +96,8 @@ std::string session_report_html(const std::vector<json>& records, const Validati
     << "svg{display:block;margin:6px 0}</style></head><body>\n";
   h << "<h1>" << esc(opt.title) << "</h1>\n";
   if (rep.clean())
-    h << "<div class=\"banner ok\">No problems found: no collisions, margin, limit or speed violations" << (rep.truncated ? " (log truncated)" : "")
-      << "</div>\n";
+    h << "<div class=\"banner ok\">No problems found: no collisions, margin, limit or speed violations"
+      << (rep.truncated ? " (log truncated)" : "") << "</div>\n";
   else
     h << "<div class=\"banner bad\">" << rep.problems << " problem" << (rep.problems == 1 ? "" : "s")
       << " found — marked in red on the plots below</div>\n";
@@ -128,8 +128,8 @@ std::string session_report_html(const std::vector<json>& records, const Validati
   count("holds replayed", rep.holds_checked, false);
   count("holds lost", rep.holds_lost, true);
   count("hold checks failed (service)", rep.hold_checks_failed, true);
-  row("smallest clearance at a command", std::isfinite(rep.min_clearance_m) ? num(rep.min_clearance_m * 1e3, 4) + " mm"
-                                                                             : "≥ margin everywhere");
+  row("smallest clearance at a command",
+      std::isfinite(rep.min_clearance_m) ? num(rep.min_clearance_m * 1e3, 4) + " mm" : "≥ margin everywhere");
   std::string ev;
   for (const auto& [k, n] : rep.events) ev += (ev.empty() ? "" : ", ") + k + " × " + std::to_string(n);
   row("events", ev.empty() ? "none" : ev, false);

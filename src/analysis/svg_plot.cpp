@@ -67,8 +67,8 @@ std::string SvgPlot::svg(const std::vector<PlotSpan>& marks, std::size_t max_poi
   auto X = [&](double t) { return L + (t - t0_) / (t1_ - t0_) * pw; };
   auto Y = [&](double v) { return T + (hi - v) / (hi - lo) * ph; };
   std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w_ << "\" height=\"" << h_ << "\" viewBox=\"0 0 " << w_ << " "
-    << h_ << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w_ << "\" height=\"" << h_ << "\" viewBox=\"0 0 " << w_ << " " << h_
+    << "\" font-family=\"sans-serif\" font-size=\"11\">\n";
   o << "<text x=\"" << L << "\" y=\"14\" font-size=\"13\" font-weight=\"bold\">" << esc(title_) << "</text>\n";
   o << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << px(pw) << "\" height=\"" << px(ph)
     << "\" fill=\"#fcfcfc\" stroke=\"#999\"/>\n";
@@ -77,9 +77,9 @@ std::string SvgPlot::svg(const std::vector<PlotSpan>& marks, std::size_t max_poi
     for (const PlotSpan& r : bs.runs) {
       const auto c = bs.colours.find(r.label);
       const double x0 = X(r.t0), x1 = std::max(X(r.t1), x0 + 0.5);
-      o << "<rect x=\"" << px(x0) << "\" y=\"" << px(Y(bs.y1)) << "\" width=\"" << px(x1 - x0) << "\" height=\""
-        << px(Y(bs.y0) - Y(bs.y1)) << "\" fill=\"" << (c != bs.colours.end() ? c->second : "#ddd") << "\"><title>"
-        << esc(r.label) << " " << num(r.t0, 6) << "–" << num(r.t1, 6) << " s</title></rect>\n";
+      o << "<rect x=\"" << px(x0) << "\" y=\"" << px(Y(bs.y1)) << "\" width=\"" << px(x1 - x0) << "\" height=\"" << px(Y(bs.y0) - Y(bs.y1))
+        << "\" fill=\"" << (c != bs.colours.end() ? c->second : "#ddd") << "\"><title>" << esc(r.label) << " " << num(r.t0, 6) << "–"
+        << num(r.t1, 6) << " s</title></rect>\n";
     }
   }
   // problem marks
@@ -93,16 +93,15 @@ std::string SvgPlot::svg(const std::vector<PlotSpan>& marks, std::size_t max_poi
     double v = lo + (hi - lo) * k / 4.0;
     if (std::abs(v) < 1e-6 * (hi - lo)) v = 0.0;
     o << "<line x1=\"" << L << "\" x2=\"" << px(L + pw) << "\" y1=\"" << px(Y(v)) << "\" y2=\"" << px(Y(v))
-      << "\" stroke=\"#eee\"/><text x=\"" << L - 4 << "\" y=\"" << px(Y(v) + 4) << "\" text-anchor=\"end\">" << num(v, 3)
-      << "</text>\n";
+      << "\" stroke=\"#eee\"/><text x=\"" << L - 4 << "\" y=\"" << px(Y(v) + 4) << "\" text-anchor=\"end\">" << num(v, 3) << "</text>\n";
   }
   for (int k = 0; k <= 8; ++k) {
     const double t = t0_ + (t1_ - t0_) * k / 8.0;
     o << "<text x=\"" << px(X(t)) << "\" y=\"" << px(T + ph + 14) << "\" text-anchor=\"middle\">" << num(t, 4) << "</text>\n";
   }
   o << "<text x=\"" << px(L + pw) << "\" y=\"" << px(h_ - 2.0) << "\" text-anchor=\"end\">t (s)</text>\n";
-  o << "<text x=\"12\" y=\"" << px(T + ph / 2) << "\" transform=\"rotate(-90 12 " << px(T + ph / 2)
-    << ")\" text-anchor=\"middle\">" << esc(unit_) << "</text>\n";
+  o << "<text x=\"12\" y=\"" << px(T + ph / 2) << "\" transform=\"rotate(-90 12 " << px(T + ph / 2) << ")\" text-anchor=\"middle\">"
+    << esc(unit_) << "</text>\n";
   for (const auto& l : hlines_) {
     o << "<line x1=\"" << L << "\" x2=\"" << px(L + pw) << "\" y1=\"" << px(Y(l.y)) << "\" y2=\"" << px(Y(l.y)) << "\" stroke=\""
       << l.colour << "\" stroke-dasharray=\"6 3\"/><text x=\"" << px(L + pw + 4) << "\" y=\"" << px(Y(l.y) + 4) << "\" fill=\"" << l.colour
@@ -122,8 +121,7 @@ std::string SvgPlot::svg(const std::vector<PlotSpan>& marks, std::size_t max_poi
       d << (pen ? "L" : "M") << px(X(s.t[i])) << " " << px(y) << " ";
       pen = true;
     }
-    if (!d.str().empty())
-      o << "<path d=\"" << d.str() << "\" fill=\"none\" stroke=\"" << s.colour << "\" stroke-width=\"1.2\"/>\n";
+    if (!d.str().empty()) o << "<path d=\"" << d.str() << "\" fill=\"none\" stroke=\"" << s.colour << "\" stroke-width=\"1.2\"/>\n";
     o << "<rect x=\"" << px(L + pw + 8) << "\" y=\"" << T + 4 + 14 * legend << "\" width=\"10\" height=\"3\" fill=\"" << s.colour
       << "\"/><text x=\"" << px(L + pw + 22) << "\" y=\"" << T + 9 + 14 * legend << "\">" << esc(s.name) << "</text>\n";
     ++legend;
@@ -135,8 +133,8 @@ std::string SvgPlot::svg(const std::vector<PlotSpan>& marks, std::size_t max_poi
     for (const auto& label : seen) {
       const auto c = bs.colours.find(label);
       o << "<rect x=\"" << px(L + pw + 8) << "\" y=\"" << T + 1 + 14 * legend << "\" width=\"10\" height=\"10\" fill=\""
-        << (c != bs.colours.end() ? c->second : "#ddd") << "\"/><text x=\"" << px(L + pw + 22) << "\" y=\"" << T + 10 + 14 * legend
-        << "\">" << esc(label) << "</text>\n";
+        << (c != bs.colours.end() ? c->second : "#ddd") << "\"/><text x=\"" << px(L + pw + 22) << "\" y=\"" << T + 10 + 14 * legend << "\">"
+        << esc(label) << "</text>\n";
       ++legend;
     }
   }
@@ -144,8 +142,8 @@ std::string SvgPlot::svg(const std::vector<PlotSpan>& marks, std::size_t max_poi
   return o.str();
 }
 
-void downsample_minmax(const std::vector<double>& t, const std::vector<double>& v, std::size_t max_points,
-                       std::vector<double>& t_out, std::vector<double>& v_out) {
+void downsample_minmax(const std::vector<double>& t, const std::vector<double>& v, std::size_t max_points, std::vector<double>& t_out,
+                       std::vector<double>& v_out) {
   t_out.clear();
   v_out.clear();
   const std::size_t n = std::min(t.size(), v.size());

@@ -38,8 +38,9 @@ std::map<std::string, analysis_detail::HeaderObject> header_objects(const Header
       if (!ob.size) fail(where, header_field(f + "." + rf::kSize), "expected 3 positive numbers");
       h.object = make_box(ob.name, Eigen::Vector3d((*ob.size)[0], (*ob.size)[1], (*ob.size)[2]), ob.mass);
     } else {
-      fail(where, header_field(f + "." + rf::kShape), std::string("expected ") + record_value::kShapeCylinder + ", " +
-                                                         record_value::kShapeSphere + " or " + record_value::kShapeBox + ", got '" + shape + "'");
+      fail(where, header_field(f + "." + rf::kShape),
+           std::string("expected ") + record_value::kShapeCylinder + ", " + record_value::kShapeSphere + " or " + record_value::kShapeBox +
+               ", got '" + shape + "'");
     }
     for (int i = 0; i < 3; ++i) h.X_BO.p[i] = ob.X_BO.p[static_cast<std::size_t>(i)];
     for (int i = 0; i < 9; ++i) h.X_BO.R(i / 3, i % 3) = ob.X_BO.R[static_cast<std::size_t>(i)];
@@ -68,8 +69,7 @@ HandModel load_session_hand(const HeaderRecord& header, const std::string& where
       std::string names;
       if (robots_dir.empty())
         for (const auto& n : bundled_robot_names()) names += (names.empty() ? "" : ", ") + n;
-      fail(where, header_field(rf::kHand),
-           "unknown hand '" + name + "'" + (names.empty() ? std::string() : " (bundled: " + names + ")"));
+      fail(where, header_field(rf::kHand), "unknown hand '" + name + "'" + (names.empty() ? std::string() : " (bundled: " + names + ")"));
     }
     return load_hand(file);
   } catch (const ModelError& e) {
@@ -108,7 +108,8 @@ ValidationInput prepare_validation(const SessionRecords& log, const ValidationOp
 
   const std::string tick_a = field_path(record_kind::kTick, rf::kActuators);
   for (const auto& [index, tick] : log.ticks)
-    in.commands.push_back({index, tick.t, hand_actuators(tick.a, na, log.where(index), tick_a), tick.state == record_value::kStateTransition});
+    in.commands.push_back(
+        {index, tick.t, hand_actuators(tick.a, na, log.where(index), tick_a), tick.state == record_value::kStateTransition});
   R.samples = log.samples.size();
   for (const auto& located : log.plans) {
     const PlanRecord& plan = located.record;

@@ -19,7 +19,7 @@ namespace telegrasp::analysis_detail {
 
 /// A tick's command.
 struct Command {
-  std::size_t record = 0;   ///< index in the log
+  std::size_t record = 0;  ///< index in the log
   double t = 0.0;
   Eigen::VectorXd a;        ///< the hand's actuators (NaN where the log has null)
   bool transition = false;  ///< the supervisor was streaming a plan
@@ -50,7 +50,7 @@ struct ValidationInput {
   std::map<std::string, HeaderObject> objects;  ///< by name
   std::vector<Command> commands;                ///< in file order
   std::vector<HoldInterval> holds;
-  std::vector<Interval> transitions;            ///< solved plans' [t, t + duration], then runs of transition ticks
+  std::vector<Interval> transitions;                     ///< solved plans' [t, t + duration], then runs of transition ticks
   std::vector<const Located<PlanRecord>*> solved_plans;  ///< into the SessionRecords given
 };
 

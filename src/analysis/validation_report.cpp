@@ -6,8 +6,8 @@
 #include "telegrasp/analysis/validate.hpp"
 
 namespace telegrasp {
-using nlohmann::json;
 using analysis_detail::figure;
+using nlohmann::json;
 
 json ValidationReport::to_json() const {
   json j;
@@ -64,11 +64,10 @@ std::string ValidationReport::to_text() const {
   } else {
     s << "OK: no collisions, margin, limit or speed violations found\n";
   }
-  s << "hand " << hand << ", margin " << figure(margin_m * 1e3, 3) << " mm, " << figure(duration_s, 6) << " s, " << records
-    << " records (" << ticks << " ticks, " << samples << " samples)" << (truncated ? ", TRUNCATED (torn last record dropped)" : "")
-    << "\n";
-  s << "commands " << commands << ", configurations checked " << configurations_checked << ", transitions " << transitions
-    << " (refused " << plans_refused << "), holds " << holds << " (replayed " << holds_checked << ", lost " << holds_lost << ")\n";
+  s << "hand " << hand << ", margin " << figure(margin_m * 1e3, 3) << " mm, " << figure(duration_s, 6) << " s, " << records << " records ("
+    << ticks << " ticks, " << samples << " samples)" << (truncated ? ", TRUNCATED (torn last record dropped)" : "") << "\n";
+  s << "commands " << commands << ", configurations checked " << configurations_checked << ", transitions " << transitions << " (refused "
+    << plans_refused << "), holds " << holds << " (replayed " << holds_checked << ", lost " << holds_lost << ")\n";
   if (std::isfinite(min_clearance_m)) s << "smallest clearance at a command: " << figure(min_clearance_m * 1e3, 4) << " mm\n";
   if (!events.empty()) {
     s << "events:";

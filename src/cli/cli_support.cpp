@@ -7,9 +7,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "telegrasp/model/loader.hpp"
 #include "telegrasp/operator/calibration.hpp"
 #include "telegrasp/operator/operator_csv.hpp"
-#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp::cli {
 
@@ -49,8 +49,8 @@ Eigen::VectorXd parse_actuators(const HandModel& m, const std::string& text, con
   if (static_cast<int>(parts.size()) != m.num_actuators()) {
     std::string names;
     for (const auto& a : m.actuators) names += (names.empty() ? "" : ",") + a.name;
-    throw InputError(flag + ": expected " + std::to_string(m.num_actuators()) + " comma-separated values (" + names +
-                     "), got " + std::to_string(parts.size()));
+    throw InputError(flag + ": expected " + std::to_string(m.num_actuators()) + " comma-separated values (" + names + "), got " +
+                     std::to_string(parts.size()));
   }
   Eigen::VectorXd a(m.num_actuators());
   for (int i = 0; i < m.num_actuators(); ++i) {

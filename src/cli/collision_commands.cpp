@@ -41,8 +41,8 @@ json path_json(const Trajectory& t) {
 
 }  // namespace
 
-int cmd_check(const RobotArgs& r, const std::optional<std::string>& actuators, const std::optional<std::string>& joints,
-              double margin, bool list_allowed, bool as_json) {
+int cmd_check(const RobotArgs& r, const std::optional<std::string>& actuators, const std::optional<std::string>& joints, double margin,
+              bool list_allowed, bool as_json) {
   return run_guarded([&] {
     if (!(margin >= 0.0 && margin <= 0.1)) throw InputError("--margin: expected 0..0.1 m");
     const HandModel m = load_hand(r);
@@ -54,7 +54,8 @@ int cmd_check(const RobotArgs& r, const std::optional<std::string>& actuators, c
     if (list_allowed) {
       json entries = json::array();
       for (const auto& e : acm.entries)
-        entries.push_back({{"a", m.links[static_cast<size_t>(e.link_a)].name}, {"b", m.links[static_cast<size_t>(e.link_b)].name},
+        entries.push_back({{"a", m.links[static_cast<size_t>(e.link_a)].name},
+                           {"b", m.links[static_cast<size_t>(e.link_b)].name},
                            {"reason", AllowedCollisions::to_string(e.reason)}});
       if (as_json) {
         std::cout << json{{"robot", m.name}, {"allowed_collisions", entries}, {"tested_pairs", cc.num_tested_pairs()}}.dump(2) << "\n";
@@ -75,15 +76,17 @@ int cmd_check(const RobotArgs& r, const std::optional<std::string>& actuators, c
     cc.colliding_pairs(all, margin);
     json pairs = json::array();
     for (const auto& [x, y] : all) pairs.push_back({cc.body_name(x), cc.body_name(y)});
-    const json j = {{"collision", q.collision},
-                    {"min_distance_m", q.min_distance_m},
-                    {"closest_pair", q.closest_a >= 0 ? json::array({cc.body_name(q.closest_a), cc.body_name(q.closest_b)}) : json::array()},
-                    {"colliding_pairs", pairs},
-                    {"margin_m", margin},
-                    {"tested_pairs", cc.num_tested_pairs()}};
+    const json j = {
+        {"collision", q.collision},
+        {"min_distance_m", q.min_distance_m},
+        {"closest_pair", q.closest_a >= 0 ? json::array({cc.body_name(q.closest_a), cc.body_name(q.closest_b)}) : json::array()},
+        {"colliding_pairs", pairs},
+        {"margin_m", margin},
+        {"tested_pairs", cc.num_tested_pairs()}};
     if (as_json) std::cout << j.dump() << "\n";
-    else std::cout << (q.collision ? "COLLISION" : "clear") << ": min distance " << q.min_distance_m * 1000 << " mm between "
-                   << j["closest_pair"].dump() << (pairs.empty() ? "" : ", colliding " + pairs.dump()) << "\n";
+    else
+      std::cout << (q.collision ? "COLLISION" : "clear") << ": min distance " << q.min_distance_m * 1000 << " mm between "
+                << j["closest_pair"].dump() << (pairs.empty() ? "" : ", colliding " + pairs.dump()) << "\n";
     return 0;
   });
 }
@@ -114,8 +117,7 @@ int cmd_plan(const RobotArgs& r, const std::optional<std::string>& from_mode, co
     else if (solved)
       std::cout << "solved: " << p.trajectory.waypoints.size() << " waypoints, " << p.trajectory.duration() << " s, clearance "
                 << p.trajectory.min_clearance_m * 1000 << " mm, planned in " << p.planning_time_s * 1000 << " ms\n";
-    else
-      std::cout << "infeasible: " << p.reason << "\n";
+    else std::cout << "infeasible: " << p.reason << "\n";
     return 0;
   });
 }
@@ -131,30 +133,37 @@ int cmd_transitions(const RobotArgs& r, double margin, bool as_json) {
     ModeRoadmap roadmap(planner);
     json rows = json::array();
     std::ostringstream text;
-    text << "roadmap: " << roadmap.nodes().size() << " nodes, " << roadmap.num_edges() << " edges, built in "
-         << std::fixed << std::setprecision(1) << roadmap.build_time_s() * 1000 << " ms\n";
+    text << "roadmap: " << roadmap.nodes().size() << " nodes, " << roadmap.num_edges() << " edges, built in " << std::fixed
+         << std::setprecision(1) << roadmap.build_time_s() * 1000 << " ms\n";
     text << "from            to              status      duration  clearance  planning\n";
     for (size_t a = 0; a < m.modes.size(); ++a)
       for (const char* from_state : {"ready", "closed"})
         for (size_t b = 0; b < m.modes.size(); ++b) {
           if (a == b && std::string(from_state) == "ready") continue;
-          const Eigen::VectorXd from = std::string(from_state) == "ready" ? roadmap.ready(static_cast<int>(a)) : roadmap.closed(static_cast<int>(a));
+          const Eigen::VectorXd from =
+              std::string(from_state) == "ready" ? roadmap.ready(static_cast<int>(a)) : roadmap.closed(static_cast<int>(a));
           const Eigen::VectorXd to = roadmap.ready(static_cast<int>(b));
           const PlanResult p = roadmap.transition(from, to);
           const bool solved = p.status == PlanResult::Status::kSolved;
-          rows.push_back({{"from", m.modes[a].name + "." + from_state}, {"to", m.modes[b].name + ".ready"},
-                          {"status", to_string(p.status)}, {"reason", p.reason},
+          rows.push_back({{"from", m.modes[a].name + "." + from_state},
+                          {"to", m.modes[b].name + ".ready"},
+                          {"status", to_string(p.status)},
+                          {"reason", p.reason},
                           {"duration_s", p.trajectory.duration()},
                           {"min_clearance_m", solved ? json(p.trajectory.min_clearance_m) : json(nullptr)},
-                          {"planning_time_s", p.planning_time_s}, {"waypoints", p.trajectory.waypoints.size()}});
+                          {"planning_time_s", p.planning_time_s},
+                          {"waypoints", p.trajectory.waypoints.size()}});
           text << std::left << std::setw(16) << (m.modes[a].name + "." + from_state) << std::setw(16) << (m.modes[b].name + ".ready")
-               << std::setw(12) << to_string(p.status) << std::right << std::setprecision(2) << std::setw(7)
-               << p.trajectory.duration() << " s  " << std::setw(6) << std::setprecision(1)
-               << (solved ? p.trajectory.min_clearance_m * 1000 : 0.0) << " mm  " << std::setw(6) << std::setprecision(3)
-               << p.planning_time_s * 1000 << " ms" << (p.reason.empty() ? "" : "  " + p.reason) << "\n";
+               << std::setw(12) << to_string(p.status) << std::right << std::setprecision(2) << std::setw(7) << p.trajectory.duration()
+               << " s  " << std::setw(6) << std::setprecision(1) << (solved ? p.trajectory.min_clearance_m * 1000 : 0.0) << " mm  "
+               << std::setw(6) << std::setprecision(3) << p.planning_time_s * 1000 << " ms" << (p.reason.empty() ? "" : "  " + p.reason)
+               << "\n";
         }
-    const json j = {{"robot", m.name}, {"margin_m", margin}, {"roadmap_nodes", roadmap.nodes().size()},
-                    {"roadmap_edges", roadmap.num_edges()}, {"roadmap_build_time_s", roadmap.build_time_s()},
+    const json j = {{"robot", m.name},
+                    {"margin_m", margin},
+                    {"roadmap_nodes", roadmap.nodes().size()},
+                    {"roadmap_edges", roadmap.num_edges()},
+                    {"roadmap_build_time_s", roadmap.build_time_s()},
                     {"transitions", rows}};
     if (as_json) std::cout << j.dump(2) << "\n";
     else std::cout << text.str();

@@ -52,9 +52,15 @@ json robot_summary(const HandModel& m) {
   for (int i = 0; i < m.num_q(); ++i) joints.push_back(m.joints[m.q_joint[i]].name);
   json units = json::array();
   for (const auto& a : m.actuators) units.push_back(a.unit);
-  return {{"name", m.name},           {"description", m.description}, {"base_link", m.base_link()},
-          {"actuators", names(m.actuators)}, {"actuator_units", units}, {"joints", joints},
-          {"fingertips", names(m.fingertips)}, {"modes", names(m.modes)}, {"links", m.links.size()}};
+  return {{"name", m.name},
+          {"description", m.description},
+          {"base_link", m.base_link()},
+          {"actuators", names(m.actuators)},
+          {"actuator_units", units},
+          {"joints", joints},
+          {"fingertips", names(m.fingertips)},
+          {"modes", names(m.modes)},
+          {"links", m.links.size()}};
 }
 
 }  // namespace
@@ -78,8 +84,7 @@ int cmd_robots(bool as_json) {
   });
 }
 
-int cmd_fk(const RobotArgs& r, const std::optional<std::string>& actuators, const std::optional<std::string>& joints,
-           bool as_json) {
+int cmd_fk(const RobotArgs& r, const std::optional<std::string>& actuators, const std::optional<std::string>& joints, bool as_json) {
   return run_guarded([&] {
     const HandModel m = load_hand(r);
     KinematicsData d(m);
@@ -104,8 +109,8 @@ int cmd_fk(const RobotArgs& r, const std::optional<std::string>& actuators, cons
     } else {
       std::cout << std::fixed << std::setprecision(6) << m.name << " (frame " << m.base_link() << ", m)\n";
       for (int f = 0; f < m.num_fingertips(); ++f)
-        std::cout << "  fingertip " << std::setw(14) << std::left << m.fingertips[f].name << std::right << " "
-                  << d.p_BF[f].transpose() << "\n";
+        std::cout << "  fingertip " << std::setw(14) << std::left << m.fingertips[f].name << std::right << " " << d.p_BF[f].transpose()
+                  << "\n";
     }
     return 0;
   });
@@ -171,8 +176,8 @@ int cmd_ik(const RobotArgs& r, const std::vector<std::string>& fingertips, const
     } else {
       std::cout << m.name << ": " << to_string(res.status) << ", residual " << res.residual_m * 1e3 << " mm\n";
       for (int i = 0; i < m.num_actuators(); ++i)
-        std::cout << "  " << std::setw(24) << std::left << m.actuators[i].name << std::right << " " << a[i] << " "
-                  << m.actuators[i].unit << "\n";
+        std::cout << "  " << std::setw(24) << std::left << m.actuators[i].name << std::right << " " << a[i] << " " << m.actuators[i].unit
+                  << "\n";
     }
     return 0;
   });
@@ -200,8 +205,7 @@ int cmd_tour(bool as_json) {
       for (const Mode& md : m.modes) {
         Eigen::VectorXd a = md.ready;
         for (int i = 0; i < m.num_actuators(); ++i)
-          a[i] = std::clamp(a[i] + 0.5 * md.closing[i] * (m.actuators[i].max - m.actuators[i].min), m.actuators[i].min,
-                            m.actuators[i].max);
+          a[i] = std::clamp(a[i] + 0.5 * md.closing[i] * (m.actuators[i].max - m.actuators[i].min), m.actuators[i].min, m.actuators[i].max);
         update_kinematics(m, a, d);
         for (int f = 0; f < m.num_fingertips(); ++f) targets[f] = {f, d.p_BF[f]};
         Eigen::VectorXd x = md.ready;
@@ -212,25 +216,25 @@ int cmd_tour(bool as_json) {
         solved += res.status == IkStatus::kSolved;
         worst = std::max(worst, res.residual_m);
       }
-      r["ik_round_trip"] = {{"solved", solved}, {"tried", tried}, {"worst_residual_m", worst},
-                            {"mean_time_us", tried ? ik_us / tried : 0.0}};
+      r["ik_round_trip"] = {
+          {"solved", solved}, {"tried", tried}, {"worst_residual_m", worst}, {"mean_time_us", tried ? ik_us / tried : 0.0}};
       out["robots"].push_back(r);
       if (!as_json) {
         std::cout << "== " << m.name << " — " << m.description << "\n"
-                  << "   " << m.links.size() << " links, " << m.num_q() << " movable joints, " << m.num_actuators()
-                  << " actuators (" << m.actuators.front().unit << "), " << m.num_fingertips() << " fingertips, "
-                  << m.collision.size() << " collision shapes\n";
+                  << "   " << m.links.size() << " links, " << m.num_q() << " movable joints, " << m.num_actuators() << " actuators ("
+                  << m.actuators.front().unit << "), " << m.num_fingertips() << " fingertips, " << m.collision.size()
+                  << " collision shapes\n";
         for (const auto& md : modes) {
           std::cout << "   mode " << std::setw(8) << std::left << md["mode"].get<std::string>() << std::right << " ready: ";
           for (auto it = md["fingertips"].begin(); it != md["fingertips"].end(); ++it) {
             const auto& p = it.value();
-            std::cout << it.key() << "=(" << std::fixed << std::setprecision(3) << p[0].get<double>() << ","
-                      << p[1].get<double>() << "," << p[2].get<double>() << ") ";
+            std::cout << it.key() << "=(" << std::fixed << std::setprecision(3) << p[0].get<double>() << "," << p[1].get<double>() << ","
+                      << p[2].get<double>() << ") ";
           }
           std::cout << "\n";
         }
-        std::cout << "   IK round trip from each mode's half-closed pose: " << solved << "/" << tried
-                  << " solved, worst residual " << std::scientific << std::setprecision(2) << worst << " m\n"
+        std::cout << "   IK round trip from each mode's half-closed pose: " << solved << "/" << tried << " solved, worst residual "
+                  << std::scientific << std::setprecision(2) << worst << " m\n"
                   << std::defaultfloat;
       }
     }

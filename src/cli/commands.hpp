@@ -9,15 +9,14 @@
 namespace telegrasp::cli {
 
 struct RobotArgs {
-  std::string robot;                  ///< bundled name, .urdf or actuation .yaml
+  std::string robot;  ///< bundled name, .urdf or actuation .yaml
   std::optional<std::string> actuation;
   std::optional<double> hand_length;  ///< m, human hand only
   std::vector<std::string> package_paths;
 };
 
 int cmd_robots(bool json);
-int cmd_fk(const RobotArgs& robot, const std::optional<std::string>& actuators,
-           const std::optional<std::string>& joints, bool json);
+int cmd_fk(const RobotArgs& robot, const std::optional<std::string>& actuators, const std::optional<std::string>& joints, bool json);
 int cmd_ik(const RobotArgs& robot, const std::vector<std::string>& fingertips, const std::optional<std::string>& mode,
            const std::optional<std::string>& seed, double tolerance_m, bool json);
 int cmd_tour(bool json);
@@ -53,9 +52,9 @@ int cmd_intent_eval(int operators, unsigned long long first_seed, const std::str
 /// The object of hold / grasp-plan: a primitive (sphere, cylinder, box, disk) or an .urdf/.obj/.stl file.
 struct ObjectArgs {
   std::string object;
-  std::optional<double> mass;    ///< kg (default 0.2)
-  std::optional<double> radius;  ///< m: sphere 0.035, cylinder 0.033, disk 0.05
-  std::optional<double> length;  ///< m: cylinder 0.12, disk 0.015
+  std::optional<double> mass;       ///< kg (default 0.2)
+  std::optional<double> radius;     ///< m: sphere 0.035, cylinder 0.033, disk 0.05
+  std::optional<double> length;     ///< m: cylinder 0.12, disk 0.015
   std::optional<std::string> size;  ///< box x,y,z in m (default 0.05 each)
 };
 int cmd_hold(const RobotArgs& robot, const ObjectArgs& object, const std::string& grasp, bool json);
@@ -68,22 +67,22 @@ int cmd_taxonomy_test(const std::string& robots, const std::string& output, cons
 
 /// `telegrasp driver`: bring-up and diagnostics of one gripper (docs/drivers.md).
 struct DriverArgs {
-  std::string gripper;                    ///< robotiq_3f_tcp://HOST[:PORT] | robotiq_3f_rtu:///dev/X | schunk_svh:///dev/X | sim
-  bool activate = false;                  ///< Robotiq activation sequence
-  bool home = false;                      ///< SVH homing
-  std::optional<std::string> mode;        ///< Robotiq firmware mode (the hand must be open)
-  std::optional<std::string> actuators;   ///< a position in the hand's actuator units, hardware order
+  std::string gripper;                   ///< robotiq_3f_tcp://HOST[:PORT] | robotiq_3f_rtu:///dev/X | schunk_svh:///dev/X | sim
+  bool activate = false;                 ///< Robotiq activation sequence
+  bool home = false;                     ///< SVH homing
+  std::optional<std::string> mode;       ///< Robotiq firmware mode (the hand must be open)
+  std::optional<std::string> actuators;  ///< a position in the hand's actuator units, hardware order
   double timeout_s = 20.0;
 };
 int cmd_driver(const DriverArgs& args, bool json);
 
 /// `telegrasp run`: the teleoperation service (docs/service.md).
 struct RunArgs {
-  std::optional<std::string> config;     ///< YAML configuration
-  std::optional<std::string> session;    ///< session log path (default: time-stamped in the current directory)
-  std::optional<double> duration_s;      ///< overrides the configuration's duration
-  std::optional<std::string> gripper;    ///< overrides the configuration's gripper URI
-  std::optional<std::string> hand;       ///< overrides the configuration's hand
+  std::optional<std::string> config;   ///< YAML configuration
+  std::optional<std::string> session;  ///< session log path (default: time-stamped in the current directory)
+  std::optional<double> duration_s;    ///< overrides the configuration's duration
+  std::optional<std::string> gripper;  ///< overrides the configuration's gripper URI
+  std::optional<std::string> hand;     ///< overrides the configuration's hand
   bool quiet = false;
 };
 int cmd_run(const RunArgs& args, bool json);

@@ -145,8 +145,9 @@ int cmd_driver(const DriverArgs& a, bool json_out) {
       cc.set_configuration(*target);
       const CollisionQuery q = cc.query(0.0);
       if (q.collision)
-        throw InputError("--actuators: the position puts " + cc.body_name(q.colliding[0].first) + " and " + cc.body_name(q.colliding[0].second) +
-                         " of " + o.model.name + " into each other; refused (telegrasp check --robot " + o.model.name + " shows the pairs)");
+        throw InputError("--actuators: the position puts " + cc.body_name(q.colliding[0].first) + " and " +
+                         cc.body_name(q.colliding[0].second) + " of " + o.model.name +
+                         " into each other; refused (telegrasp check --robot " + o.model.name + " shows the pairs)");
     }
 
     json out = {{"gripper", a.gripper}, {"hand", o.model.name}};
@@ -176,7 +177,10 @@ int cmd_driver(const DriverArgs& a, bool json_out) {
       if (target) {
         if (!wait_state(*o.driver, s, 1.0) || !s.ready)
           throw DriverError(o.driver->name() + ": not ready for commands (" +
-                            (o.kind == Kind::kRobotiq ? "activate it with --activate" : o.kind == Kind::kSvh ? "home it with --home" : "") + ")");
+                            (o.kind == Kind::kRobotiq ? "activate it with --activate"
+                             : o.kind == Kind::kSvh   ? "home it with --home"
+                                                      : "") +
+                            ")");
         o.driver->command(*target);
         const Reach r = wait_reached(o, *target, a.timeout_s);
         out["reached"] = r.reached;
@@ -215,9 +219,14 @@ int cmd_driver(const DriverArgs& a, bool json_out) {
                           {"request", st.request_echo[static_cast<size_t>(f)]},
                           {"position", st.position[static_cast<size_t>(f)]},
                           {"current", st.current[static_cast<size_t>(f)]}};
-      out["status"] = {{"gACT", st.activated}, {"gMOD", robotiq::to_string(st.mode)}, {"gGTO", st.going},
-                       {"gIMC", static_cast<int>(st.init)}, {"gSTA", static_cast<int>(st.motion)},
-                       {"gFLT", st.fault}, {"fault", robotiq::fault_name(st.fault)}, {"fingers", fingers}};
+      out["status"] = {{"gACT", st.activated},
+                       {"gMOD", robotiq::to_string(st.mode)},
+                       {"gGTO", st.going},
+                       {"gIMC", static_cast<int>(st.init)},
+                       {"gSTA", static_cast<int>(st.motion)},
+                       {"gFLT", st.fault},
+                       {"fault", robotiq::fault_name(st.fault)},
+                       {"fingers", fingers}};
     }
     out["faults"] = o.driver->faults();
     if (!failure.empty()) out["error"] = failure;

@@ -47,7 +47,8 @@ int cmd_feedback(const RobotArgs& r, const std::string& op, const std::string& i
       for (int k = 0; k < 4; ++k) cc.push_back(need(f.name + "_c" + std::to_string(k)));
     std::vector<size_t> ch;  // glove: the operator's joint angles by human-hand joint name
     if (glove)
-      for (int qi = 0; qi < human.num_q(); ++qi) ch.push_back(need(human.joints[static_cast<size_t>(human.q_joint[static_cast<size_t>(qi)])].name));
+      for (int qi = 0; qi < human.num_q(); ++qi)
+        ch.push_back(need(human.joints[static_cast<size_t>(human.q_joint[static_cast<size_t>(qi)])].name));
     Eigen::VectorXd q_h = Eigen::VectorXd::Zero(human.num_q());
     TactileEstimator est(robot);
     std::unique_ptr<MasterFeedback> fb;
@@ -66,7 +67,8 @@ int cmd_feedback(const RobotArgs& r, const std::string& op, const std::string& i
       if (line.empty()) continue;
       const std::vector<std::string> cells = split(line, ',');
       if (cells.size() != header.size())
-        throw InputError(input + ":" + std::to_string(lineno) + ": " + std::to_string(cells.size()) + " values, expected " + std::to_string(header.size()));
+        throw InputError(input + ":" + std::to_string(lineno) + ": " + std::to_string(cells.size()) + " values, expected " +
+                         std::to_string(header.size()));
       const std::string where = input + ":" + std::to_string(lineno);
       const double t = parse_number(cells[ct], where + ": t");
       if (seq > 0 && !(t > t_prev)) throw InputError(where + ": t must increase (" + cells[ct] + " after " + std::to_string(t_prev) + ")");
@@ -74,7 +76,8 @@ int cmd_feedback(const RobotArgs& r, const std::string& op, const std::string& i
       for (size_t f = 0; f < raw.size(); ++f)
         for (size_t k = 0; k < 4; ++k) {
           const double v = parse_number(cells[cc[4 * f + k]], where + ": " + header[cc[4 * f + k]]);
-          if (v != std::floor(v) || v < 0 || v > 1023) throw InputError(where + ": " + header[cc[4 * f + k]] + ": expected raw counts 0..1023");
+          if (v != std::floor(v) || v < 0 || v > 1023)
+            throw InputError(where + ": " + header[cc[4 * f + k]] + ": expected raw counts 0..1023");
           raw[f][k] = static_cast<int>(v);
         }
       for (size_t i = 0; i < ch.size(); ++i) q_h[static_cast<Eigen::Index>(i)] = parse_number(cells[ch[i]], where + ": " + header[ch[i]]);

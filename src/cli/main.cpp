@@ -38,19 +38,18 @@ int main(int argc, char** argv) {
   telegrasp::cli::RobotArgs hold_robot;
   telegrasp::cli::ObjectArgs hold_object;
   std::string hold_grasp;
-  auto* hold = app.add_subcommand(
-      "hold",
-      "Hold validation in Bullet: close a grasp on an object until the contacts settle, then gravity in six\n"
-      "directions of the hand frame (2 s each), a shake (5 m/s^2 at 3 Hz along x, y, z) and a load growing along\n"
-      "the palm normal until the object slips. Held: slip < 5 mm and rotation < 5 deg in every phase.\n"
-      "Exits 0 whenever the evaluation ran, held or not (docs/sim.md)");
+  auto* hold =
+      app.add_subcommand("hold",
+                         "Hold validation in Bullet: close a grasp on an object until the contacts settle, then gravity in six\n"
+                         "directions of the hand frame (2 s each), a shake (5 m/s^2 at 3 Hz along x, y, z) and a load growing along\n"
+                         "the palm normal until the object slips. Held: slip < 5 mm and rotation < 5 deg in every phase.\n"
+                         "Exits 0 whenever the evaluation ran, held or not (docs/sim.md)");
   add_robot_options(hold, hold_robot);
   hold->add_option("--object", hold_object.object,
                    "sphere | cylinder | box | disk (size options below), or an object .urdf (e.g. the YCB URDFs), .obj or .stl "
                    "file (each OBJ o-group / mesh part one convex piece; frame and mass as in the file)")
       ->required();
-  hold->add_option("--grasp", hold_grasp, "Grasp, snake_case (power_sphere, medium_wrap, palmar_pinch, ...; seed 001 Table 1)")
-      ->required();
+  hold->add_option("--grasp", hold_grasp, "Grasp, snake_case (power_sphere, medium_wrap, palmar_pinch, ...; seed 001 Table 1)")->required();
   hold->add_option("--mass", hold_object.mass, "Object mass in kg (default: the URDF's; primitives 0.2, OBJ/STL 0.1)");
   hold->add_option("--radius", hold_object.radius, "Sphere/cylinder/disk radius in m (defaults 0.035/0.033/0.05)");
   hold->add_option("--length", hold_object.length, "Cylinder/disk length in m (defaults 0.12/0.015)");
@@ -60,11 +59,10 @@ int main(int argc, char** argv) {
   telegrasp::cli::RobotArgs gp_robot;
   telegrasp::cli::ObjectArgs gp_object;
   int gp_candidates = 100, gp_validate = 5;
-  auto* gp = app.add_subcommand(
-      "grasp-plan",
-      "Grasp planning: taxonomy grasps for the object's shape class, sampled placements scored by a kinematic\n"
-      "closing and the Ferrari-Canny epsilon (qhull), the best per grasp validated by the Bullet hold test.\n"
-      "Prints the best grasp: mode, hand pose in the object frame (X_OH), actuator targets, scores");
+  auto* gp = app.add_subcommand("grasp-plan",
+                                "Grasp planning: taxonomy grasps for the object's shape class, sampled placements scored by a kinematic\n"
+                                "closing and the Ferrari-Canny epsilon (qhull), the best per grasp validated by the Bullet hold test.\n"
+                                "Prints the best grasp: mode, hand pose in the object frame (X_OH), actuator targets, scores");
   add_robot_options(gp, gp_robot);
   gp->add_option("--object", gp_object.object, "sphere | cylinder | box | disk, or an object .urdf/.obj/.stl file")->required();
   gp->add_option("--mass", gp_object.mass, "Object mass in kg (default: the URDF's; primitives 0.2, OBJ/STL 0.1)");
@@ -78,44 +76,46 @@ int main(int argc, char** argv) {
   std::string tt_robots = "robotiq_3f,schunk_svh", tt_output = "taxonomy-test.md";
   std::optional<std::string> tt_objects;
   int tt_threads = 2;
-  auto* tt = app.add_subcommand(
-      "taxonomy-test",
-      "The seed's grasping test in Bullet: Cutkosky's test objects (YCB models where ../shared has them,\n"
-      "primitives otherwise) x hands x a power and a precision grasp -> success and payload per grasp and hand,\n"
-      "written as Markdown with the check of the seed's conclusions (docs/sim.md)");
+  auto* tt = app.add_subcommand("taxonomy-test",
+                                "The seed's grasping test in Bullet: Cutkosky's test objects (YCB models where ../shared has them,\n"
+                                "primitives otherwise) x hands x a power and a precision grasp -> success and payload per grasp and hand,\n"
+                                "written as Markdown with the check of the seed's conclusions (docs/sim.md)");
   tt->add_option("--robots", tt_robots, "Comma-separated bundled hands (default robotiq_3f,schunk_svh)");
   tt->add_option("--output", tt_output, "Markdown report file (default taxonomy-test.md)");
-  tt->add_option("--objects", tt_objects, "Object models directory (default ../shared/reference/objects when it exists); "
-                                          "'none': primitive stand-ins only");
+  tt->add_option("--objects", tt_objects,
+                 "Object models directory (default ../shared/reference/objects when it exists); "
+                 "'none': primitive stand-ins only");
   tt->add_option("--threads", tt_threads, "Worker threads (default 2)");
   tt->add_flag("--json", json, "Print the results as JSON instead of the Markdown");
 
   telegrasp::cli::RobotArgs fb_robot;
   std::string fb_operator = "haptic_3f", fb_input;
-  auto* fbk = app.add_subcommand(
-      "feedback",
-      "Force feedback from a tactile CSV: header t, the robot's actuators (names as `robots --json` lists them),\n"
-      "<fingertip>_c0 .. <fingertip>_c3 raw TakkTile counts (0-1023); the first row is the zero. One line per\n"
-      "sample: {\"t\", \"forces\": {finger: [fx, fy, fz]}} in N in the master's frame (docs/feedback.md)");
+  auto* fbk =
+      app.add_subcommand("feedback",
+                         "Force feedback from a tactile CSV: header t, the robot's actuators (names as `robots --json` lists them),\n"
+                         "<fingertip>_c0 .. <fingertip>_c3 raw TakkTile counts (0-1023); the first row is the zero. One line per\n"
+                         "sample: {\"t\", \"forces\": {finger: [fx, fy, fz]}} in N in the master's frame (docs/feedback.md)");
   add_robot_options(fbk, fb_robot);
-  fbk->add_option("--operator", fb_operator, "haptic_3f (3-finger master: forces; default) or human_hand (data glove: vibration levels "
-                                           "per finger; the CSV then also carries the glove's joint angles by human-hand joint name)");
+  fbk->add_option("--operator", fb_operator,
+                  "haptic_3f (3-finger master: forces; default) or human_hand (data glove: vibration levels "
+                  "per finger; the CSV then also carries the glove's joint angles by human-hand joint name)");
   fbk->add_option("--input", fb_input, "Tactile CSV file")->required();
   fbk->add_flag("--json", json, "One JSON object per sample on stdout");
 
   telegrasp::cli::RunArgs run_args;
-  auto* run = app.add_subcommand(
-      "run",
-      "The teleoperation service: operator device -> intent -> mapping -> collision-checked supervisor -> gripper at\n"
-      "1 kHz, tactile -> force feedback -> operator. With no options it runs the embedded default for about a minute:\n"
-      "a simulated operator performs a scripted task (grasp, hold, switch modes, release over several of the seed's\n"
-      "objects) with the Bullet-simulated Robotiq 3F. Prints progress, then a summary; writes the session log.\n"
-      "SIGINT/SIGTERM stop cleanly (the hand keeps its last command); SIGUSR1 is the e-stop (docs/service.md)");
+  auto* run =
+      app.add_subcommand("run",
+                         "The teleoperation service: operator device -> intent -> mapping -> collision-checked supervisor -> gripper at\n"
+                         "1 kHz, tactile -> force feedback -> operator. With no options it runs the embedded default for about a minute:\n"
+                         "a simulated operator performs a scripted task (grasp, hold, switch modes, release over several of the seed's\n"
+                         "objects) with the Bullet-simulated Robotiq 3F. Prints progress, then a summary; writes the session log.\n"
+                         "SIGINT/SIGTERM stop cleanly (the hand keeps its last command); SIGUSR1 is the e-stop (docs/service.md)");
   run->add_option("--config", run_args.config, "YAML configuration (every field documented in docs/service.md)");
   run->add_option("--session", run_args.session, "Session log path (default: telegrasp-session-<date>-<time>.log here)");
   run->add_option("--duration", run_args.duration_s, "Seconds to run (default 60; 0: until the operator stream ends)");
-  run->add_option("--gripper", run_args.gripper, "Gripper URI (overrides the configuration): sim, robotiq_3f_tcp://HOST[:PORT], "
-                                                "robotiq_3f_rtu:///dev/X, schunk_svh:///dev/X");
+  run->add_option("--gripper", run_args.gripper,
+                  "Gripper URI (overrides the configuration): sim, robotiq_3f_tcp://HOST[:PORT], "
+                  "robotiq_3f_rtu:///dev/X, schunk_svh:///dev/X");
   run->add_option("--robot", run_args.hand, "Hand (overrides the configuration): robotiq_3f, schunk_svh or an actuation .yaml");
   run->add_flag("--quiet", run_args.quiet, "No progress lines");
   run->add_flag("--json", json, "Print only the summary as JSON on stdout");
@@ -142,24 +142,26 @@ int main(int argc, char** argv) {
   regress->add_flag("--update-golden", reg.update_golden, "Rewrite the golden file (whole corpus, or with --merge)");
   regress->add_option("--output", reg.output, "Results JSON (the input of --merge)");
   regress->add_option("--junit", reg.junit, "JUnit XML");
-  regress->add_option("--shard", reg.shard, "I/N (0-based); default: SLURM_ARRAY_TASK_ID/COUNT or JOB_COMPLETION_INDEX + TELEGRASP_SHARD_COUNT");
+  regress->add_option("--shard", reg.shard,
+                      "I/N (0-based); default: SLURM_ARRAY_TASK_ID/COUNT or JOB_COMPLETION_INDEX + TELEGRASP_SHARD_COUNT");
   regress->add_option("--merge", reg.merge, "Combine shard result files")->expected(1, -1);
   regress->add_option("--robot", reg.robots, "Extra hand (repeatable)");
   regress->add_option("--seeds", reg.seeds, "Simulated-operator sessions per hand (default 3)");
   regress->add_flag("--json", json, "Print only a JSON document on stdout");
 
   telegrasp::cli::DriverArgs drv;
-  auto* driver = app.add_subcommand(
-      "driver",
-      "Bring-up and diagnostics of one gripper: connect, optionally activate (Robotiq) or home (SVH), change the\n"
-      "firmware mode, command a position and wait until the device reports it reached (Robotiq gDTx = 3 or stopped\n"
-      "on contact; SVH within 0.02 rad or stopped); prints status, faults and the measured cycle rate. Exits 0 when\n"
-      "the position was reached (the hand keeps holding it: no release, no deactivation), 1 on a device fault,\n"
-      "a lost link or a timeout, 2 on bad input (docs/drivers.md)");
-  driver->add_option("--gripper", drv.gripper,
-                     "robotiq_3f_tcp://HOST[:PORT] (Modbus TCP, port 502, unit 2), robotiq_3f_rtu:///dev/ttyUSB0 (Modbus RTU "
-                     "115200 8N1, slave 9), schunk_svh:///dev/ttyUSB0 (921600 8N1) or sim (the Bullet-simulated Robotiq; "
-                     "sim://schunk_svh for the SVH)")
+  auto* driver =
+      app.add_subcommand("driver",
+                         "Bring-up and diagnostics of one gripper: connect, optionally activate (Robotiq) or home (SVH), change the\n"
+                         "firmware mode, command a position and wait until the device reports it reached (Robotiq gDTx = 3 or stopped\n"
+                         "on contact; SVH within 0.02 rad or stopped); prints status, faults and the measured cycle rate. Exits 0 when\n"
+                         "the position was reached (the hand keeps holding it: no release, no deactivation), 1 on a device fault,\n"
+                         "a lost link or a timeout, 2 on bad input (docs/drivers.md)");
+  driver
+      ->add_option("--gripper", drv.gripper,
+                   "robotiq_3f_tcp://HOST[:PORT] (Modbus TCP, port 502, unit 2), robotiq_3f_rtu:///dev/ttyUSB0 (Modbus RTU "
+                   "115200 8N1, slave 9), schunk_svh:///dev/ttyUSB0 (921600 8N1) or sim (the Bullet-simulated Robotiq; "
+                   "sim://schunk_svh for the SVH)")
       ->required();
   driver->add_flag("--activate", drv.activate, "Robotiq: run the activation sequence (rACT = 1, wait for gIMC = 3)");
   driver->add_flag("--home", drv.home, "SVH: home every channel to its hard stops (moves every finger: clear the hand first)");
@@ -193,8 +195,7 @@ int main(int argc, char** argv) {
                  "Control mode: starts from its ready configuration and holds the actuators it does not close "
                  "(Robotiq: the scissor, so each finger is a 1-D solve). Without it every actuator is free");
   ik->add_option("--seed", ik_seed, "Start actuator values, comma-separated (default: the mode's ready or home)");
-  ik->add_option("--tolerance", ik_tol, "Largest accepted fingertip error in m (default 1e-4)")
-      ->check(CLI::Range(1e-9, 1.0));
+  ik->add_option("--tolerance", ik_tol, "Largest accepted fingertip error in m (default 1e-4)")->check(CLI::Range(1e-9, 1.0));
   ik->add_flag("--json", json, "Print only a JSON document on stdout");
 
   // ---- intent and mapping core ----
@@ -242,8 +243,7 @@ int main(int argc, char** argv) {
                   "joint (glove joints through the hand's joint_mapping) or pose (a predefined pose per grasp)")
       ->check(CLI::IsMember({"contact_sphere", "joint", "pose"}));
   map->add_option("--grasp", map_grasp, "Pose mapper: the taxonomy grasp to use in every mode (default: one per mode)");
-  map->add_option("--output", map_out,
-                  "Output CSV: per sample t (s), mode, then the actuator commands in the hand's actuator order")
+  map->add_option("--output", map_out, "Output CSV: per sample t (s), mode, then the actuator commands in the hand's actuator order")
       ->required();
   bool map_flags = false;
   map->add_flag("--flags", map_flags,
@@ -279,22 +279,26 @@ int main(int argc, char** argv) {
   telegrasp::cli::RobotArgs chk_robot;
   std::optional<std::string> chk_act, chk_joints;
   double chk_margin = 0.0;
-  auto* check = app.add_subcommand("check", "Collision check of one configuration: collision, minimum distance, closest and colliding link pairs");
+  auto* check =
+      app.add_subcommand("check", "Collision check of one configuration: collision, minimum distance, closest and colliding link pairs");
   add_robot_options(check, chk_robot);
   check->add_option("--actuators", chk_act, "Actuator values, comma-separated, in the hand's order and units (default: home)");
-  check->add_option("--joints", chk_joints, "Joint values name=v,... (rad or m) inside the joint limits, ignoring the coupling; "
-                                            "unnamed joints are 0, or their nearest limit when 0 is outside");
+  check->add_option("--joints", chk_joints,
+                    "Joint values name=v,... (rad or m) inside the joint limits, ignoring the coupling; "
+                    "unnamed joints are 0, or their nearest limit when 0 is outside");
   check->add_option("--margin", chk_margin, "Safety margin in m: pairs closer than this count as colliding (default 0)");
   bool chk_list = false;
-  check->add_flag("--list-allowed", chk_list, "List the allowed-collision matrix (link pairs never checked, with the reason: "
-                                              "adjacent, default = within 1 mm at home, always = in contact in >= 95 % of samples)");
+  check->add_flag("--list-allowed", chk_list,
+                  "List the allowed-collision matrix (link pairs never checked, with the reason: "
+                  "adjacent, default = within 1 mm at home, always = in contact in >= 95 % of samples)");
   check->add_flag("--json", json, "Print only a JSON document on stdout");
 
   telegrasp::cli::RobotArgs plan_robot;
   std::optional<std::string> plan_from, plan_from_a, plan_to, plan_to_a;
   double plan_margin = 0.001;
-  auto* plan = app.add_subcommand("plan", "Collision-free, timed actuator path between two configurations (OMPL RRTConnect, "
-                                          "simplified, re-checked with the conservative step check)");
+  auto* plan = app.add_subcommand("plan",
+                                  "Collision-free, timed actuator path between two configurations (OMPL RRTConnect, "
+                                  "simplified, re-checked with the conservative step check)");
   add_robot_options(plan, plan_robot);
   auto* pf = plan->add_option("--from", plan_from, "Start: a mode's ready configuration");
   auto* pfa = plan->add_option("--from-actuators", plan_from_a, "Start: actuator values, comma-separated");
@@ -307,8 +311,9 @@ int main(int argc, char** argv) {
 
   telegrasp::cli::RobotArgs tr_robot;
   double tr_margin = 0.001;
-  auto* transitions = app.add_subcommand("transitions", "Every ordered pair of the hand's modes, from ready and from closed: "
-                                                        "status, duration, clearance, planning time (mode roadmap)");
+  auto* transitions = app.add_subcommand("transitions",
+                                         "Every ordered pair of the hand's modes, from ready and from closed: "
+                                         "status, duration, clearance, planning time (mode roadmap)");
   add_robot_options(transitions, tr_robot);
   transitions->add_option("--margin", tr_margin, "Clearance in m (default 0.001)");
   transitions->add_flag("--json", json, "Print only a JSON document on stdout");

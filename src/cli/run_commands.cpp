@@ -58,13 +58,15 @@ int cmd_run(const RunArgs& a, bool json_out) {
     std::signal(SIGUSR1, on_estop_signal);
     if (!json_out && !a.quiet)
       std::cerr << "telegrasp run: " << config.hand << " on " << config.gripper << ", operator " << config.operator_device << ", "
-                << config.rate_hz << " Hz, " << (config.duration_s > 0 ? fmt(config.duration_s) + " s" : std::string("until the stream ends"))
-                << "; session log " << session << " (Ctrl-C stops cleanly; SIGUSR1 is the e-stop)\n";
+                << config.rate_hz << " Hz, "
+                << (config.duration_s > 0 ? fmt(config.duration_s) + " s" : std::string("until the stream ends")) << "; session log "
+                << session << " (Ctrl-C stops cleanly; SIGUSR1 is the e-stop)\n";
     const nlohmann::json s = service.run(
         [&](const ServiceProgress& p) {
           if (json_out || a.quiet) return;
           std::cerr << "  t " << static_cast<int>(p.t_s) << " s  grasps " << p.grasps << "/" << p.scripted_grasps << "  mode " << p.mode
-                    << "  " << p.state << "  plans " << p.transitions << "  tick p99 " << p.tick_p99_us << " us  overruns " << p.overruns << "\n";
+                    << "  " << p.state << "  plans " << p.transitions << "  tick p99 " << p.tick_p99_us << " us  overruns " << p.overruns
+                    << "\n";
         },
         5.0);
     std::signal(SIGINT, SIG_DFL);
@@ -77,14 +79,14 @@ int cmd_run(const RunArgs& a, bool json_out) {
       const auto& tk = s["tick"];
       const double clear = s["min_clearance_m"].get<double>();
       std::cout << "telegrasp run: " << s["end"].get<std::string>() << " after " << fmt(s["duration_s"]) << " s\n"
-                << "  grasps detected " << g["detected"] << " of " << g["scripted"] << " scripted (" << g["matched"] << " in the scripted mode, "
-                << g["wrong_mode"] << " in another)\n"
+                << "  grasps detected " << g["detected"] << " of " << g["scripted"] << " scripted (" << g["matched"]
+                << " in the scripted mode, " << g["wrong_mode"] << " in another)\n"
                 << "  mode switches " << s["mode_switches"] << ", transitions planned " << s["transitions"]["planned"] << " (refused "
                 << s["transitions"]["refused"] << ")\n"
                 << "  holds validated " << s["holds"]["validated"] << " (held " << s["holds"]["held"] << ")\n"
                 << "  minimum clearance " << (clear >= 0 ? fmt(1e3 * clear) + " mm" : std::string("n/a")) << "\n"
-                << "  tick work p50 " << fmt(tk["work_p50_us"]) << " us, p99 " << fmt(tk["work_p99_us"]) << " us, max " << fmt(tk["work_max_us"])
-                << " us; deadline overruns " << tk["overruns"] << " of " << tk["ticks"] << " ticks\n"
+                << "  tick work p50 " << fmt(tk["work_p50_us"]) << " us, p99 " << fmt(tk["work_p99_us"]) << " us, max "
+                << fmt(tk["work_max_us"]) << " us; deadline overruns " << tk["overruns"] << " of " << tk["ticks"] << " ticks\n"
                 << "  wake-up lateness (the OS scheduler) p50 " << fmt(tk["wake_late_p50_us"]) << " us, p99 " << fmt(tk["wake_late_p99_us"])
                 << " us, max " << fmt(tk["wake_late_max_us"]) << " us\n"
                 << "  stale-input events " << s["safety"]["stale_input_events"] << ", halts " << s["safety"]["halts"] << ", e-stop "

@@ -38,8 +38,10 @@ SimObject make_cli_object(const ObjectArgs& o) {
     throw InputError("--mass: expected 0.001 .. 1000 kg, got " + std::to_string(*o.mass));
   const double mass = positive(o.mass, 0.2, "--mass", 1000.0);
   if (name == "sphere") return make_sphere("sphere", positive(o.radius, 0.035, "--radius", 0.5), mass);
-  if (name == "cylinder") return make_cylinder("cylinder", positive(o.radius, 0.033, "--radius", 0.5), positive(o.length, 0.12, "--length", 1.0), mass);
-  if (name == "disk") return make_cylinder("disk", positive(o.radius, 0.05, "--radius", 0.5), positive(o.length, 0.015, "--length", 1.0), mass);
+  if (name == "cylinder")
+    return make_cylinder("cylinder", positive(o.radius, 0.033, "--radius", 0.5), positive(o.length, 0.12, "--length", 1.0), mass);
+  if (name == "disk")
+    return make_cylinder("disk", positive(o.radius, 0.05, "--radius", 0.5), positive(o.length, 0.015, "--length", 1.0), mass);
   if (name == "box") {
     Eigen::Vector3d size(0.05, 0.05, 0.05);
     if (o.size) {
@@ -76,7 +78,8 @@ int cmd_hold(const RobotArgs& r, const ObjectArgs& obj, const std::string& grasp
     json fingers = json::object();
     for (size_t f = 0; f < rep.finger_names.size(); ++f) fingers[rep.finger_names[f]] = rep.contacts_per_finger[f];
     json phases = json::array();
-    for (const HoldPhase& p : rep.phases) phases.push_back({{"name", p.name}, {"slip_m", p.slip_m}, {"rotation_rad", p.rotation_rad}, {"held", p.held}});
+    for (const HoldPhase& p : rep.phases)
+      phases.push_back({{"name", p.name}, {"slip_m", p.slip_m}, {"rotation_rad", p.rotation_rad}, {"held", p.held}});
     const json out = {{"robot", m.name},
                       {"object", object.name},
                       {"grasp", grasp},
@@ -97,8 +100,8 @@ int cmd_hold(const RobotArgs& r, const ObjectArgs& obj, const std::string& grasp
     if (as_json) {
       std::cout << out.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
     } else {
-      std::cout << m.name << " " << grasp << " on " << object.name << " (" << object.mass_kg << " kg): "
-                << (rep.held ? "held" : "not held") << (rep.reason.empty() ? "" : " — " + rep.reason) << "\n"
+      std::cout << m.name << " " << grasp << " on " << object.name << " (" << object.mass_kg << " kg): " << (rep.held ? "held" : "not held")
+                << (rep.reason.empty() ? "" : " — " + rep.reason) << "\n"
                 << "  slip " << rep.slip_m * 1e3 << " mm, rotation " << rep.rotation_rad * 180.0 / M_PI << " deg, max payload "
                 << rep.max_payload_kg << " kg" << (rep.payload_at_cap ? " (at the load cap)" : "") << ", max contact force "
                 << rep.max_contact_force_n << " N\n";
@@ -169,13 +172,14 @@ int cmd_grasp_plan(const RobotArgs& r, const ObjectArgs& obj, int candidates, in
     if (as_json) {
       std::cout << out.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
     } else {
-      std::cout << m.name << " on " << object.name << " (" << to_string(p.shape.shape_class) << "): "
-                << (p.found ? "best " + p.best.grasp : "no validated grasp — " + p.reason) << ", epsilon " << p.best.epsilon
+      std::cout << m.name << " on " << object.name << " (" << to_string(p.shape.shape_class)
+                << "): " << (p.found ? "best " + p.best.grasp : "no validated grasp — " + p.reason) << ", epsilon " << p.best.epsilon
                 << (p.found ? ", held in Bullet" : "") << "\n";
       for (const auto& v : validated)
         std::cout << "  validated " << v["grasp"].get<std::string>() << ": epsilon " << v["epsilon"].get<double>() << ", "
                   << (v["held"].get<bool>() ? "held" : "not held (" + v["reason"].get<std::string>() + ")") << "\n";
-      std::cout << "  " << p.ranked.size() << " candidates scored in " << p.scoring_wall_s << " s, validated in " << p.validation_wall_s << " s\n";
+      std::cout << "  " << p.ranked.size() << " candidates scored in " << p.scoring_wall_s << " s, validated in " << p.validation_wall_s
+                << " s\n";
     }
     return 0;
   });
@@ -211,7 +215,8 @@ int cmd_taxonomy_test(const std::string& robots, const std::string& output, cons
     std::ofstream out(output);  // opened first: a bad path fails before the run, not after it
     if (!out) throw InputError("--output: cannot write '" + output + "'");
     const std::vector<TestObject> objects = cutkosky_test_objects(dir);
-    if (objects_dir && !primitives_only && std::all_of(objects.begin(), objects.end(), [](const TestObject& t) { return t.source.rfind("primitive", 0) == 0; }))
+    if (objects_dir && !primitives_only &&
+        std::all_of(objects.begin(), objects.end(), [](const TestObject& t) { return t.source.rfind("primitive", 0) == 0; }))
       throw InputError("--objects: no object models under '" + *objects_dir + "' (expected the layout of ../shared/reference/objects)");
     const GraspingReport rep = run_grasping_test(hands, objects, threads);
     const std::string md = rep.markdown();
@@ -221,10 +226,20 @@ int cmd_taxonomy_test(const std::string& robots, const std::string& output, cons
     if (as_json) {
       json rows = json::array();
       for (const GraspingResult& r : rep.results)
-        rows.push_back({{"object", r.object}, {"hand", r.hand}, {"grasp", r.grasp}, {"power", r.power}, {"planned", r.planned},
-                        {"held", r.planned && r.hold.held}, {"max_payload_kg", r.hold.max_payload_kg}, {"payload_at_cap", r.hold.payload_at_cap},
-                        {"max_contact_force_n", r.hold.max_contact_force_n}, {"epsilon", r.epsilon}, {"reason", r.hold.reason}});
-      std::cout << json{{"output", output}, {"objects_dir", dir.string()}, {"results", rows}, {"wall_time_s", rep.wall_s}}.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
+        rows.push_back({{"object", r.object},
+                        {"hand", r.hand},
+                        {"grasp", r.grasp},
+                        {"power", r.power},
+                        {"planned", r.planned},
+                        {"held", r.planned && r.hold.held},
+                        {"max_payload_kg", r.hold.max_payload_kg},
+                        {"payload_at_cap", r.hold.payload_at_cap},
+                        {"max_contact_force_n", r.hold.max_contact_force_n},
+                        {"epsilon", r.epsilon},
+                        {"reason", r.hold.reason}});
+      std::cout << json{{"output", output}, {"objects_dir", dir.string()}, {"results", rows}, {"wall_time_s", rep.wall_s}}.dump(
+                       2, ' ', false, json::error_handler_t::replace)
+                << "\n";
     } else {
       std::cout << md;
     }

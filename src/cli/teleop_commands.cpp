@@ -4,21 +4,21 @@
 #include <fstream>
 #include <functional>
 #include <iomanip>
-#include <limits>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
-#include "telegrasp/operator/glove_fk.hpp"
 #include "telegrasp/intent/intent_detector.hpp"
 #include "telegrasp/intent/intent_evaluation.hpp"
+#include "telegrasp/mapping/mapper.hpp"
+#include "telegrasp/model/loader.hpp"
+#include "telegrasp/operator/glove_fk.hpp"
 #include "telegrasp/operator/operator_csv.hpp"
 #include "telegrasp/operator/simulated_operator.hpp"
-#include "telegrasp/mapping/mapper.hpp"
 #include "telegrasp/pipeline/teleop_pipeline.hpp"
-#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp::cli {
 namespace {
@@ -66,13 +66,15 @@ std::string teleop_tour(bool as_json) {
                                         ControlMode::kRing,  ControlMode::kBasic, ControlMode::kScissor, ControlMode::kPinch};
   SimulatedOperator op(human, OperatorProfile::draw(1), script);
   const std::vector<OperatorSample> samples = op.generate();
-  json j = {{"samples", samples.size()}, {"rate_hz", op.profile().rate_hz}, {"script", json::array()},
-            {"detected", json::array()}, {"mapped", json::object()}};
+  json j = {{"samples", samples.size()},
+            {"rate_hz", op.profile().rate_hz},
+            {"script", json::array()},
+            {"detected", json::array()},
+            {"mapped", json::object()}};
   for (ControlMode m : script) j["script"].push_back(to_string(m));
   std::ostringstream text;
-  text << "== simulated operator: " << script.size() << " gestures, " << samples.size() << " samples at "
-       << std::fixed << std::setprecision(0) << op.profile().rate_hz << " Hz (hand " << std::setprecision(3)
-       << op.profile().hand_length_m << " m)\n";
+  text << "== simulated operator: " << script.size() << " gestures, " << samples.size() << " samples at " << std::fixed
+       << std::setprecision(0) << op.profile().rate_hz << " Hz (hand " << std::setprecision(3) << op.profile().hand_length_m << " m)\n";
   for (const char* robot : {"robotiq_3f", "schunk_svh"}) {
     LoadOptions lo;
     lo.load_meshes = false;
@@ -99,8 +101,8 @@ std::string teleop_tour(bool as_json) {
       lo_a = lo_a.cwiseMin(pipeline.target());
       hi_a = hi_a.cwiseMax(pipeline.target());
     }
-    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() /
-                      static_cast<double>(samples.size());
+    const double us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / static_cast<double>(samples.size());
     if (j["detected"].empty())
       for (const auto& d : detected) j["detected"].push_back(d);
     json ranges = json::object();
@@ -116,8 +118,8 @@ std::string teleop_tour(bool as_json) {
     text << "   mapped onto " << robot << " (contact sphere + IK, " << std::setprecision(1) << us
          << " us/sample incl. detection); actuator ranges used:";
     for (int i = 0; i < hand.num_actuators(); ++i)
-      text << " " << hand.actuators[static_cast<size_t>(i)].name << "=[" << std::setprecision(hand.actuators[static_cast<size_t>(i)].unit == "counts" ? 0 : 2)
-           << lo_a[i] << "," << hi_a[i] << "]";
+      text << " " << hand.actuators[static_cast<size_t>(i)].name << "=["
+           << std::setprecision(hand.actuators[static_cast<size_t>(i)].unit == "counts" ? 0 : 2) << lo_a[i] << "," << hi_a[i] << "]";
     text << "\n";
   }
   return as_json ? j.dump() : text.str();
@@ -141,15 +143,13 @@ int cmd_detect(const StreamArgs& a, bool as_json) {
     }
     if (as_json) {
       for (const Grasp& g : grasps)
-        std::cout << json{{"t_start", g.t_start}, {"t_end", number_or_null(g.t_end)}, {"mode", to_string(g.mode)}}.dump()
-                  << "\n";
+        std::cout << json{{"t_start", g.t_start}, {"t_end", number_or_null(g.t_end)}, {"mode", to_string(g.mode)}}.dump() << "\n";
     } else {
       std::cout << grasps.size() << " grasps in " << l.rec.samples.size() << " samples (" << rejected
                 << " rejected)\n  t_start    t_end      mode     decided after\n";
       for (const Grasp& g : grasps)
-        std::cout << "  " << std::fixed << std::setprecision(3) << std::setw(9) << g.t_start << "  " << std::setw(9)
-                  << g.t_end << "  " << std::setw(8) << to_string(g.mode) << " " << std::setprecision(0)
-                  << 1000 * (g.t_decided - g.t_start) << " ms\n";
+        std::cout << "  " << std::fixed << std::setprecision(3) << std::setw(9) << g.t_start << "  " << std::setw(9) << g.t_end << "  "
+                  << std::setw(8) << to_string(g.mode) << " " << std::setprecision(0) << 1000 * (g.t_decided - g.t_start) << " ms\n";
     }
     if (rejected > 0) std::cerr << "warning: " << rejected << " samples rejected (NaN, jumps or time errors) and held\n";
     return 0;
@@ -215,11 +215,12 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
       out << '\n';
     }
     if (!out) throw CsvError(output + ": write failed");
-    const json j = {{"samples", l.rec.samples.size()}, {"held", held}, {"unreachable", unreachable},
-                    {"robot", hand.name}, {"mapper", std::string(mapper.name())}, {"output", output}};
+    const json j = {{"samples", l.rec.samples.size()},      {"held", held},    {"unreachable", unreachable}, {"robot", hand.name},
+                    {"mapper", std::string(mapper.name())}, {"output", output}};
     if (as_json) std::cout << j.dump() << "\n";
-    else std::cout << "mapped " << l.rec.samples.size() << " samples onto " << hand.name << " with " << mapper.name()
-                   << " -> " << output << " (" << held << " held on bad input, " << unreachable << " IK unreachable)\n";
+    else
+      std::cout << "mapped " << l.rec.samples.size() << " samples onto " << hand.name << " with " << mapper.name() << " -> " << output
+                << " (" << held << " held on bad input, " << unreachable << " IK unreachable)\n";
     return 0;
   });
 }
@@ -238,17 +239,18 @@ int cmd_simulate_operator(const SimulateArgs& a, bool as_json) {
       std::ofstream lab(*a.labels);
       if (!lab) throw CsvError(*a.labels + ": cannot write");
       for (const GestureLabel& g : op.labels())
-        lab << json{{"mode", to_string(g.mode)}, {"t_close", g.t_close}, {"t_onset", g.t_onset}, {"t_closed", g.t_closed},
-                    {"t_open", g.t_open}, {"t_opened", g.t_opened}}.dump()
+        lab << json{{"mode", to_string(g.mode)}, {"t_close", g.t_close}, {"t_onset", g.t_onset},
+                    {"t_closed", g.t_closed},    {"t_open", g.t_open},   {"t_opened", g.t_opened}}
+                   .dump()
             << "\n";
     }
     const OperatorProfile& p = op.profile();
-    const json j = {{"samples", samples.size()}, {"duration_s", op.duration()}, {"gestures", op.labels().size()},
-                    {"hand_length_m", p.hand_length_m}, {"rate_hz", p.rate_hz}, {"output", a.output}};
+    const json j = {{"samples", samples.size()},        {"duration_s", op.duration()}, {"gestures", op.labels().size()},
+                    {"hand_length_m", p.hand_length_m}, {"rate_hz", p.rate_hz},        {"output", a.output}};
     if (as_json) std::cout << j.dump() << "\n";
-    else std::cout << "wrote " << samples.size() << " samples (" << op.labels().size() << " gestures, " << std::fixed
-                   << std::setprecision(1) << op.duration() << " s, " << std::setprecision(0) << p.rate_hz << " Hz) to "
-                   << a.output << "\n";
+    else
+      std::cout << "wrote " << samples.size() << " samples (" << op.labels().size() << " gestures, " << std::fixed << std::setprecision(1)
+                << op.duration() << " s, " << std::setprecision(0) << p.rate_hz << " Hz) to " << a.output << "\n";
     return 0;
   });
 }
@@ -272,18 +274,25 @@ int cmd_intent_eval(int operators, unsigned long long first_seed, const std::str
     auto ms = [](const std::vector<double>& v) {
       return json{{"p50", 1000 * quantile(v, 0.5)}, {"p95", 1000 * quantile(v, 0.95)}, {"max", 1000 * quantile(v, 1.0)}};
     };
-    const json j = {{"operators", operators}, {"first_seed", first_seed}, {"ranges", ranges},
-                    {"gestures", ev.real}, {"missed", ev.missed}, {"spurious", ev.spurious},
-                    {"accuracy", ev.accuracy()}, {"accuracy_of_all", ev.accuracy_of_all()}, {"confusion", conf},
+    const json j = {{"operators", operators},
+                    {"first_seed", first_seed},
+                    {"ranges", ranges},
+                    {"gestures", ev.real},
+                    {"missed", ev.missed},
+                    {"spurious", ev.spurious},
+                    {"accuracy", ev.accuracy()},
+                    {"accuracy_of_all", ev.accuracy_of_all()},
+                    {"confusion", conf},
                     {"decision_after_start_ms", ms(ev.decision_after_start_s)},
                     {"decision_after_onset_ms", ms(ev.decision_after_onset_s)},
-                    {"start_error_ms", ms(ev.start_error_s)}, {"end_error_ms", ms(ev.end_error_s)}};
+                    {"start_error_ms", ms(ev.start_error_s)},
+                    {"end_error_ms", ms(ev.end_error_s)}};
     if (as_json) {
       std::cout << j.dump(2) << "\n";
       return 0;
     }
-    std::cout << "Simulated operators " << first_seed << ".." << first_seed + static_cast<unsigned long long>(operators) - 1
-              << " (" << ranges << " ranges): " << ev.real << " gestures, " << ev.missed << " missed, " << ev.spurious
+    std::cout << "Simulated operators " << first_seed << ".." << first_seed + static_cast<unsigned long long>(operators) - 1 << " ("
+              << ranges << " ranges): " << ev.real << " gestures, " << ev.missed << " missed, " << ev.spurious
               << " spurious\n\n| true \\ predicted | basic | pinch | scissor | ring |\n|---|---|---|---|---|\n";
     for (int i = 0; i < kNumGraspModes; ++i) {
       int n = 0;
@@ -294,8 +303,8 @@ int cmd_intent_eval(int operators, unsigned long long first_seed, const std::str
                   << (n ? 100.0 * ev.confusion[static_cast<size_t>(i)][static_cast<size_t>(k)] / n : 0.0);
       std::cout << " |\n";
     }
-    std::cout << "\noverall " << std::setprecision(1) << 100 * ev.accuracy() << " % of detected grasps, "
-              << 100 * ev.accuracy_of_all() << " % of all gestures (misses as errors); seed 001 Table 2: 94.7 %\n"
+    std::cout << "\noverall " << std::setprecision(1) << 100 * ev.accuracy() << " % of detected grasps, " << 100 * ev.accuracy_of_all()
+              << " % of all gestures (misses as errors); seed 001 Table 2: 94.7 %\n"
               << "mode decided after the detected start: p50 " << std::setprecision(0) << j["decision_after_start_ms"]["p50"].get<double>()
               << " ms, p95 " << j["decision_after_start_ms"]["p95"].get<double>() << " ms; after the kinematic onset: p50 "
               << j["decision_after_onset_ms"]["p50"].get<double>() << " ms, p95 " << j["decision_after_onset_ms"]["p95"].get<double>()

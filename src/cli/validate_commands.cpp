@@ -8,8 +8,8 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/analysis/report.hpp"
-#include "telegrasp/session/session_log.hpp"
 #include "telegrasp/analysis/validate.hpp"
+#include "telegrasp/session/session_log.hpp"
 
 namespace telegrasp::cli {
 

@@ -76,9 +76,8 @@ AllowedCollisions compute_allowed_collisions(const HandModel& model, const Allow
   }
   for (const auto& [pr, c] : sampled)
     if (c >= options.always_fraction * options.samples) add(pr.first, pr.second, AllowedCollisions::Reason::kAlways);
-  std::sort(acm.entries.begin(), acm.entries.end(), [](const auto& x, const auto& y) {
-    return std::tie(x.link_a, x.link_b) < std::tie(y.link_a, y.link_b);
-  });
+  std::sort(acm.entries.begin(), acm.entries.end(),
+            [](const auto& x, const auto& y) { return std::tie(x.link_a, x.link_b) < std::tie(y.link_a, y.link_b); });
   return acm;
 }
 

@@ -71,7 +71,7 @@ struct CollisionChecker::Impl {
     std::unique_ptr<CollisionObjectd> obj;
     Eigen::Vector3d c_B = Eigen::Vector3d::Zero();  // shape origin in B at the current configuration
     Eigen::Matrix3d R_BS = Eigen::Matrix3d::Identity();
-    bool is_box = false;   // has an oriented bounding box (every primitive; not meshes)
+    bool is_box = false;  // has an oriented bounding box (every primitive; not meshes)
     bool is_capsule = false;
     bool is_sphere = false;
     bool is_true_box = false;
@@ -84,9 +84,9 @@ struct CollisionChecker::Impl {
     int first, count;
   };
   struct Pair {
-    int i, j;        // bodies
-    int la, lb;      // report indices (link, or −1 − object)
-    int group;       // index into coeff_ (per link pair) for the motion bound
+    int i, j;    // bodies
+    int la, lb;  // report indices (link, or −1 − object)
+    int group;   // index into coeff_ (per link pair) for the motion bound
   };
   struct Object {
     std::string name;
@@ -109,11 +109,11 @@ struct CollisionChecker::Impl {
   Eigen::VectorXd lo, hi, a_cur, a_tmp, da, a_step0;
   // Motion bound: disp(link L) ≤ Σ_j reach(L, j)·s_j·|Δa_act(j)|, s_j the largest coupling slope of
   // joint j over the step's actuator interval (piecewise-linear knots), reach the lever arm bound.
-  Eigen::MatrixXd reach;       // links × nq (prismatic joints: 1)
+  Eigen::MatrixXd reach;                    // links × nq (prismatic joints: 1)
   Eigen::VectorXd step_slope, piece_slope;  // nq, per step (rest of the step, current piece)
   Eigen::VectorXd link_step, link_piece;    // links, per step
   std::vector<double> group_piece;
-  std::vector<int> q_actuator; // nq
+  std::vector<int> q_actuator;      // nq
   std::vector<unsigned char> hint;  // per pair: the separating axis to try first (speed only; see lower_bound)
   fcl::DistanceRequestd dreq;
   fcl::DistanceResultd dres;
@@ -221,8 +221,8 @@ struct CollisionChecker::Impl {
     if (lb > enough) return kBeyond;
     if (!A.is_box || !B.is_box) return lb;
     if (A.is_capsule && B.is_capsule) {  // exact: segment distance minus the radii
-      const double d = std::max(lb, segment_distance(A.c_B, A.cap_half * A.R_BS.col(2), B.c_B, B.cap_half * B.R_BS.col(2)) -
-                                        A.cap_r - B.cap_r);
+      const double d =
+          std::max(lb, segment_distance(A.c_B, A.cap_half * A.R_BS.col(2), B.c_B, B.cap_half * B.R_BS.col(2)) - A.cap_r - B.cap_r);
       return d > enough ? kBeyond : d;
     }
     unsigned char& first = hint[static_cast<size_t>(&p - pairs.data())];
@@ -342,11 +342,11 @@ CollisionChecker::CollisionChecker(HandModelPtr model_ptr, const AllowedCollisio
     b.link = s.link;
     b.X_LS = s.X_LS;
     b.radius = shape_radius(s) * (1.0 + 1e-9) + 1e-9;
-    b.obj = std::make_unique<CollisionObjectd>(make_fcl_geometry(s, "collision shape on link " + model.links[static_cast<size_t>(s.link)].name));
+    b.obj = std::make_unique<CollisionObjectd>(
+        make_fcl_geometry(s, "collision shape on link " + model.links[static_cast<size_t>(s.link)].name));
     set_obb(b, s);
     I.bodies.push_back(std::move(b));
-    link_radius[static_cast<size_t>(s.link)] =
-        std::max(link_radius[static_cast<size_t>(s.link)], s.X_LS.p.norm() + shape_radius(s));
+    link_radius[static_cast<size_t>(s.link)] = std::max(link_radius[static_cast<size_t>(s.link)], s.X_LS.p.norm() + shape_radius(s));
   }
   // Lever-arm bounds: reach(L, j) = the sum of the joint offsets between j and L plus L's geometry
   // radius (prismatic travel downstream added to the reach; a prismatic joint itself moves points by
@@ -379,8 +379,8 @@ CollisionChecker::CollisionChecker(HandModelPtr model_ptr, const AllowedCollisio
   for (size_t l = 0; l < model.links.size(); ++l)
     if (count[l]) I.link_c_L[l] /= count[l];
   for (const auto& b : I.bodies)
-    I.link_r[static_cast<size_t>(b.link)] = std::max(I.link_r[static_cast<size_t>(b.link)],
-                                                     (b.X_LS.p - I.link_c_L[static_cast<size_t>(b.link)]).norm() + b.radius);
+    I.link_r[static_cast<size_t>(b.link)] =
+        std::max(I.link_r[static_cast<size_t>(b.link)], (b.X_LS.p - I.link_c_L[static_cast<size_t>(b.link)]).norm() + b.radius);
   I.dreq.enable_nearest_points = false;
   I.dreq.enable_signed_distance = false;
   I.rebuild_pairs();
@@ -427,8 +427,7 @@ void CollisionChecker::remove_object(int id) {
 
 void CollisionChecker::remove_objects() {
   Impl& I = *impl_;
-  I.bodies.erase(std::remove_if(I.bodies.begin(), I.bodies.end(), [](const Impl::Body& b) { return b.link < 0; }),
-                 I.bodies.end());
+  I.bodies.erase(std::remove_if(I.bodies.begin(), I.bodies.end(), [](const Impl::Body& b) { return b.link < 0; }), I.bodies.end());
   I.objects.clear();
   I.rebuild_pairs();
 }

@@ -9,7 +9,7 @@
 namespace telegrasp {
 
 std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> make_fcl_mesh(const std::vector<Eigen::Vector3d>& vertices,
-                                                          const std::vector<std::array<int, 3>>& triangles) {
+                                                           const std::vector<std::array<int, 3>>& triangles) {
   auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
   std::vector<fcl::Triangle> tris;
   tris.reserve(triangles.size());

@@ -29,7 +29,7 @@ std::shared_ptr<fcl::CollisionGeometryd> make_fcl_geometry(const CollisionShape&
 
 /// A triangle mesh as a BVH of OBBRSS (vertices in the mesh's frame, m).
 std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> make_fcl_mesh(const std::vector<Eigen::Vector3d>& vertices,
-                                                          const std::vector<std::array<int, 3>>& triangles);
+                                                           const std::vector<std::array<int, 3>>& triangles);
 
 /// Pose X as an FCL transform.
 fcl::Transform3d to_fcl(const Pose& X);

@@ -30,8 +30,7 @@ double aabb_gap(const fcl::AABBd& a, const fcl::AABBd& b) {
 
 }  // namespace
 
-IndependentCollisionCheck::IndependentCollisionCheck(HandModelPtr model_ptr, const AllowedCollisions& allowed,
-                                                     double margin_m)
+IndependentCollisionCheck::IndependentCollisionCheck(HandModelPtr model_ptr, const AllowedCollisions& allowed, double margin_m)
     : model_(std::move(model_ptr)), margin_(margin_m), impl_(std::make_unique<Impl>(*model_)) {
   const HandModel& model = *model_;
   if (!(margin_m >= 0.0) || !std::isfinite(margin_m)) throw ModelError("independent check: margin must be finite and >= 0");
@@ -53,8 +52,7 @@ IndependentCollisionCheck::~IndependentCollisionCheck() = default;
 
 std::string IndependentCollisionCheck::pair_name(int link_a, int link_b) const {
   auto name = [&](int l) {
-    return l >= 0 && l < static_cast<int>(model_->links.size()) ? model_->links[static_cast<std::size_t>(l)].name
-                                                              : std::string("?");
+    return l >= 0 && l < static_cast<int>(model_->links.size()) ? model_->links[static_cast<std::size_t>(l)].name : std::string("?");
   };
   return name(link_a) + " and " + name(link_b);
 }

@@ -7,15 +7,15 @@
 
 namespace telegrasp {
 
-double box_separation(const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha, const Eigen::Matrix3d& Rb,
-                      const Eigen::Vector3d& hb, const Eigen::Vector3d& t) {
+double box_separation(const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha, const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb,
+                      const Eigen::Vector3d& t) {
   double gap = -1e9;
   for (int axis = 0; axis < kBoxAxes; ++axis) gap = std::max(gap, box_axis_gap(Ra, ha, Rb, hb, t, axis));
   return gap;
 }
 
-double box_box_distance(const Eigen::Vector3d& ca, const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha,
-                        const Eigen::Vector3d& cb, const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb) {
+double box_box_distance(const Eigen::Vector3d& ca, const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha, const Eigen::Vector3d& cb,
+                        const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb) {
   std::array<Eigen::Vector3d, 8> va, vb;
   for (int k = 0; k < 8; ++k) {
     const Eigen::Vector3d s((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0, (k & 4) ? 1.0 : -1.0);
@@ -54,8 +54,8 @@ double box_box_distance(const Eigen::Vector3d& ca, const Eigen::Matrix3d& Ra, co
   return d;
 }
 
-double segment_box_distance(const Eigen::Vector3d& c, const Eigen::Vector3d& u, const Eigen::Vector3d& cb,
-                            const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb) {
+double segment_box_distance(const Eigen::Vector3d& c, const Eigen::Vector3d& u, const Eigen::Vector3d& cb, const Eigen::Matrix3d& Rb,
+                            const Eigen::Vector3d& hb) {
   double lo = -1.0, hi = 1.0;
   for (int it = 0; it < 80; ++it) {
     const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;

@@ -69,8 +69,8 @@ RobotiqDriver::RobotiqDriver(HandModelPtr model_ptr, const RobotiqDriverOptions&
                       std::to_string(model.num_actuators()));
   for (int i = 0; i < 4; ++i)
     if (model.actuators[static_cast<size_t>(i)].name != names[i])
-      throw DriverError("robotiq driver: hand '" + model.name + "': actuator " + std::to_string(i) + ": expected '" + names[i] + "', got '" +
-                        model.actuators[static_cast<size_t>(i)].name + "'");
+      throw DriverError("robotiq driver: hand '" + model.name + "': actuator " + std::to_string(i) + ": expected '" + names[i] +
+                        "', got '" + model.actuators[static_cast<size_t>(i)].name + "'");
   const bool tcp = options.transport == RobotiqDriverOptions::Transport::kTcp;
   const double max_rate = tcp ? robotiq::kTcpMaxRateHz : robotiq::kRtuMaxRateHz;
   rate_hz_ = options.rate_hz == 0.0 ? max_rate : options.rate_hz;
@@ -181,7 +181,8 @@ void RobotiqDriver::command(const Eigen::Ref<const Eigen::VectorXd>& a) noexcept
     return;
   }
   for (int i = 0; i < 4; ++i)
-    if (std::isfinite(a[i])) command_[i] = std::clamp(a[i], model_->actuators[static_cast<size_t>(i)].min, model_->actuators[static_cast<size_t>(i)].max);
+    if (std::isfinite(a[i]))
+      command_[i] = std::clamp(a[i], model_->actuators[static_cast<size_t>(i)].min, model_->actuators[static_cast<size_t>(i)].max);
   if (desired_.activate && status_.init == robotiq::InitStatus::kReady && !robotiq::fault_blocks_motion(status_.fault)) desired_.go = true;
 }
 
@@ -197,7 +198,8 @@ std::vector<std::string> RobotiqDriver::faults() const {
   std::vector<std::string> out;
   for (const auto& [reason, n] : faults_) out.push_back(n > 1 ? reason + " (" + std::to_string(n) + "×)" : reason);
   if (refused_size_ > 0)
-    out.push_back("command refused: expected 4 actuator values (finger_a, finger_b, finger_c, scissor) (" + std::to_string(refused_size_) + "×)");
+    out.push_back("command refused: expected 4 actuator values (finger_a, finger_b, finger_c, scissor) (" + std::to_string(refused_size_) +
+                  "×)");
   return out;
 }
 
@@ -331,11 +333,11 @@ void RobotiqDriver::wait_for(const char* what, double timeout_s, const std::func
     if (status_seq_ != seen) {
       seen = status_seq_;
       if (done(status_)) return;
-      if (fault_aborts && robotiq::fault_blocks_motion(status_.fault)) throw DriverError(name() + ": " + what + ": " + robotiq::fault_name(status_.fault));
+      if (fault_aborts && robotiq::fault_blocks_motion(status_.fault))
+        throw DriverError(name() + ": " + what + ": " + robotiq::fault_name(status_.fault));
     }
     if (status_cv_.wait_until(lock, deadline) == std::cv_status::timeout)
-      throw DriverError(name() + ": " + what + ": timed out after " + std::to_string(timeout_s) + " s" +
-                        (link_up_ ? "" : " (link down)"));
+      throw DriverError(name() + ": " + what + ": timed out after " + std::to_string(timeout_s) + " s" + (link_up_ ? "" : " (link down)"));
   }
 }
 
@@ -346,7 +348,8 @@ void RobotiqDriver::activate(double timeout_s) {
     desired_.activate = false;  // a reset first clears a latched fault
     desired_.go = false;
   }
-  wait_for("activation (reset)", timeout_s, [](const Status& s) { return !s.activated && s.init == robotiq::InitStatus::kReset; }, false);
+  wait_for(
+      "activation (reset)", timeout_s, [](const Status& s) { return !s.activated && s.init == robotiq::InitStatus::kReset; }, false);
   {
     std::lock_guard<PiMutex> lock(mutex_);
     desired_.activate = true;
@@ -365,8 +368,8 @@ void RobotiqDriver::change_mode(robotiq::Mode mode, double timeout_s) {
     const int open = options_.open_threshold_counts;
     if (p[robotiq::kA] > open || p[robotiq::kB] > open || p[robotiq::kC] > open)
       throw DriverError(name() + ": mode change refused: the hand is not open (A " + std::to_string(p[robotiq::kA]) + ", B " +
-                        std::to_string(p[robotiq::kB]) + ", C " + std::to_string(p[robotiq::kC]) + " counts; open is <= " +
-                        std::to_string(open) + ")");
+                        std::to_string(p[robotiq::kB]) + ", C " + std::to_string(p[robotiq::kC]) +
+                        " counts; open is <= " + std::to_string(open) + ")");
     if (status_.mode == mode) return;
     desired_.mode = mode;
     want_mode_change_ = true;

@@ -47,7 +47,8 @@ std::optional<Mode> parse_mode(std::string_view name) {
 
 Registers encode(const Command& c) {
   Bytes b{};
-  b[0] = static_cast<std::uint8_t>(bit(c.activate, 0) | (static_cast<std::uint8_t>(c.mode) & 0x3) << 1 | bit(c.go, 3) | bit(c.auto_release, 4));
+  b[0] = static_cast<std::uint8_t>(bit(c.activate, 0) | (static_cast<std::uint8_t>(c.mode) & 0x3) << 1 | bit(c.go, 3) |
+                                   bit(c.auto_release, 4));
   b[1] = static_cast<std::uint8_t>(bit(c.individual_fingers, 2) | bit(c.individual_scissor, 3));
   b[2] = 0;
   for (int f = 0; f < 4; ++f) {
@@ -82,7 +83,8 @@ Registers encode(const Status& s) {
   b[0] = static_cast<std::uint8_t>(bit(s.activated, 0) | (static_cast<std::uint8_t>(s.mode) & 0x3) << 1 | bit(s.going, 3) |
                                    (static_cast<std::uint8_t>(s.init) & 0x3) << 4 | (static_cast<std::uint8_t>(s.motion) & 0x3) << 6);
   std::uint8_t dt = 0;
-  for (int f = 0; f < 4; ++f) dt = static_cast<std::uint8_t>(dt | (static_cast<std::uint8_t>(s.finger[static_cast<size_t>(f)]) & 0x3) << (2 * f));
+  for (int f = 0; f < 4; ++f)
+    dt = static_cast<std::uint8_t>(dt | (static_cast<std::uint8_t>(s.finger[static_cast<size_t>(f)]) & 0x3) << (2 * f));
   b[1] = dt;
   b[2] = static_cast<std::uint8_t>(s.fault & 0x0F);
   for (int f = 0; f < 4; ++f) {
@@ -132,7 +134,11 @@ std::string fault_name(std::uint8_t gflt) {
 
 bool fault_blocks_motion(std::uint8_t gflt) {
   switch (gflt & 0x0F) {
-    case 0x0A: case 0x0B: case 0x0D: case 0x0E: case 0x0F: return true;
+    case 0x0A:
+    case 0x0B:
+    case 0x0D:
+    case 0x0E:
+    case 0x0F: return true;
     default: return false;
   }
 }

@@ -15,8 +15,8 @@ using clock_type = std::chrono::steady_clock;
 clock_type::duration seconds(double s) { return std::chrono::duration_cast<clock_type::duration>(std::chrono::duration<double>(s)); }
 double elapsed_s(clock_type::time_point a, clock_type::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
-constexpr double kWriteTimeoutS = 0.05;   // a 72-byte frame drains in < 1 ms; more means a stuck line
-constexpr double kFrameGapS = 782e-6;     // the wire time of 72 bytes at 921600 baud (set-up packets)
+constexpr double kWriteTimeoutS = 0.05;  // a 72-byte frame drains in < 1 ms; more means a stuck line
+constexpr double kFrameGapS = 782e-6;    // the wire time of 72 bytes at 921600 baud (set-up packets)
 constexpr int kSetupTries = 3;
 constexpr std::int32_t kHomingTargetTicks = 1000000;  // the position controller's wmx (wmn = −wmx)
 
@@ -46,18 +46,22 @@ SvhDriver::SvhDriver(HandModelPtr model_ptr, SvhDriverOptions options)
     if (a.name != svh_channel_name(ch))
       throw ModelError(where + ": actuators[" + std::to_string(ch) + "]: expected channel " + std::string(svh_channel_name(ch)) +
                        " (hardware order), found " + a.name);
-    if (a.unit != "rad") throw ModelError(where + ": actuators[" + std::to_string(ch) + "] (" + a.name + "): unit rad expected, found " + a.unit);
+    if (a.unit != "rad")
+      throw ModelError(where + ": actuators[" + std::to_string(ch) + "] (" + a.name + "): unit rad expected, found " + a.unit);
   }
   const SvhDriverOptions& o = options_;
   auto bad = [](const std::string& what) { throw ModelError("svh driver options: " + what); };
   if (o.device.empty()) bad("device: a serial device path expected");
   if (!(o.rate_hz >= 100.0 && o.rate_hz <= 500.0)) bad("rate_hz = " + std::to_string(o.rate_hz) + ": 100 … 500 Hz expected");
-  if (!(o.reply_timeout_s > 0.0 && o.reply_timeout_s <= 1.0)) bad("reply_timeout_s = " + std::to_string(o.reply_timeout_s) + ": (0, 1] s expected");
-  if (!(o.homing_timeout_s > 0.0 && o.homing_timeout_s <= 120.0)) bad("homing_timeout_s = " + std::to_string(o.homing_timeout_s) + ": (0, 120] s expected");
+  if (!(o.reply_timeout_s > 0.0 && o.reply_timeout_s <= 1.0))
+    bad("reply_timeout_s = " + std::to_string(o.reply_timeout_s) + ": (0, 1] s expected");
+  if (!(o.homing_timeout_s > 0.0 && o.homing_timeout_s <= 120.0))
+    bad("homing_timeout_s = " + std::to_string(o.homing_timeout_s) + ": (0, 120] s expected");
   for (int ch = 0; ch < kSvhChannels; ++ch) {
     const double l = o.current_limit_ma[static_cast<size_t>(ch)];
     if (!(l > 0.0 && l <= 1000.0))
-      bad("current_limit_ma[" + std::to_string(ch) + "] (" + std::string(svh_channel_name(ch)) + ") = " + std::to_string(l) + ": (0, 1000] mA expected");
+      bad("current_limit_ma[" + std::to_string(ch) + "] (" + std::string(svh_channel_name(ch)) + ") = " + std::to_string(l) +
+          ": (0, 1000] mA expected");
   }
   if (!(o.reconnect_backoff_s > 0.0 && o.reconnect_backoff_max_s >= o.reconnect_backoff_s && o.reconnect_backoff_max_s <= 60.0))
     bad("reconnect_backoff_s / reconnect_backoff_max_s: 0 < backoff <= max <= 60 s expected");
@@ -223,8 +227,9 @@ void SvhDriver::start() {
   int ch = -1;
   if (const char* failed = bring_up(ch)) {
     port_.close();
-    throw DriverError(name() + ": bring-up: no reply to " + failed + (ch >= 0 ? " for channel " + std::string(svh_channel_name(ch)) : std::string()) +
-                      " after " + std::to_string(kSetupTries) + " tries (is the hand powered and on " + options_.device + "?)");
+    throw DriverError(name() + ": bring-up: no reply to " + failed +
+                      (ch >= 0 ? " for channel " + std::string(svh_channel_name(ch)) : std::string()) + " after " +
+                      std::to_string(kSetupTries) + " tries (is the hand powered and on " + options_.device + "?)");
   }
   link_up_ = true;
   start_time_ = rate_window_start_ = clock_type::now();
@@ -335,9 +340,11 @@ std::vector<std::string> SvhDriver::faults() const {
   if (const auto k = reply_timeouts_.load(); k > 0)
     out.push_back(n + ": reply timeout: " + std::to_string(k) + " repl" + (k == 1 ? "y" : "ies") + " missing after " +
                   fmt_ms(options_.reply_timeout_s) + " (last to " + std::string(svh_command_name(timeout_command_)) + ")");
-  if (const auto k = checksum_errors_.load(); k > 0) out.push_back(n + ": checksum: " + std::to_string(k) + " received frame(s) with a bad checksum");
+  if (const auto k = checksum_errors_.load(); k > 0)
+    out.push_back(n + ": checksum: " + std::to_string(k) + " received frame(s) with a bad checksum");
   if (const auto k = length_errors_.load(); k > 0)
-    out.push_back(n + ": framing: " + std::to_string(k) + " frame header(s) with a length over " + std::to_string(kSvhMaxDataBytes) + " bytes");
+    out.push_back(n + ": framing: " + std::to_string(k) + " frame header(s) with a length over " + std::to_string(kSvhMaxDataBytes) +
+                  " bytes");
   if (const auto k = garbage_bytes_.load(); k > 0)
     out.push_back(n + ": framing: " + std::to_string(k) + " byte(s) outside any valid frame discarded");
   std::string link_error, homing_error;
@@ -353,8 +360,9 @@ std::vector<std::string> SvhDriver::faults() const {
                   (link_up_ ? "" : ", currently down") + "; last: " + link_error);
   for (int ch = 0; ch < kSvhChannels; ++ch)
     if (const auto k = over_current_[static_cast<size_t>(ch)].load(); k > 0)
-      out.push_back(n + ": over current: " + std::string(svh_channel_name(ch)) + " read " + std::to_string(over_current_ma_[static_cast<size_t>(ch)].load()) +
-                    " mA, over its " + std::to_string(static_cast<int>(options_.current_limit_ma[static_cast<size_t>(ch)])) + " mA limit, in " +
+      out.push_back(n + ": over current: " + std::string(svh_channel_name(ch)) + " read " +
+                    std::to_string(over_current_ma_[static_cast<size_t>(ch)].load()) + " mA, over its " +
+                    std::to_string(static_cast<int>(options_.current_limit_ma[static_cast<size_t>(ch)])) + " mA limit, in " +
                     std::to_string(k) + " sample(s)");
   if (const auto k = refused_wrong_size_.load(); k > 0)
     out.push_back(n + ": command refused " + std::to_string(k) + " time(s): last one had " + std::to_string(refused_size) +
@@ -429,7 +437,8 @@ void SvhDriver::cycle(clock_type::time_point now) noexcept {
   }
   if (mode_ == Mode::kHoming) {
     const int ch = svh_homing_order()[static_cast<size_t>(homing_index_)];
-    target_ticks_[static_cast<size_t>(ch)] = home_settings_[static_cast<size_t>(ch)].direction > 0 ? kHomingTargetTicks : -kHomingTargetTicks;
+    target_ticks_[static_cast<size_t>(ch)] =
+        home_settings_[static_cast<size_t>(ch)].direction > 0 ? kHomingTargetTicks : -kHomingTargetTicks;
   } else if (mode_ == Mode::kCommand) {
     std::array<SvhChannelCalibration, kSvhChannels> cal;
     {
@@ -503,7 +512,9 @@ void SvhDriver::homing_step(clock_type::time_point now) noexcept {
     target_ticks_[c] = cal.home_ticks;  // goes home while the next channel homes
     homing_hits_ = 0;
     homing_step_start_ = now;
-    homing_last_ticks_ = feedback_.position_ticks[static_cast<size_t>(svh_homing_order()[static_cast<size_t>(std::min(homing_index_ + 1, kSvhChannels - 1))])];
+    homing_last_ticks_ =
+        feedback_
+            .position_ticks[static_cast<size_t>(svh_homing_order()[static_cast<size_t>(std::min(homing_index_ + 1, kSvhChannels - 1))])];
     if (++homing_index_ == kSvhChannels) finish_homing(true, -1);
     return;
   }
@@ -522,15 +533,15 @@ void SvhDriver::finish_homing(bool ok, int channel) noexcept {
         const auto c = static_cast<size_t>(channel);
         char num[32];
         std::snprintf(num, sizeof num, "%.1f", options_.homing_timeout_s);
-        why = "homing: " + std::string(svh_channel_name(channel)) + " found no hard stop: the encoder stood still for " + num +
-              " s at " + std::to_string(feedback_.position_ticks[c]) + " ticks, " + std::to_string(feedback_.current_ma[c]) +
-              " mA (the stop needs |current| > " + std::to_string(static_cast<int>(home_settings_[c].reset_current_factor * options_.current_limit_ma[c])) +
-              " mA on " + std::to_string(kSvhHardStopSamples) + " replies in a row)";
+        why = "homing: " + std::string(svh_channel_name(channel)) + " found no hard stop: the encoder stood still for " + num + " s at " +
+              std::to_string(feedback_.position_ticks[c]) + " ticks, " + std::to_string(feedback_.current_ma[c]) +
+              " mA (the stop needs |current| > " +
+              std::to_string(static_cast<int>(home_settings_[c].reset_current_factor * options_.current_limit_ma[c])) + " mA on " +
+              std::to_string(kSvhHardStopSamples) + " replies in a row)";
       } else {
         why = "homing: the link was lost";
       }
-    } catch (...) {
-    }
+    } catch (...) {}
     std::lock_guard<PiMutex> lock(mutex_);
     homing_error_ = std::move(why);
     homing_result_ = -1;
@@ -591,7 +602,8 @@ void SvhDriver::joints_from_actuators(const Eigen::VectorXd& a, Eigen::VectorXd&
   const HandModel& m = *model_;
   for (int qi = 0; qi < m.num_q(); ++qi) {
     const Coupling& c = m.couplings[static_cast<size_t>(qi)];
-    q[qi] = evaluate_coupling(c, m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])], c.actuator >= 0 ? a[c.actuator] : 0.0, nullptr);
+    q[qi] = evaluate_coupling(c, m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])], c.actuator >= 0 ? a[c.actuator] : 0.0,
+                              nullptr);
   }
 }
 
@@ -604,8 +616,7 @@ void SvhDriver::link_lost(bool from_timeouts) noexcept {
     std::string why = from_timeouts ? std::to_string(consecutive_timeouts_) + " replies in a row missing" : port_.last_error();
     std::lock_guard<PiMutex> lock(mutex_);
     link_error_ = std::move(why);
-  } catch (...) {
-  }
+  } catch (...) {}
   consecutive_timeouts_ = 0;
   port_.close();
   if (mode_ == Mode::kHoming) {
@@ -626,8 +637,7 @@ bool SvhDriver::reconnect() noexcept {
         std::string why = std::string("reopen: ") + e.what();
         std::lock_guard<PiMutex> lock(mutex_);
         link_error_ = std::move(why);
-      } catch (...) {
-      }
+      } catch (...) {}
       continue;
     }
     parser_.reset();
@@ -638,8 +648,7 @@ bool SvhDriver::reconnect() noexcept {
         std::string why = std::string("reopened, but no reply to ") + failed;
         std::lock_guard<PiMutex> lock(mutex_);
         link_error_ = std::move(why);
-      } catch (...) {
-      }
+      } catch (...) {}
       port_.close();
       continue;
     }

@@ -67,8 +67,9 @@ std::string_view svh_command_name(std::uint8_t command) noexcept {
 
 std::string_view svh_channel_name(int channel) noexcept {
   static constexpr std::array<std::string_view, kSvhChannels> names = {
-      "Thumb_Flexion",        "Thumb_Opposition",       "Index_Finger_Distal", "Index_Finger_Proximal", "Middle_Finger_Distal",
-      "Middle_Finger_Proximal", "Ring_Finger",          "Pinky",               "Finger_Spread"};
+      "Thumb_Flexion",        "Thumb_Opposition",       "Index_Finger_Distal", "Index_Finger_Proximal",
+      "Middle_Finger_Distal", "Middle_Finger_Proximal", "Ring_Finger",         "Pinky",
+      "Finger_Spread"};
   if (channel < 0 || channel >= kSvhChannels) return "?";
   return names[static_cast<std::size_t>(channel)];
 }

@@ -23,7 +23,8 @@ GraspForceLimiter::GraspForceLimiter(HandModelPtr m_ptr, double max_force_n, dou
   for (size_t f = 0; f < m.fingertips.size(); ++f)
     for (int ji : m.fingertips[f].chain_joints) {
       const int a = m.couplings[static_cast<size_t>(m.joints[static_cast<size_t>(ji)].q_index)].actuator;
-      if (a >= 0 && std::find(tip_actuators_[f].begin(), tip_actuators_[f].end(), a) == tip_actuators_[f].end()) tip_actuators_[f].push_back(a);
+      if (a >= 0 && std::find(tip_actuators_[f].begin(), tip_actuators_[f].end(), a) == tip_actuators_[f].end())
+        tip_actuators_[f].push_back(a);
     }
 }
 

@@ -51,8 +51,7 @@ MasterFeedback::MasterFeedback(HandModelPtr robot_ptr, HandModelPtr master_ptr, 
     scale_[static_cast<size_t>(rf)] = o.scale >= 0 ? o.scale : (robot_max > 0 && master_max > 0 ? master_max / robot_max : 0.0);
     ++mapped;
   }
-  if (mapped == 0)
-    throw ModelError(master.name + " and " + robot.name + ": no operator finger (thumb, index, middle) is mapped on both");
+  if (mapped == 0) throw ModelError(master.name + " and " + robot.name + ": no operator finger (thumb, index, middle) is mapped on both");
   a_ = robot.home_actuators();
   update_kinematics(robot, a_, data_);
   forces_M_.assign(master.fingertips.size(), Eigen::Vector3d::Zero());
@@ -71,7 +70,8 @@ MasterFeedback::MasterFeedback(HandModelPtr robot_ptr, HandModelPtr master_ptr, 
 void MasterFeedback::update(const Eigen::Ref<const Eigen::VectorXd>& a, const std::vector<FingertipContact>& contacts, double dt) {
   const HandModel& m = *robot_;
   if (a.size() == a_.size() && a.allFinite()) {
-    for (int i = 0; i < a.size(); ++i) a_[i] = std::clamp(a[i], m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max);
+    for (int i = 0; i < a.size(); ++i)
+      a_[i] = std::clamp(a[i], m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max);
     actuators_to_joints(m, a_, data_);
     forward_kinematics(m, data_);
   }

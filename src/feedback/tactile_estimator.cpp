@@ -1,7 +1,7 @@
 #include "telegrasp/feedback/tactile_estimator.hpp"
 
-#include <algorithm>
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 
 namespace telegrasp {
@@ -9,9 +9,11 @@ namespace telegrasp {
 TactileEstimator::TactileEstimator(HandModelPtr model_ptr, const TactileCalibration& c) : model_(std::move(model_ptr)), cal_(c) {
   const HandModel& model = *model_;
   if (!(c.counts_per_newton > 0) || !(c.spread_m > 0) || !(c.pitch_m > 0) || !(c.contact_threshold_counts > 0) || !(c.max_offset_m > 0) ||
-      !(c.friction_coefficient >= 0) || c.stuck_frames < 2 || !(c.stuck_motion_counts > 0) || !(c.stale_s > 0) || !(c.max_force_rate_n_per_s > 0))
-    throw ModelError("tactile calibration: counts_per_newton, spread_m, pitch_m, contact_threshold_counts, max_offset_m, stale_s, "
-                     "max_force_rate_n_per_s and stuck_motion_counts must be > 0, stuck_frames >= 2, friction_coefficient >= 0");
+      !(c.friction_coefficient >= 0) || c.stuck_frames < 2 || !(c.stuck_motion_counts > 0) || !(c.stale_s > 0) ||
+      !(c.max_force_rate_n_per_s > 0))
+    throw ModelError(
+        "tactile calibration: counts_per_newton, spread_m, pitch_m, contact_threshold_counts, max_offset_m, stale_s, "
+        "max_force_rate_n_per_s and stuck_motion_counts must be > 0, stuck_frames >= 2, friction_coefficient >= 0");
   const size_t nf = model.fingertips.size();
   t1_.resize(nf);
   t2_.resize(nf);
@@ -130,7 +132,9 @@ void TactileEstimator::update(double t, std::uint64_t seq, const std::vector<std
     o.u_m.setZero();
     if (used >= 3) {
       const Eigen::Vector3d x = N.ldlt().solve(b);
-      if (x.allFinite()) o.u_m = Eigen::Vector2d(std::clamp(x[1], -cal_.max_offset_m, cal_.max_offset_m), std::clamp(x[2], -cal_.max_offset_m, cal_.max_offset_m));
+      if (x.allFinite())
+        o.u_m = Eigen::Vector2d(std::clamp(x[1], -cal_.max_offset_m, cal_.max_offset_m),
+                                std::clamp(x[2], -cal_.max_offset_m, cal_.max_offset_m));
     }
     double wsum = 0.0;
     for (size_t k = 0; k < 4; ++k) {

@@ -10,8 +10,8 @@ namespace telegrasp {
 void IntentOptions::validate() const {
   auto positive = [](double v, const char* field, double max) {
     if (!std::isfinite(v) || v <= 0.0 || v > max)
-      throw std::invalid_argument(std::string("intent.") + field + ": expected a value in (0, " + std::to_string(max) +
-                                  "], got " + std::to_string(v));
+      throw std::invalid_argument(std::string("intent.") + field + ": expected a value in (0, " + std::to_string(max) + "], got " +
+                                  std::to_string(v));
   };
   positive(window_s, "window_s", 1.0);
   positive(start_threshold, "start_threshold", 100.0);
@@ -105,8 +105,7 @@ void IntentDetector::adapt_after_grasp() {
 
 double IntentDetector::normalised_area(const GraspMetrics& m) const {
   std::array<double, kNumGraspDistances> n{};
-  for (int k = 1; k < kNumGraspDistances; ++k)
-    n[static_cast<size_t>(k)] = std::clamp(norm_d(k, m.d[static_cast<size_t>(k)]), 0.0, 1.0);
+  for (int k = 1; k < kNumGraspDistances; ++k) n[static_cast<size_t>(k)] = std::clamp(norm_d(k, m.d[static_cast<size_t>(k)]), 0.0, 1.0);
   return heron_area(n[1], n[2], n[3]);
 }
 
@@ -201,11 +200,10 @@ const IntentState& IntentDetector::update(const OperatorSample& s) {
     for (int k = 0; k < kNumGraspDistances; ++k) {
       const MetricRange& r = ranges_.d[static_cast<size_t>(k)];
       const double span = r.hi - r.lo;
-      f.fall[static_cast<size_t>(k)] =
-          (run_smoothed_.d[static_cast<size_t>(k)] - state_.smoothed.d[static_cast<size_t>(k)]) / span;
+      f.fall[static_cast<size_t>(k)] = (run_smoothed_.d[static_cast<size_t>(k)] - state_.smoothed.d[static_cast<size_t>(k)]) / span;
       f.rate[static_cast<size_t>(k)] = -diff_.slope(k) / span;
-      f.relative[static_cast<size_t>(k)] = 1.0 - state_.smoothed.d[static_cast<size_t>(k)] /
-                                                    std::max(run_smoothed_.d[static_cast<size_t>(k)], 1e-3);
+      f.relative[static_cast<size_t>(k)] =
+          1.0 - state_.smoothed.d[static_cast<size_t>(k)] / std::max(run_smoothed_.d[static_cast<size_t>(k)], 1e-3);
       largest = std::max(largest, std::abs(f.relative[static_cast<size_t>(k)]));
     }
     f.area_fall = (run_area_ - area_n) / ref_area_;
@@ -213,8 +211,7 @@ const IntentState& IntentDetector::update(const OperatorSample& s) {
     // Opening, not grasping: every thumb distance (d0, d2, d3) grows.
     const double thumb_closing = std::max({f.fall[0], f.fall[2], f.fall[3]});
     const bool timed_out = s.t - confirm_t_ >= options_.decide_wait_s;
-    if (thumb_closing < -options_.opening_veto ||
-        (timed_out && largest < options_.min_gesture_fall)) {
+    if (thumb_closing < -options_.opening_veto || (timed_out && largest < options_.min_gesture_fall)) {
       // The thumb is moving away from the fingers (the hand is opening), or no finger distance has
       // changed enough to be a gesture: not a grasp.
       deciding_ = false;

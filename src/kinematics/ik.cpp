@@ -44,15 +44,17 @@ FingerIk::FingerIk(HandModelPtr model_ptr, int fingertip, int actuator, int tabl
   if (table_samples < 3) throw ModelError("FingerIk: table_samples: expected >= 3");
   const Fingertip& tip = model.fingertips[fingertip];
   const std::vector<int> chain = chain_to(model, tip.link);
-  const std::string ctx = model.actuation_path.string() + ": fingertip '" + tip.name + "', actuator '" +
-                          model.actuators[actuator].name + "'";
+  const std::string ctx =
+      model.actuation_path.string() + ": fingertip '" + tip.name + "', actuator '" + model.actuators[actuator].name + "'";
   size_t first = chain.size();
   for (size_t k = 0; k < chain.size(); ++k) {
     const Joint& j = model.joints[chain[k]];
     if (j.movable() && model.couplings[j.q_index].actuator == actuator) {
       first = std::min(first, k);
     } else if (j.movable() && model.couplings[j.q_index].actuator >= 0 && first < chain.size()) {
-      throw ModelError(ctx + ": joint '" + j.name + "' below the actuator's first joint is driven by another actuator; expected a trailing single-actuator chain (use HandIk)");
+      throw ModelError(
+          ctx + ": joint '" + j.name +
+          "' below the actuator's first joint is driven by another actuator; expected a trailing single-actuator chain (use HandIk)");
     }
   }
   if (first == chain.size()) throw ModelError(ctx + ": the actuator moves no joint of this fingertip's chain");
@@ -105,16 +107,13 @@ void FingerIk::tip_in_base(double a, Eigen::Vector3d& p_SF, Eigen::Vector3d* dp_
     dp_da->setZero();
     for (int k = 0; k < n; ++k) {
       // Revolute: ω × r; prismatic: the axis itself.
-      if (prismatic[k])
-        *dp_da += slope[k] * axis_S[k];
-      else
-        *dp_da += slope[k] * axis_S[k].cross(p_SF - origin_S[k]);
+      if (prismatic[k]) *dp_da += slope[k] * axis_S[k];
+      else *dp_da += slope[k] * axis_S[k].cross(p_SF - origin_S[k]);
     }
   }
 }
 
-double FingerIk::refine(const Eigen::Vector3d& t, double& x, double lo, double hi, double tol2, int max_iterations,
-                        int& iterations) const {
+double FingerIk::refine(const Eigen::Vector3d& t, double& x, double lo, double hi, double tol2, int max_iterations, int& iterations) const {
   Eigen::Vector3d p, d, pn, dn;
   tip_in_base(x, p, &d);
   double cost = (p - t).squaredNorm();
@@ -146,8 +145,7 @@ double FingerIk::refine(const Eigen::Vector3d& t, double& x, double lo, double h
   return cost;
 }
 
-IkResult FingerIk::solve(const Eigen::Vector3d& p_BF_target, Eigen::Ref<Eigen::VectorXd> a,
-                         const IkOptions& options) const {
+IkResult FingerIk::solve(const Eigen::Vector3d& p_BF_target, Eigen::Ref<Eigen::VectorXd> a, const IkOptions& options) const {
   IkResult result;
   if (!p_BF_target.allFinite() || !a.allFinite() || a.size() != model_->num_actuators()) return result;
   const HandModel& m = *model_;
@@ -183,18 +181,15 @@ IkResult FingerIk::solve(const Eigen::Vector3d& p_BF_target, Eigen::Ref<Eigen::V
     // Stalled: on a flat stretch (every joint of the chain at a limit, e.g. a Robotiq finger below ~6 or
     // above 240 counts) Gauss–Newton has no direction. Restart from the first table samples on either side
     // where the tip has moved, bracketing the end of the stretch.
-    auto moved = [&](int k) {
-      return std::abs(tx_[k] - tx_[best]) + std::abs(ty_[k] - ty_[best]) + std::abs(tz_[k] - tz_[best]) > 1e-12;
-    };
+    auto moved = [&](int k) { return std::abs(tx_[k] - tx_[best]) + std::abs(ty_[k] - ty_[best]) + std::abs(tz_[k] - tz_[best]) > 1e-12; };
     int k_lo = best - 1, k_hi = best + 1;
     while (k_lo >= 0 && !moved(k_lo)) --k_lo;
     while (k_hi < n && !moved(k_hi)) ++k_hi;
-    const double starts[4] = {std::max(a_min_, x0 - step_), std::min(a_max_, x0 + step_),
-                              k_lo >= 0 ? a_min_ + k_lo * step_ : x0, k_hi < n ? a_min_ + k_hi * step_ : x0};
+    const double starts[4] = {std::max(a_min_, x0 - step_), std::min(a_max_, x0 + step_), k_lo >= 0 ? a_min_ + k_lo * step_ : x0,
+                              k_hi < n ? a_min_ + k_hi * step_ : x0};
     for (const double start : starts) {
       double xs = start;
-      const double cs = refine(t, xs, std::max(a_min_, start - step_), std::min(a_max_, start + step_), tol2,
-                               options.max_iterations, it);
+      const double cs = refine(t, xs, std::max(a_min_, start - step_), std::min(a_max_, start + step_), tol2, options.max_iterations, it);
       if (cs < cost) {
         cost = cs;
         x = xs;
@@ -312,8 +307,7 @@ IkResult HandIk::solve(std::span<const IkTarget> targets, Eigen::Ref<Eigen::Vect
   IkResult result;
   const HandModel& m = *model_;
   const int na = m.num_actuators();
-  if (a.size() != na || !a.allFinite() || targets.empty() || static_cast<int>(targets.size()) > m.num_fingertips())
-    return result;
+  if (a.size() != na || !a.allFinite() || targets.empty() || static_cast<int>(targets.size()) > m.num_fingertips()) return result;
   if (!free.empty() && static_cast<int>(free.size()) != na) return result;
   std::fill(active_.begin(), active_.end(), 0);
   for (const IkTarget& t : targets) {
@@ -356,8 +350,8 @@ IkResult HandIk::solve(std::span<const IkTarget> targets, Eigen::Ref<Eigen::Vect
 
 // ------------------------------------------------------------------------------------------------
 
-IkResult solve_ik(const HandModel& model, std::span<const IkTarget> targets, Eigen::Ref<Eigen::VectorXd> a,
-                  std::span<const bool> free, const IkOptions& options) {
+IkResult solve_ik(const HandModel& model, std::span<const IkTarget> targets, Eigen::Ref<Eigen::VectorXd> a, std::span<const bool> free,
+                  const IkOptions& options) {
   std::vector<int> single;
   bool per_finger = !targets.empty();
   for (const IkTarget& t : targets) {

@@ -48,8 +48,7 @@ void actuators_to_joints(const HandModel& model, const Eigen::Ref<const Eigen::V
   const int nq = model.num_q();
   for (int i = 0; i < nq; ++i) {
     const Coupling& c = model.couplings[i];
-    data.q[i] = evaluate_coupling(c, model.joints[model.q_joint[i]], c.actuator >= 0 ? a[c.actuator] : 0.0,
-                                  &data.dq_da[i]);
+    data.q[i] = evaluate_coupling(c, model.joints[model.q_joint[i]], c.actuator >= 0 ? a[c.actuator] : 0.0, &data.dq_da[i]);
   }
 }
 

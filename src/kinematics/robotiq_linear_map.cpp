@@ -6,8 +6,8 @@ namespace telegrasp {
 
 const std::array<std::string, 11>& RobotiqLinearMap::joint_names() {
   static const std::array<std::string, 11> names{
-      "finger_middle_joint_1", "finger_middle_joint_2", "finger_middle_joint_3",  // finger 1 = A
-      "palm_finger_2_joint",   "finger_2_joint_1",      "finger_2_joint_2",      "finger_2_joint_3",  // 2 = B
+      "finger_middle_joint_1", "finger_middle_joint_2", "finger_middle_joint_3",                       // finger 1 = A
+      "palm_finger_2_joint",   "finger_2_joint_1",      "finger_2_joint_2",      "finger_2_joint_3",   // 2 = B
       "palm_finger_1_joint",   "finger_1_joint_1",      "finger_1_joint_2",      "finger_1_joint_3"};  // 3 = C
   return names;
 }

@@ -6,9 +6,9 @@
 #include <stdexcept>
 
 #include "telegrasp/geometry/min_sphere.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/model/grasp_taxonomy.hpp"
 #include "telegrasp/operator/operator_csv.hpp"
-#include "telegrasp/kinematics/kinematics.hpp"
 
 namespace telegrasp {
 
@@ -18,7 +18,8 @@ Mapper::Mapper(HandModelPtr hand_ptr, const MapperOptions& options)
   const HandModel& hand = *hand_;
   const int basic = hand.find_mode("basic");
   if (basic < 0)
-    throw ModelError(hand.actuation_path.string() + ": modes: the mappers need a mode named 'basic' (and use pinch, "
+    throw ModelError(hand.actuation_path.string() +
+                     ": modes: the mappers need a mode named 'basic' (and use pinch, "
                      "scissor, ring when present)");
   mode_index_.fill(basic);
   for (ControlMode m : {ControlMode::kPinch, ControlMode::kScissor, ControlMode::kRing}) {
@@ -78,19 +79,18 @@ class ContactSphereMapper final : public Mapper {
  public:
   ContactSphereMapper(HandModelPtr hand_ptr, const MapperOptions& options)
       : Mapper(std::move(hand_ptr), options), data_(*hand_), hand_ik_(hand_) {
-    for (ControlMode cm : {ControlMode::kBasic, ControlMode::kPinch, ControlMode::kScissor, ControlMode::kRing})
-      setup(cm);
+    for (ControlMode cm : {ControlMode::kBasic, ControlMode::kPinch, ControlMode::kScissor, ControlMode::kRing}) setup(cm);
   }
   std::string_view name() const override { return "contact_sphere"; }
 
  private:
   struct ModeMap {
-    bool lateral = false;        // Scissor: closure along the closing direction
+    bool lateral = false;  // Scissor: closure along the closing direction
     double travel = 0.0;
     Eigen::VectorXd ready;
-    std::vector<char> free;      // actuators the mode moves
-    std::vector<int> tips;       // hand fingertips driven
-    std::vector<int> source;     // operator finger for each tip's distance
+    std::vector<char> free;            // actuators the mode moves
+    std::vector<int> tips;             // hand fingertips driven
+    std::vector<int> source;           // operator finger for each tip's distance
     std::vector<Eigen::Vector3d> u_G;  // unit direction from the hand's sphere centre
     std::vector<double> rho_G;         // hand distance at the ready pose (m)
     Eigen::Vector3d c_G = Eigen::Vector3d::Zero();
@@ -98,7 +98,7 @@ class ContactSphereMapper final : public Mapper {
     std::vector<int> finger_ik;  // index into finger_iks_ per tip, or −1 (then HandIk)
     bool use_hand_ik = false;
     std::vector<IkTarget> targets;
-    std::unique_ptr<bool[]> mask;  // free as bool[na], for HandIk
+    std::unique_ptr<bool[]> mask;                  // free as bool[na], for HandIk
     std::array<char, kNumOperatorFingers> uses{};  // operator fingers in the contact sphere
   };
 
@@ -259,8 +259,8 @@ class ContactSphereMapper final : public Mapper {
         r.residual_m = std::max(r.residual_m, ik.residual_m);
       }
     } else {
-      const IkResult ik = hand_ik_.solve(mm.targets, a, options_.ik,
-                                         std::span<const bool>(mm.mask.get(), static_cast<size_t>(h.num_actuators())));
+      const IkResult ik =
+          hand_ik_.solve(mm.targets, a, options_.ik, std::span<const bool>(mm.mask.get(), static_cast<size_t>(h.num_actuators())));
       if (ik.status == IkStatus::kInvalidInput) {
         r.held = true;
         return r;
@@ -284,8 +284,7 @@ class JointMapper final : public Mapper {
   JointMapper(HandModelPtr hand_ptr, const MapperOptions& options) : Mapper(std::move(hand_ptr), options) {
     const HandModel& hand = *hand_;
     if (hand.joint_mapping.empty())
-      throw ModelError(hand.actuation_path.string() +
-                       ": no joint_mapping table; the joint mapper needs one (schema: robots/README.md)");
+      throw ModelError(hand.actuation_path.string() + ": no joint_mapping table; the joint mapper needs one (schema: robots/README.md)");
     const auto glove = glove_joint_names();
     for (const JointMapEntry& e : hand.joint_mapping) {
       Entry en{e.actuator, {}, e.offset};

@@ -35,8 +35,7 @@ const char* to_string(ControlMode mode) {
 }
 
 std::optional<ControlMode> parse_control_mode(std::string_view name) {
-  for (ControlMode m : {ControlMode::kHalt, ControlMode::kBasic, ControlMode::kPinch, ControlMode::kScissor,
-                        ControlMode::kRing})
+  for (ControlMode m : {ControlMode::kHalt, ControlMode::kBasic, ControlMode::kPinch, ControlMode::kScissor, ControlMode::kRing})
     if (name == to_string(m)) return m;
   return std::nullopt;
 }

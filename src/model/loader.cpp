@@ -4,9 +4,9 @@
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
+#include <console_bridge/console.h>
 #include <algorithm>
 #include <cmath>
-#include <console_bridge/console.h>
 #include <cstdlib>
 #include <fstream>
 #include <functional>
@@ -173,8 +173,8 @@ void load_urdf(const fs::path& urdf_path, const LoadOptions& options, double sca
           char* end = nullptr;
           const double d = std::strtod(v, &end);
           if (end == v || *end != '\0' || !std::isfinite(d))
-            fail(urdf_path.string() + ":" + std::to_string(lim->GetLineNum()) + ": joint '" + jn + "' <limit " +
-                 attr + "=\"" + v + "\">: expected a finite number");
+            fail(urdf_path.string() + ":" + std::to_string(lim->GetLineNum()) + ": joint '" + jn + "' <limit " + attr + "=\"" + v +
+                 "\">: expected a finite number");
         }
       }
     }
@@ -189,23 +189,23 @@ void load_urdf(const fs::path& urdf_path, const LoadOptions& options, double sca
     handler.messages += std::string(handler.messages.empty() ? "" : "; ") + e.what();
   }
   console_bridge::restorePreviousOutputHandler();
-  if (!urdf_model)
-    fail(urdf_path.string() + ": invalid URDF: " + (handler.messages.empty() ? "urdfdom rejected it" : handler.messages));
+  if (!urdf_model) fail(urdf_path.string() + ": invalid URDF: " + (handler.messages.empty() ? "urdfdom rejected it" : handler.messages));
 
   const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
   if (!root) fail(urdf_path.string() + ": no root link");
 
   const fs::path urdf_dir = urdf_path.parent_path();
   // Depth-first over the tree; urdfdom's child lists are sorted by name, so the order is deterministic.
-  std::function<void(const urdf::LinkConstSharedPtr&, int, int)> visit = [&](const urdf::LinkConstSharedPtr& link,
-                                                                            int parent_link, int parent_joint) {
+  std::function<void(const urdf::LinkConstSharedPtr&, int, int)> visit = [&](const urdf::LinkConstSharedPtr& link, int parent_link,
+                                                                             int parent_joint) {
     const int li = static_cast<int>(model.links.size());
     model.links.push_back({link->name, parent_joint, parent_link, {}});
     if (link->inertial) {
       const double mass = link->inertial->mass;
       const auto& c = link->inertial->origin.position;
       if (!std::isfinite(mass) || mass < 0)
-        fail(urdf_path.string() + ": link '" + link->name + "' <inertial><mass>: expected a finite value >= 0 kg, got " + std::to_string(mass));
+        fail(urdf_path.string() + ": link '" + link->name + "' <inertial><mass>: expected a finite value >= 0 kg, got " +
+             std::to_string(mass));
       if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
         fail(urdf_path.string() + ": link '" + link->name + "' <inertial><origin>: expected finite xyz");
       model.links.back().inertia.mass_kg = mass;
@@ -287,15 +287,22 @@ void load_urdf(const fs::path& urdf_path, const LoadOptions& options, double sca
         j.axis_J = axis.normalized();
         for (int k = 0; k < 3; ++k) {
           Eigen::Vector3d e = Eigen::Vector3d::Unit(k);
-          if ((j.axis_J - e).norm() < 1e-12) { j.axis_index = k; j.axis_sign = 1.0; }
-          if ((j.axis_J + e).norm() < 1e-12) { j.axis_index = k; j.axis_sign = -1.0; }
+          if ((j.axis_J - e).norm() < 1e-12) {
+            j.axis_index = k;
+            j.axis_sign = 1.0;
+          }
+          if ((j.axis_J + e).norm() < 1e-12) {
+            j.axis_index = k;
+            j.axis_sign = -1.0;
+          }
         }
         if (j.type == JointType::kContinuous) {
           j.lower = -INFINITY;
           j.upper = INFINITY;
         } else {
-          if (!child_joint->limits) fail(ctx + ": missing <limit>; expected lower and upper for a " +
-                                         (j.type == JointType::kPrismatic ? "prismatic" : "revolute") + " joint");
+          if (!child_joint->limits)
+            fail(ctx + ": missing <limit>; expected lower and upper for a " + (j.type == JointType::kPrismatic ? "prismatic" : "revolute") +
+                 " joint");
           const double lin = j.type == JointType::kPrismatic ? scale : 1.0;
           j.lower = lin * child_joint->limits->lower;
           j.upper = lin * child_joint->limits->upper;
@@ -330,8 +337,8 @@ void load_urdf(const fs::path& urdf_path, const LoadOptions& options, double sca
 // Actuation file
 
 // A mapping actuator: value under parent[key] (field f) into out; within the limits when check_range.
-void read_actuator_map(const Yaml& y, const HandModel& model, const YAML::Node& parent, const char* key,
-                       const std::string& f, Eigen::VectorXd& out, bool check_range) {
+void read_actuator_map(const Yaml& y, const HandModel& model, const YAML::Node& parent, const char* key, const std::string& f,
+                       Eigen::VectorXd& out, bool check_range) {
   const YAML::Node mp = y.require(parent, key, f);
   if (!mp.IsMap()) fail(where(y.file, mp) + ": " + f + "." + key + ": expected a mapping actuator: value");
   for (const auto& kv : mp) {
@@ -341,8 +348,8 @@ void read_actuator_map(const Yaml& y, const HandModel& model, const YAML::Node& 
     out[ai] = y.number(kv.second, f + "." + key + "." + an);
     const Actuator& a = model.actuators[static_cast<size_t>(ai)];
     if (check_range && (out[ai] < a.min || out[ai] > a.max))
-      fail(where(y.file, kv.second) + ": " + f + "." + key + "." + an + ": expected within [" + std::to_string(a.min) +
-           ", " + std::to_string(a.max) + "] " + a.unit);
+      fail(where(y.file, kv.second) + ": " + f + "." + key + "." + an + ": expected within [" + std::to_string(a.min) + ", " +
+           std::to_string(a.max) + "] " + a.unit);
   }
 }
 
@@ -404,7 +411,8 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
       const double lin = jt.type == JointType::kPrismatic ? scale : 1.0;
       if (n["knots"] && n["multiplier"]) fail(where(y.file, n) + ": " + f + ": give either knots or multiplier, not both");
       if (const YAML::Node k = n["knots"]) {
-        if (!k.IsSequence() || k.size() < 2) fail(where(y.file, k) + ": " + f + ".knots: expected a list of at least two [actuator, joint] pairs");
+        if (!k.IsSequence() || k.size() < 2)
+          fail(where(y.file, k) + ": " + f + ".knots: expected a list of at least two [actuator, joint] pairs");
         for (size_t m = 0; m < k.size(); ++m) {
           const std::string kf = f + ".knots[" + std::to_string(m) + "]";
           if (!k[m].IsSequence() || k[m].size() != 2) fail(where(y.file, k[m]) + ": " + kf + ": expected [actuator value, joint value]");
@@ -519,7 +527,8 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
       int k = -1;
       for (int i = 0; i < 5; ++i)
         if (finger == kOperatorFingers[i]) k = i;
-      if (k < 0) fail(where(y.file, kv.first) + ": operator_fingers: unknown finger '" + finger + "' (expected thumb, index, middle, ring, pinky)");
+      if (k < 0)
+        fail(where(y.file, kv.first) + ": operator_fingers: unknown finger '" + finger + "' (expected thumb, index, middle, ring, pinky)");
       const std::string tip = y.string(kv.second, "operator_fingers." + finger);
       const int f = model.find_fingertip(tip);
       if (f < 0) fail(where(y.file, kv.second) + ": operator_fingers." + finger + ": no fingertip named '" + tip + "'");
@@ -545,8 +554,7 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
       e.actuator = model.find_actuator(an);
       if (e.actuator < 0) fail(where(y.file, n["actuator"]) + ": " + f + ".actuator: no actuator named '" + an + "'");
       const YAML::Node from = y.require(n, "from", f);
-      if (!from.IsMap() || from.size() == 0)
-        fail(where(y.file, from) + ": " + f + ".from: expected a mapping human_joint: gain");
+      if (!from.IsMap() || from.size() == 0) fail(where(y.file, from) + ": " + f + ".from: expected a mapping human_joint: gain");
       for (const auto& kv : from) e.from.emplace_back(kv.first.Scalar(), y.number(kv.second, f + ".from." + kv.first.Scalar()));
       e.offset = y.number_or(n, "offset", 0.0, f + ".offset");
       model.joint_mapping.push_back(std::move(e));
@@ -594,8 +602,9 @@ HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) 
   }
   const Yaml y{actuation_file};
   if (!root.IsMap()) fail(actuation_file.string() + ": expected a YAML mapping at the top level");
-  y.only_keys(root, {"format", "name", "description", "urdf", "nominal_hand_length_m", "actuators", "couplings",
-                     "held", "fingertips", "modes", "operator_fingers", "joint_mapping", "grasp_poses", "palm"},
+  y.only_keys(root,
+              {"format", "name", "description", "urdf", "nominal_hand_length_m", "actuators", "couplings", "held", "fingertips", "modes",
+               "operator_fingers", "joint_mapping", "grasp_poses", "palm"},
               "(top level)");
   const std::string format = y.string(y.require(root, "format", "(top level)"), "format");
   if (format != "telegrasp-actuation/1")
@@ -606,13 +615,16 @@ HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) 
   double scale = 1.0;
   if (root["nominal_hand_length_m"]) {
     model.nominal_hand_length = y.number(root["nominal_hand_length_m"], "nominal_hand_length_m");
-    if (!(*model.nominal_hand_length > 0)) fail(where(actuation_file, root["nominal_hand_length_m"]) + ": nominal_hand_length_m: expected > 0");
+    if (!(*model.nominal_hand_length > 0))
+      fail(where(actuation_file, root["nominal_hand_length_m"]) + ": nominal_hand_length_m: expected > 0");
   }
   if (options.hand_length) {
     if (!model.nominal_hand_length)
-      fail(actuation_file.string() + ": hand length given, but this hand declares no nominal_hand_length_m; expected a hand that scales (the human hand)");
+      fail(actuation_file.string() +
+           ": hand length given, but this hand declares no nominal_hand_length_m; expected a hand that scales (the human hand)");
     if (!(std::isfinite(*options.hand_length) && *options.hand_length >= 0.10 && *options.hand_length <= 0.30))
-      fail("hand length " + std::to_string(*options.hand_length) + " m: expected between 0.10 and 0.30 m (wrist crease to middle fingertip)");
+      fail("hand length " + std::to_string(*options.hand_length) +
+           " m: expected between 0.10 and 0.30 m (wrist crease to middle fingertip)");
     scale = *options.hand_length / *model.nominal_hand_length;
   }
   model.length_scale = scale;

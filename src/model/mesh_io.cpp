@@ -14,10 +14,8 @@ std::vector<MeshPart> load_mesh_parts(const std::filesystem::path& path, const E
   Assimp::Importer importer;
   // Keep COLLADA's <unit> scaling (metres) but not its Y-up → Z-up conversion: URDF tools use the file's axes.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                                              aiProcess_SortByPType);
-  if (!scene || !scene->mRootNode)
-    throw ModelError(path.string() + ": cannot read mesh: " + importer.GetErrorString());
+  const aiScene* scene = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
+  if (!scene || !scene->mRootNode) throw ModelError(path.string() + ": cannot read mesh: " + importer.GetErrorString());
   std::vector<MeshPart> parts;
   std::function<void(const aiNode*, const aiMatrix4x4&)> walk = [&](const aiNode* node, const aiMatrix4x4& parent) {
     const aiMatrix4x4 T = parent * node->mTransformation;
@@ -32,7 +30,8 @@ std::vector<MeshPart> load_mesh_parts(const std::filesystem::path& path, const E
       for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
         const aiFace& face = mesh->mFaces[f];
         if (face.mNumIndices != 3) continue;
-        part.triangles.push_back({static_cast<int>(face.mIndices[0]), static_cast<int>(face.mIndices[1]), static_cast<int>(face.mIndices[2])});
+        part.triangles.push_back(
+            {static_cast<int>(face.mIndices[0]), static_cast<int>(face.mIndices[1]), static_cast<int>(face.mIndices[2])});
       }
       for (const auto& v : part.vertices)
         if (!v.allFinite()) throw ModelError(path.string() + ": mesh part '" + part.name + "' has a non-finite vertex");
@@ -45,8 +44,8 @@ std::vector<MeshPart> load_mesh_parts(const std::filesystem::path& path, const E
   return parts;
 }
 
-void load_mesh_file(const std::filesystem::path& path, const Eigen::Vector3d& scale,
-                    std::vector<Eigen::Vector3d>& vertices, std::vector<std::array<int, 3>>& triangles) {
+void load_mesh_file(const std::filesystem::path& path, const Eigen::Vector3d& scale, std::vector<Eigen::Vector3d>& vertices,
+                    std::vector<std::array<int, 3>>& triangles) {
   vertices.clear();
   triangles.clear();
   for (const MeshPart& part : load_mesh_parts(path, scale)) {

@@ -39,8 +39,8 @@ void OperatorCalibration::validate(const std::string& where) const {
   for (int f = 0; f < kNumOperatorFingers; ++f) {
     const double r = rho_open[static_cast<size_t>(f)];
     if (!std::isfinite(r) || r <= 0.0 || r > 0.5)
-      throw CalibrationError(where + ": rho_open." + operator_finger_name(f) +
-                             ": expected a distance in (0, 0.5] m, got " + std::to_string(r));
+      throw CalibrationError(where + ": rho_open." + operator_finger_name(f) + ": expected a distance in (0, 0.5] m, got " +
+                             std::to_string(r));
   }
 }
 
@@ -74,8 +74,7 @@ OperatorCalibration calibration_from_samples(std::span<const OperatorSample> sam
     rho.push_back(r);
   }
   if (area.size() < 20)
-    throw CalibrationError("calibration '" + name + "': only " + std::to_string(area.size()) +
-                           " usable samples, need at least 20");
+    throw CalibrationError("calibration '" + name + "': only " + std::to_string(area.size()) + " usable samples, need at least 20");
   OperatorCalibration c;
   c.operator_name = name;
   c.measured = true;
@@ -128,8 +127,7 @@ OperatorCalibration load_calibration(const std::filesystem::path& path) {
   }
   auto range = [&](const char* field) {
     const YAML::Node n = root[field];
-    if (!n || !n.IsSequence() || n.size() != 2)
-      throw CalibrationError(where + ": " + field + ": expected [closed, open] (two numbers)");
+    if (!n || !n.IsSequence() || n.size() != 2) throw CalibrationError(where + ": " + field + ": expected [closed, open] (two numbers)");
     try {
       return MetricRange{n[0].as<double>(), n[1].as<double>()};
     } catch (const YAML::Exception&) {
@@ -164,8 +162,8 @@ void save_calibration(const OperatorCalibration& c, const std::filesystem::path&
   out << YAML::BeginMap << YAML::Key << "format" << YAML::Value << kFormat;
   out << YAML::Key << "operator" << YAML::Value << c.operator_name;
   for (int k = 0; k < kNumGraspDistances; ++k)
-    out << YAML::Key << kDistanceNames[k] << YAML::Value << YAML::Flow << YAML::BeginSeq
-        << c.d[static_cast<size_t>(k)].lo << c.d[static_cast<size_t>(k)].hi << YAML::EndSeq;
+    out << YAML::Key << kDistanceNames[k] << YAML::Value << YAML::Flow << YAML::BeginSeq << c.d[static_cast<size_t>(k)].lo
+        << c.d[static_cast<size_t>(k)].hi << YAML::EndSeq;
   out << YAML::Key << "rho_open" << YAML::Value << YAML::Flow << YAML::BeginMap;
   for (int f = 0; f < kNumOperatorFingers; ++f)
     out << YAML::Key << operator_finger_name(f) << YAML::Value << c.rho_open[static_cast<size_t>(f)];

@@ -12,12 +12,9 @@ namespace telegrasp {
 namespace {
 
 constexpr std::array<const char*, kNumGloveJoints> kGlove = {
-    "thumb_cmc_abduction", "thumb_cmc_flexion", "thumb_mcp",  "thumb_ip",
-    "index_abduction",     "index_mcp",         "index_pip",  "index_dip",
-    "middle_abduction",    "middle_mcp",        "middle_pip", "middle_dip",
-    "ring_abduction",      "ring_mcp",          "ring_pip",   "ring_dip",
+    "thumb_cmc_abduction", "thumb_cmc_flexion", "thumb_mcp",  "thumb_ip",   "index_abduction", "index_mcp", "index_pip", "index_dip",
+    "middle_abduction",    "middle_mcp",        "middle_pip", "middle_dip", "ring_abduction",  "ring_mcp",  "ring_pip",  "ring_dip",
     "little_abduction",    "little_mcp",        "little_pip", "little_dip"};
-
 
 // Column kinds: 0 = t, 1..15 = finger f (1 + 3f + axis), 100 + j = glove joint j.
 constexpr int kTime = 0;
@@ -95,8 +92,7 @@ OperatorRecording read_operator_csv(const std::filesystem::path& path) {
     int axes = 0;
     for (int axis = 0; axis < 3; ++axis) axes += seen.count(column_name(f, axis)) ? 1 : 0;
     if (axes != 0 && axes != 3)
-      throw CsvError(file + ":" + std::to_string(line_no) + ": fingertip '" + operator_finger_name(f) +
-                     "' needs all of _x, _y, _z");
+      throw CsvError(file + ":" + std::to_string(line_no) + ": fingertip '" + operator_finger_name(f) + "' needs all of _x, _y, _z");
     if (axes == 3) fingers = static_cast<std::uint8_t>(fingers | (1U << f));
   }
   rec.has_positions = (fingers & 0b111) == 0b111;
@@ -112,8 +108,7 @@ OperatorRecording read_operator_csv(const std::filesystem::path& path) {
         if (!missing.empty()) missing += ',';
         missing += kGlove[static_cast<size_t>(j)];
       }
-    throw CsvError(file + ":" + std::to_string(line_no) + ": glove columns must be all 20 human_hand joints (missing: " +
-                   missing + ")");
+    throw CsvError(file + ":" + std::to_string(line_no) + ": glove columns must be all 20 human_hand joints (missing: " + missing + ")");
   }
   if (!rec.has_positions && !rec.has_glove) {
     std::string missing;
@@ -164,8 +159,7 @@ OperatorRecording read_operator_csv(const std::filesystem::path& path) {
         s.p_D[static_cast<size_t>(f)][axis] = v;
       }
     }
-    if (!std::isfinite(s.t))
-      throw CsvError(file + ":" + std::to_string(line_no) + ": time '" + std::to_string(s.t) + "' is not finite");
+    if (!std::isfinite(s.t)) throw CsvError(file + ":" + std::to_string(line_no) + ": time '" + std::to_string(s.t) + "' is not finite");
     if (!(s.t > last_t)) {
       std::ostringstream m;
       m << file << ":" << line_no << ": time " << s.t << " s is not after " << last_t << " s (line " << last_line

@@ -119,15 +119,13 @@ void SampleTimeline::stop() noexcept { running_.store(false); }
 void SampleTimeline::advance(double dt_s) noexcept {
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return;
   double cur = stepped_.load();
-  while (!stepped_.compare_exchange_weak(cur, cur + dt_s)) {
-  }
+  while (!stepped_.compare_exchange_weak(cur, cur + dt_s)) {}
 }
 
 void SampleTimeline::set_time(double elapsed_s) noexcept {
   if (!std::isfinite(elapsed_s)) return;
   double cur = stepped_.load();
-  while (elapsed_s > cur && !stepped_.compare_exchange_weak(cur, elapsed_s)) {
-  }
+  while (elapsed_s > cur && !stepped_.compare_exchange_weak(cur, elapsed_s)) {}
 }
 
 double SampleTimeline::time() const noexcept {
@@ -176,9 +174,7 @@ std::vector<OperatorSample> generate_from(SimulatedOperator& op) {
 }  // namespace
 
 SimulatedOperatorDevice::SimulatedOperatorDevice(SimulatedOperator op, const ReplayOptions& options)
-    : name_("sim-operator:seed " + std::to_string(op.profile().seed)),
-      labels_(op.labels()),
-      timeline_(generate_from(op), options, name_) {}
+    : name_("sim-operator:seed " + std::to_string(op.profile().seed)), labels_(op.labels()), timeline_(generate_from(op), options, name_) {}
 
 // ================================ tactile CSV ================================
 

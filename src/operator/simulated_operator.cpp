@@ -57,17 +57,22 @@ OperatorRanges evaluation_ranges() { return OperatorRanges{}; }
 
 OperatorRanges training_ranges() {
   OperatorRanges r;
-  r.hand_length_m[0] = 0.165; r.hand_length_m[1] = 0.210;
-  r.close_s[0] = 0.40; r.close_s[1] = 0.80;
-  r.open_s[0] = 0.40; r.open_s[1] = 0.80;
+  r.hand_length_m[0] = 0.165;
+  r.hand_length_m[1] = 0.210;
+  r.close_s[0] = 0.40;
+  r.close_s[1] = 0.80;
+  r.open_s[0] = 0.40;
+  r.open_s[1] = 0.80;
   r.amplitude[0] = 0.80;
   r.posture_sd_rad[1] = 0.07;
   r.timing_sd_s[1] = 0.020;
   r.co_motion[1] = 0.20;
-  r.ring_coupling[0] = 0.20; r.ring_coupling[1] = 0.40;
+  r.ring_coupling[0] = 0.20;
+  r.ring_coupling[1] = 0.40;
   r.tremor_m[1] = 0.00015;
   r.noise_m[1] = 0.0003;
-  r.rate_hz[0] = 120.0; r.rate_hz[1] = 500.0;
+  r.rate_hz[0] = 120.0;
+  r.rate_hz[1] = 500.0;
   r.jitter[1] = 0.20;
   r.drop[1] = 0.03;
   return r;
@@ -84,7 +89,7 @@ OperatorRanges stress_ranges() {
 
 OperatorProfile OperatorProfile::draw(std::uint64_t seed, const OperatorRanges& g) {
   Rng rng(seed * 0x2545F4914F6CDD1DULL + 17);
-  auto u = [&](const double (&r)[2]) { return rng.uniform(r[0], r[1]); };
+  auto u = [&](const double(&r)[2]) { return rng.uniform(r[0], r[1]); };
   OperatorProfile p;
   p.seed = seed;
   p.hand_length_m = u(g.hand_length_m);
@@ -122,27 +127,65 @@ struct Posture {
 };
 
 // Open pre-grasp hand: thumb abducted out of the palm and opposed, fingers slightly flexed, side by side.
-const Posture kOpen{{{"thumb_cmc_abduction", 0.6}, {"thumb_cmc_flexion", 0.25}, {"thumb_mcp", 0.1}, {"thumb_ip", 0.1},
-                     {"index_abduction", 0.05}, {"index_mcp", 0.15}, {"index_pip", 0.2}, {"index_dip", 0.1},
-                     {"middle_mcp", 0.15}, {"middle_pip", 0.2}, {"middle_dip", 0.1},
-                     {"ring_abduction", -0.05}, {"ring_mcp", 0.15}, {"ring_pip", 0.2}, {"ring_dip", 0.1},
-                     {"little_abduction", -0.12}, {"little_mcp", 0.15}, {"little_pip", 0.2}, {"little_dip", 0.1}}};
+const Posture kOpen{{{"thumb_cmc_abduction", 0.6},
+                     {"thumb_cmc_flexion", 0.25},
+                     {"thumb_mcp", 0.1},
+                     {"thumb_ip", 0.1},
+                     {"index_abduction", 0.05},
+                     {"index_mcp", 0.15},
+                     {"index_pip", 0.2},
+                     {"index_dip", 0.1},
+                     {"middle_mcp", 0.15},
+                     {"middle_pip", 0.2},
+                     {"middle_dip", 0.1},
+                     {"ring_abduction", -0.05},
+                     {"ring_mcp", 0.15},
+                     {"ring_pip", 0.2},
+                     {"ring_dip", 0.1},
+                     {"little_abduction", -0.12},
+                     {"little_mcp", 0.15},
+                     {"little_pip", 0.2},
+                     {"little_dip", 0.1}}};
 const Posture kThumbClosed{{{"thumb_cmc_abduction", 0.75}, {"thumb_cmc_flexion", 0.65}, {"thumb_mcp", 0.45}, {"thumb_ip", 0.35}}};
-const Posture kBasicFingers{{{"index_mcp", 0.9}, {"index_pip", 0.9}, {"index_dip", 0.5},
-                             {"middle_mcp", 0.9}, {"middle_pip", 0.9}, {"middle_dip", 0.5},
-                             {"ring_mcp", 0.9}, {"ring_pip", 0.9}, {"ring_dip", 0.5},
-                             {"little_mcp", 0.9}, {"little_pip", 0.9}, {"little_dip", 0.5}}};
-const Posture kPinchFingers{{{"index_abduction", -0.2}, {"index_mcp", 0.7}, {"index_pip", 0.7}, {"index_dip", 0.3},
-                             {"middle_abduction", 0.2}, {"middle_mcp", 0.7}, {"middle_pip", 0.7}, {"middle_dip", 0.3},
-                             {"ring_mcp", 0.7}, {"ring_pip", 0.7}, {"ring_dip", 0.3},
-                             {"little_mcp", 0.7}, {"little_pip", 0.7}, {"little_dip", 0.3}}};
+const Posture kBasicFingers{{{"index_mcp", 0.9},
+                             {"index_pip", 0.9},
+                             {"index_dip", 0.5},
+                             {"middle_mcp", 0.9},
+                             {"middle_pip", 0.9},
+                             {"middle_dip", 0.5},
+                             {"ring_mcp", 0.9},
+                             {"ring_pip", 0.9},
+                             {"ring_dip", 0.5},
+                             {"little_mcp", 0.9},
+                             {"little_pip", 0.9},
+                             {"little_dip", 0.5}}};
+const Posture kPinchFingers{{{"index_abduction", -0.2},
+                             {"index_mcp", 0.7},
+                             {"index_pip", 0.7},
+                             {"index_dip", 0.3},
+                             {"middle_abduction", 0.2},
+                             {"middle_mcp", 0.7},
+                             {"middle_pip", 0.7},
+                             {"middle_dip", 0.3},
+                             {"ring_mcp", 0.7},
+                             {"ring_pip", 0.7},
+                             {"ring_dip", 0.3},
+                             {"little_mcp", 0.7},
+                             {"little_pip", 0.7},
+                             {"little_dip", 0.3}}};
 // In Ring the thumb aims at the middle finger: further across the palm than in Basic.
 const Posture kThumbToMiddle{{{"thumb_cmc_abduction", 0.75}, {"thumb_cmc_flexion", 0.85}, {"thumb_mcp", 0.45}, {"thumb_ip", 0.35}}};
 const Posture kIndexOut{{{"index_abduction", 0.2}, {"index_mcp", -0.15}, {"index_pip", 0.0}, {"index_dip", 0.0}}};
 const Posture kScissorFingers{{{"index_abduction", -0.08}, {"middle_abduction", 0.08}}};
-const Posture kRingFingers{{{"middle_mcp", 0.8}, {"middle_pip", 0.8}, {"middle_dip", 0.4},
-                            {"ring_mcp", 0.9}, {"ring_pip", 0.9}, {"ring_dip", 0.5},
-                            {"little_mcp", 0.9}, {"little_pip", 0.9}, {"little_dip", 0.5}}};
+const Posture kRingFingers{{{"middle_mcp", 0.8},
+                            {"middle_pip", 0.8},
+                            {"middle_dip", 0.4},
+                            {"ring_mcp", 0.9},
+                            {"ring_pip", 0.9},
+                            {"ring_dip", 0.5},
+                            {"little_mcp", 0.9},
+                            {"little_pip", 0.9},
+                            {"little_dip", 0.5}}};
 
 void apply(const HandModel& m, const Posture& p, Eigen::VectorXd& q) {
   for (const auto& [name, v] : p.values) {
@@ -169,16 +212,15 @@ constexpr double kOnsetTau = 0.0594;  // s'(τ) = 5 % of its peak (1.875)
 
 struct SimulatedOperator::Trial {
   ControlMode mode;
-  double t0;                         // closing starts (nominal)
-  double hold_end;                   // opening starts (nominal)
-  std::array<double, 3> delay{};     // per group
+  double t0;                      // closing starts (nominal)
+  double hold_end;                // opening starts (nominal)
+  std::array<double, 3> delay{};  // per group
   std::array<double, 3> close_T{}, open_T{};
-  Eigen::VectorXd open, closed;      // postures (rad)
+  Eigen::VectorXd open, closed;  // postures (rad)
   double wiggle_f = 1.0, wiggle_phase = 0.0, opened = 0.0, pause_end = 0.0;
 };
 
-SimulatedOperator::SimulatedOperator(const HandModel& human_hand, const OperatorProfile& profile,
-                                     std::span<const ControlMode> script)
+SimulatedOperator::SimulatedOperator(const HandModel& human_hand, const OperatorProfile& profile, std::span<const ControlMode> script)
     : profile_(profile) {
   if (human_hand.num_actuators() != kNumGloveJoints || human_hand.find_fingertip("thumb") < 0)
     throw std::invalid_argument("simulated operator: expects the bundled human_hand model");
@@ -259,10 +301,8 @@ SimulatedOperator::SimulatedOperator(const HandModel& human_hand, const Operator
     const bool contact = mode == ControlMode::kPinch || mode == ControlMode::kScissor;
     for (int i = 0; i < na; ++i) {
       if (closed[i] == tr.open[i]) continue;
-      if (contact && (i == ia || i == ma))
-        closed[i] += 0.015 * rng.normal();
-      else
-        closed[i] += person_offset_[i] + 0.04 * rng.normal();
+      if (contact && (i == ia || i == ma)) closed[i] += 0.015 * rng.normal();
+      else closed[i] += person_offset_[i] + 0.04 * rng.normal();
     }
     clamp_q(closed);
     const double amp = profile.amplitude * rng.uniform(0.92, 1.0);
@@ -271,7 +311,8 @@ SimulatedOperator::SimulatedOperator(const HandModel& human_hand, const Operator
     const double To = profile.open_s * rng.uniform(0.85, 1.15);
     double first_onset = 1e9, last_closed = 0.0;
     for (int g = 0; g < 3; ++g) {
-      tr.delay[static_cast<size_t>(g)] = std::clamp(profile.timing_sd_s * rng.normal(), -2.5 * profile.timing_sd_s, 2.5 * profile.timing_sd_s);
+      tr.delay[static_cast<size_t>(g)] =
+          std::clamp(profile.timing_sd_s * rng.normal(), -2.5 * profile.timing_sd_s, 2.5 * profile.timing_sd_s);
       tr.close_T[static_cast<size_t>(g)] = Tc * rng.uniform(0.9, 1.1);
       tr.open_T[static_cast<size_t>(g)] = To * rng.uniform(0.9, 1.1);
       first_onset = std::min(first_onset, t + tr.delay[static_cast<size_t>(g)] + kOnsetTau * tr.close_T[static_cast<size_t>(g)]);
@@ -288,8 +329,7 @@ SimulatedOperator::SimulatedOperator(const HandModel& human_hand, const Operator
     tr.wiggle_phase = rng.uniform(0, 2 * std::numbers::pi);
     tr.opened = opened;
     tr.pause_end = opened + profile.pause_s * rng.uniform(0.7, 1.3);
-    labels_.push_back({mode, t + *std::min_element(tr.delay.begin(), tr.delay.end()), first_onset, last_closed,
-                       first_open, opened});
+    labels_.push_back({mode, t + *std::min_element(tr.delay.begin(), tr.delay.end()), first_onset, last_closed, first_open, opened});
     trials_.push_back(tr);
     t = tr.pause_end;
   }

@@ -143,7 +143,8 @@ bool LinkKey::valid() const noexcept {
 LinkKey LinkKey::from_bytes(std::span<const std::uint8_t, kLinkKeyBytes> bytes, const std::string& what) {
   LinkKey k;
   std::memcpy(k.bytes_.data(), bytes.data(), kLinkKeyBytes);
-  if (!k.valid()) throw LinkError(what + ": the key is all zeros (expected 32 random bytes, e.g. from `head -c32 /dev/urandom | xxd -p -c64`)");
+  if (!k.valid())
+    throw LinkError(what + ": the key is all zeros (expected 32 random bytes, e.g. from `head -c32 /dev/urandom | xxd -p -c64`)");
   return k;
 }
 
@@ -170,7 +171,7 @@ LinkKey LinkKey::from_hex(std::string_view hex, const std::string& what) {
 
 LinkKey LinkKey::from_file(const std::filesystem::path& path) {
   const std::string file = path.string();
-  struct stat st{};
+  struct stat st {};
   if (::stat(file.c_str(), &st) != 0) throw LinkError(file + ": cannot read key file: " + os_error(errno));
   if (!S_ISREG(st.st_mode)) throw LinkError(file + ": key file is not a regular file");
   if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0)
@@ -435,8 +436,8 @@ void UdpOperatorLink::run() noexcept {
     for (int burst = 0; burst < 1024; ++burst) {  // drain what is queued
       sockaddr_in from{};
       socklen_t from_len = sizeof from;
-      const ssize_t n = ::recvfrom(fd_, recv_buf_.data(), recv_buf_.size(), MSG_DONTWAIT | MSG_TRUNC,
-                                   reinterpret_cast<sockaddr*>(&from), &from_len);
+      const ssize_t n =
+          ::recvfrom(fd_, recv_buf_.data(), recv_buf_.size(), MSG_DONTWAIT | MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &from_len);
       if (n < 0) break;  // EAGAIN (drained) or a transient error (ICMP port unreachable…)
       handle(static_cast<std::size_t>(n), &from, from_len);
     }
@@ -446,8 +447,7 @@ void UdpOperatorLink::run() noexcept {
 void UdpOperatorLink::handle(std::size_t n, const void* from, unsigned from_len) noexcept {
   LinkHeader h;
   // n may exceed the buffer (MSG_TRUNC reports the real length): such a datagram is oversized.
-  const DecodeStatus st =
-      n > recv_buf_.size() ? DecodeStatus::kTooShort : codec_.decode({recv_buf_.data(), n}, h, &rx_sample_, nullptr);
+  const DecodeStatus st = n > recv_buf_.size() ? DecodeStatus::kTooShort : codec_.decode({recv_buf_.data(), n}, h, &rx_sample_, nullptr);
   const auto now = std::chrono::steady_clock::now();
   std::lock_guard<PiMutex> lock(mutex_);
   ++counters_.received;
@@ -615,9 +615,9 @@ bool OperatorStationClient::send_raw(std::span<const std::uint8_t> bytes) noexce
 bool OperatorStationClient::receive_feedback(OperatorFeedback& out, double timeout_s) noexcept {
   bool got = false;
   OperatorFeedback fb;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                            std::chrono::duration<double>(timeout_s > 0 ? std::min(timeout_s, 3600.0) : 0.0));
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(timeout_s > 0 ? std::min(timeout_s, 3600.0) : 0.0));
   for (;;) {
     const ssize_t n = ::recv(fd_, recv_buf_.data(), recv_buf_.size(), MSG_DONTWAIT | MSG_TRUNC);
     if (n < 0) {

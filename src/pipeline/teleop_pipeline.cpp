@@ -37,7 +37,10 @@ TeleopPipeline::TeleopPipeline(std::shared_ptr<const HandModel> robot, const All
     estimator_ = std::make_unique<TactileEstimator>(robot_);
     master_feedback_ = std::make_unique<MasterFeedback>(robot_, options_.master);
     for (const Fingertip& tip : options_.master->fingertips)
-      operator_finger_of_master_.push_back(tip.name == "thumb" ? kThumb : tip.name == "index" ? kIndex : tip.name == "middle" ? kMiddle : -1);
+      operator_finger_of_master_.push_back(tip.name == "thumb"    ? kThumb
+                                           : tip.name == "index"  ? kIndex
+                                           : tip.name == "middle" ? kMiddle
+                                                                  : -1);
   }
   vibration_levels_n_ = options_.vibration_levels_n.empty() ? GloveFeedbackOptions{}.levels_n : options_.vibration_levels_n;
   target_ = m.home_actuators();
@@ -92,7 +95,8 @@ void TeleopPipeline::ingest_sample(const OperatorSample& sample, const PipelineI
   have_sample_ = true;
   last_sample_t_ = in.t;
   if (st.event.kind != IntentEvent::Kind::kNone) {
-    if (step_.num_intent_events < PipelineStep::kMaxIntentEvents) step_.intent_events[static_cast<size_t>(step_.num_intent_events++)] = st.event;
+    if (step_.num_intent_events < PipelineStep::kMaxIntentEvents)
+      step_.intent_events[static_cast<size_t>(step_.num_intent_events++)] = st.event;
     if (st.event.kind == IntentEvent::Kind::kGraspStart) {
       // Zero the tactile cells immediately before the grasp (the fingers are still off the object).
       if (estimator_ && in.hand && in.hand->tactile_raw.size() == robot_->fingertips.size()) estimator_->zero(in.hand->tactile_raw);
@@ -205,7 +209,9 @@ void TeleopPipeline::control(const PipelineInput& in) {
   if (options_.watch_hand) {
     const bool bad = (in.hand && !in.hand->ready) || in.t - last_hand_t_ > options_.hand_stale_s;
     if (bad) {
-      if (!hand_bad_) add_event(PipelineEvent::Kind::kDriverFault, "driver_fault", "the gripper reports a fault, is not ready or its state stopped: commanding halted");
+      if (!hand_bad_)
+        add_event(PipelineEvent::Kind::kDriverFault, "driver_fault",
+                  "the gripper reports a fault, is not ready or its state stopped: commanding halted");
       hand_bad_ = true;
       state = PipelineState::kHalted;
     } else if (hand_bad_) {
@@ -223,7 +229,7 @@ void TeleopPipeline::control(const PipelineInput& in) {
       step_.planned = out.planned;
       step_.plan_failed = out.plan_failed;
       step_.plan_refused = out.plan_refused;
-      state = out.awaiting_plan ? PipelineState::kWaitingForPlan
+      state = out.awaiting_plan                           ? PipelineState::kWaitingForPlan
               : out.state == SupervisorState::kTransition ? PipelineState::kTransition
               : out.state == SupervisorState::kBlending   ? PipelineState::kBlending
                                                           : PipelineState::kTracking;
@@ -240,7 +246,6 @@ void TeleopPipeline::control(const PipelineInput& in) {
   step_.state = state;
   step_.hand_mode = last_mode_;
   step_.requested_mode = requested_mode_;
-
 }
 
 }  // namespace telegrasp

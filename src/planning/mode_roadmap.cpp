@@ -11,14 +11,14 @@ namespace telegrasp {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kClosedRoom = 0.002;  // m beyond the margin at a mode's closed configuration
-constexpr int kAdvances = 200;         // conservative-advancement steps per segment while building
-constexpr int kQuickAdvances = 60;     // online: a segment that needs more is not worth proving
-constexpr int kDirectAdvances = 32;    // online: the straight segment from start to goal
-constexpr int kCheapAdvances = 16;     // online first tries (entries, shortcuts): most that pass need few
-constexpr double kSampleRoom = 0.0005; // m beyond the margin around a corridor sample
-constexpr double kEscapeRoom = 0.002;  // m beyond the margin an end point is moved out to
-}
+constexpr double kClosedRoom = 0.002;   // m beyond the margin at a mode's closed configuration
+constexpr int kAdvances = 200;          // conservative-advancement steps per segment while building
+constexpr int kQuickAdvances = 60;      // online: a segment that needs more is not worth proving
+constexpr int kDirectAdvances = 32;     // online: the straight segment from start to goal
+constexpr int kCheapAdvances = 16;      // online first tries (entries, shortcuts): most that pass need few
+constexpr double kSampleRoom = 0.0005;  // m beyond the margin around a corridor sample
+constexpr double kEscapeRoom = 0.002;   // m beyond the margin an end point is moved out to
+}  // namespace
 
 double ModeRoadmap::cost(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
   double dt = 0.0;
@@ -47,7 +47,8 @@ ModeRoadmap::ModeRoadmap(TransitionPlanner& planner, const RoadmapOptions& optio
   for (size_t mi = 0; mi < nm; ++mi) {
     const Mode& mode = m.modes[mi];
     Eigen::VectorXd r = mode.ready;
-    for (int i = 0; i < r.size(); ++i) r[i] = std::clamp(r[i], m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max);
+    for (int i = 0; i < r.size(); ++i)
+      r[i] = std::clamp(r[i], m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max);
     ready_[mi] = r;
     closed_[mi] = r;
     if (!cc.valid(r, margin)) continue;  // a mode whose ready pose is not collision-free is not offered
@@ -293,7 +294,8 @@ PlanResult ModeRoadmap::transition(const Eigen::VectorXd& from_in, const Eigen::
       return p;
     }
     path.assign(head_.begin(), head_.end());
-    for (int k = bi; k != bo; k = next_[static_cast<size_t>(k) * n + static_cast<size_t>(bo)]) path.push_back(nodes_[static_cast<size_t>(k)].a);
+    for (int k = bi; k != bo; k = next_[static_cast<size_t>(k) * n + static_cast<size_t>(bo)])
+      path.push_back(nodes_[static_cast<size_t>(k)].a);
     path.push_back(nodes_[static_cast<size_t>(bo)].a);
     for (auto it = tail_.rbegin(); it != tail_.rend(); ++it) path.push_back(*it);
     // Greedy shortcutting: from each waypoint, jump to the farthest later one reachable safely.

@@ -150,9 +150,9 @@ void TransitionSupervisor::hold_blocked(int a, int b) {
 void TransitionSupervisor::transition_goal(const Eigen::VectorXd& target, int mode) {
   goal_ = target;
   for (int i = 0; i < goal_.size(); ++i)
-    goal_[i] = std::isfinite(goal_[i]) ? std::clamp(goal_[i], model_->actuators[static_cast<size_t>(i)].min,
-                                                    model_->actuators[static_cast<size_t>(i)].max)
-                                       : roadmap_->ready(mode)[i];
+    goal_[i] = std::isfinite(goal_[i])
+                   ? std::clamp(goal_[i], model_->actuators[static_cast<size_t>(i)].min, model_->actuators[static_cast<size_t>(i)].max)
+                   : roadmap_->ready(mode)[i];
   if (!cc_->valid(goal_, options_.margin_m)) goal_ = roadmap_->ready(mode);
 }
 

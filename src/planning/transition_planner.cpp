@@ -103,8 +103,8 @@ std::string TransitionPlanner::refuse(const Eigen::VectorXd& a, const char* role
   checker_.set_configuration(a);
   const CollisionQuery q = checker_.query(options_.margin_m);
   if (q.collision) {
-    s << role << " in collision (or within the " << options_.margin_m * 1000 << " mm margin): "
-      << checker_.body_name(q.colliding[0].first) << " and " << checker_.body_name(q.colliding[0].second);
+    s << role << " in collision (or within the " << options_.margin_m * 1000 << " mm margin): " << checker_.body_name(q.colliding[0].first)
+      << " and " << checker_.body_name(q.colliding[0].second);
     return s.str();
   }
   return "";
@@ -142,8 +142,7 @@ PlanResult TransitionPlanner::plan(const Eigen::VectorXd& from, const Eigen::Vec
     O.ss->setStartAndGoalStates(s, g);
     const ob::PlannerStatus st = O.ss->solve(options_.time_limit_s);
     if (st != ob::PlannerStatus::EXACT_SOLUTION) {
-      r.reason = "no collision-free path found within " + std::to_string(options_.time_limit_s) + " s (" +
-                 st.asString() + ")";
+      r.reason = "no collision-free path found within " + std::to_string(options_.time_limit_s) + " s (" + st.asString() + ")";
       return finish();
     }
     og::PathGeometric path = O.ss->getSolutionPath();

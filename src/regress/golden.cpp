@@ -12,7 +12,6 @@
 #include <set>
 #include <sstream>
 
-
 #include "regress_support.hpp"
 #include "telegrasp/model/loader.hpp"
 
@@ -31,7 +30,8 @@ json Tolerance::to_json() const {
 Tolerance Tolerance::from_json(const json& j, const std::string& where) {
   Tolerance t;
   if (j.is_string()) {
-    if (j.get<std::string>() != "exact") throw RegressInputError(where + ": expected \"exact\" or {\"abs\": x} or {\"rel\": r, \"abs\": x}, got " + j.dump());
+    if (j.get<std::string>() != "exact")
+      throw RegressInputError(where + ": expected \"exact\" or {\"abs\": x} or {\"rel\": r, \"abs\": x}, got " + j.dump());
     return t;
   }
   if (!j.is_object()) throw RegressInputError(where + ": expected \"exact\" or {\"abs\": x} or {\"rel\": r, \"abs\": x}, got " + j.dump());
@@ -55,8 +55,8 @@ Tolerance default_tolerance(const std::string& metric) {
   auto abs_tol = [](double a) { return Tolerance{"abs", a, 0.0}; };
   auto rel_tol = [](double r, double a) { return Tolerance{"rel", a, r}; };
   if (metric == "min_clearance_m" || metric.rfind("link_clearance_m.", 0) == 0) return abs_tol(0.0003);  // ± 0.3 mm
-  if (metric == "duration_s") return rel_tol(0.10, 0.005);             // ± 10 %, at least ± 5 ms
-  if (metric == "path_length") return rel_tol(0.10, 0.005);            // ± 10 %, at least ± 0.005
+  if (metric == "duration_s") return rel_tol(0.10, 0.005);                                               // ± 10 %, at least ± 5 ms
+  if (metric == "path_length") return rel_tol(0.10, 0.005);                                              // ± 10 %, at least ± 0.005
   if (metric == "waypoints") return abs_tol(1.0);
   if (metric == "max_step_ratio") return abs_tol(0.02);
   if (metric.rfind("grasps_", 0) == 0 || metric == "modes_correct") return abs_tol(1.0);
@@ -77,13 +77,15 @@ std::vector<std::string> check_invariants(const CaseResult& r) {
   auto num = [&](const char* k) { return m.contains(k) && m[k].is_number() ? m[k].get<double>() : 0.0; };
   if (r.part == "pairs" && m.value("status", "") == "solved") {
     if (num("dense_collisions") > 0)
-      out.push_back("invariant: dense_collisions: " + fmt(num("dense_collisions")) + " samples of the solved path in collision (must be 0)");
+      out.push_back("invariant: dense_collisions: " + fmt(num("dense_collisions")) +
+                    " samples of the solved path in collision (must be 0)");
     if (m.contains("min_clearance_m") && m.contains("margin_m") && num("min_clearance_m") < num("margin_m") - kMarginSlack_m)
       out.push_back("invariant: min_clearance_m: " + fmt(num("min_clearance_m")) + " m on the dense re-check, below the margin " +
                     fmt(num("margin_m")) + " m the planner guarantees");
   }
   if (r.part == "sessions") {
-    if (num("collisions") > 0) out.push_back("invariant: collisions: " + fmt(num("collisions")) + " emitted commands in collision (must be 0)");
+    if (num("collisions") > 0)
+      out.push_back("invariant: collisions: " + fmt(num("collisions")) + " emitted commands in collision (must be 0)");
     if (num("margin_violations") > 0)
       out.push_back("invariant: margin_violations: " + fmt(num("margin_violations")) + " emitted commands within the margin (must be 0)");
     if (num("max_step_ratio") > 1.0 + kSpeedSlack)
@@ -109,8 +111,7 @@ void compare(CaseResult& r, const json* g) {
     const json& tolerances = g->contains("tolerances") ? (*g)["tolerances"] : json::object();
     auto one = [&](const std::string& name) -> std::optional<std::string> {
       const json& e = expected[name];
-      if (!r.metrics.contains(name))
-        return name + ": expected " + value_text(e) + ", got nothing (the case no longer reports it)";
+      if (!r.metrics.contains(name)) return name + ": expected " + value_text(e) + ", got nothing (the case no longer reports it)";
       const json& got = r.metrics[name];
       const std::string key = tolerances.contains(name) ? name : tolerance_key(name);
       const Tolerance tol = tolerances.contains(key) ? Tolerance::from_json(tolerances[key], "golden " + r.id + ".tolerances." + key)
@@ -121,7 +122,8 @@ void compare(CaseResult& r, const json* g) {
         const double allowed = tol.kind == "exact" ? 0.0 : tol.kind == "abs" ? tol.abs : std::max(tol.abs, tol.rel * std::abs(x));
         ok = std::isfinite(y) && std::abs(y - x) <= allowed * (1.0 + 1e-12) + 1e-15;
         if (!ok)
-          return name + ": expected " + value_text(e) + ", got " + value_text(got) + " (off by " + fmt(y - x) + "), tolerance " + tol.describe();
+          return name + ": expected " + value_text(e) + ", got " + value_text(got) + " (off by " + fmt(y - x) + "), tolerance " +
+                 tol.describe();
       } else {
         ok = e == got;
       }
@@ -148,7 +150,8 @@ void compare(CaseResult& r, const json* g) {
 }
 
 int RegressReport::failed() const {
-  return static_cast<int>(std::count_if(cases.begin(), cases.end(), [](const CaseResult& c) { return c.error.empty() && !c.failures.empty(); }));
+  return static_cast<int>(
+      std::count_if(cases.begin(), cases.end(), [](const CaseResult& c) { return c.error.empty() && !c.failures.empty(); }));
 }
 int RegressReport::errors() const {
   return static_cast<int>(std::count_if(cases.begin(), cases.end(), [](const CaseResult& c) { return !c.error.empty(); }));
@@ -176,7 +179,8 @@ json load_golden(const fs::path& path) {
     const json& metrics = field(entry, "metrics", w);
     if (!metrics.is_object() || metrics.empty()) throw RegressInputError(w + ".metrics: expected a non-empty object");
     for (const auto& [name, v] : metrics.items())
-      if (!v.is_number() && !v.is_string()) throw RegressInputError(w + ".metrics." + name + ": expected a number or a string, got " + v.dump());
+      if (!v.is_number() && !v.is_string())
+        throw RegressInputError(w + ".metrics." + name + ": expected a number or a string, got " + v.dump());
     if (entry.contains("tolerances")) {
       const json& tol = entry["tolerances"];
       if (!tol.is_object()) throw RegressInputError(w + ".tolerances: expected an object");
@@ -200,8 +204,8 @@ void check_golden_options(const json& golden, const json& options, const std::st
   const json& g = golden["options"];
   for (const auto& [k, v] : options.items())
     if (g.contains(k) && g[k] != v)
-      throw RegressInputError(where + ".options." + k + ": the golden results were made with " + g[k].dump() + ", this run uses " + v.dump() +
-                              " (regenerate with --update-golden)");
+      throw RegressInputError(where + ".options." + k + ": the golden results were made with " + g[k].dump() + ", this run uses " +
+                              v.dump() + " (regenerate with --update-golden)");
 }
 
 json make_golden(const RegressReport& report) {

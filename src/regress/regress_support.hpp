@@ -24,7 +24,6 @@
 
 namespace telegrasp::regress_detail {
 
-
 using nlohmann::json;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -157,6 +156,5 @@ inline json read_json_file(const fs::path& path, const std::string& what) {
     throw RegressInputError(what + " " + path.string() + ": not valid JSON: " + e.what());
   }
 }
-
 
 }  // namespace telegrasp::regress_detail

@@ -12,7 +12,6 @@
 #include <set>
 #include <sstream>
 
-
 #include "regress_support.hpp"
 
 namespace telegrasp {
@@ -64,8 +63,7 @@ std::string junit_xml(const RegressReport& rep) {
     x << "  <testsuite name=\"" << xml_escape(name) << "\" tests=\"" << st.tests << "\" failures=\"" << st.failures << "\" errors=\""
       << st.errors << "\" skipped=\"0\" time=\"" << st.time_s << "\">\n";
     x << "    <properties>\n      <property name=\"shard\" value=\"" << xml_escape(shard_text(rep.shard)) << "\"/>\n";
-    if (setup != rep.setup_time_s.end())
-      x << "      <property name=\"hand_setup_time_s\" value=\"" << setup->second << "\"/>\n";
+    if (setup != rep.setup_time_s.end()) x << "      <property name=\"hand_setup_time_s\" value=\"" << setup->second << "\"/>\n";
     x << "    </properties>\n";
     for (const CaseResult& c : rep.cases) {
       if (c.suite() != name) continue;
@@ -78,8 +76,8 @@ std::string junit_xml(const RegressReport& rep) {
       if (!c.error.empty()) {
         x << "      <error message=\"" << xml_escape(c.error) << "\" type=\"error\">" << xml_escape(c.error) << "</error>\n";
       } else {
-        x << "      <failure message=\"" << xml_escape(c.failures.front()) << "\" type=\"regression\">" << xml_escape(join(c.failures, "\n"))
-          << "</failure>\n";
+        x << "      <failure message=\"" << xml_escape(c.failures.front()) << "\" type=\"regression\">"
+          << xml_escape(join(c.failures, "\n")) << "</failure>\n";
       }
       x << "    </testcase>\n";
     }

@@ -12,7 +12,6 @@
 #include <set>
 #include <sstream>
 
-
 #include "regress_support.hpp"
 
 namespace telegrasp {
@@ -24,8 +23,16 @@ using namespace regress_detail;
 json report_json(const RegressReport& rep) {
   json cases = json::array();
   for (const CaseResult& c : rep.cases)
-    cases.push_back({{"id", c.id}, {"hand", c.hand}, {"part", c.part}, {"index", c.index}, {"metrics", c.metrics}, {"detail", c.detail},
-                     {"error", c.error}, {"failures", c.failures}, {"passed", c.passed()}, {"time_s", c.time_s}});
+    cases.push_back({{"id", c.id},
+                     {"hand", c.hand},
+                     {"part", c.part},
+                     {"index", c.index},
+                     {"metrics", c.metrics},
+                     {"detail", c.detail},
+                     {"error", c.error},
+                     {"failures", c.failures},
+                     {"passed", c.passed()},
+                     {"time_s", c.time_s}});
   return json{{"format", kResultsFormat},
               {"shard", {{"index", rep.shard.index}, {"count", rep.shard.count}, {"source", rep.shard.source}}},
               {"corpus_size", rep.corpus_size},
@@ -92,7 +99,8 @@ RegressReport merge_reports(const std::vector<std::pair<std::string, RegressRepo
   for (const auto& [file, rep] : shards) {
     if (rep.corpus_size != out.corpus_size)
       throw RegressInputError("--merge: " + file + " was cut from a corpus of " + std::to_string(rep.corpus_size) + " cases, " +
-                              shards.front().first + " from one of " + std::to_string(out.corpus_size) + " (different --robot or --seeds?)");
+                              shards.front().first + " from one of " + std::to_string(out.corpus_size) +
+                              " (different --robot or --seeds?)");
     if (rep.options != out.options)
       throw RegressInputError("--merge: " + file + " ran with options " + rep.options.dump() + ", " + shards.front().first + " with " +
                               out.options.dump());
@@ -108,7 +116,8 @@ RegressReport merge_reports(const std::vector<std::pair<std::string, RegressRepo
     out.wall_time_s = std::max(out.wall_time_s, rep.wall_time_s);
   }
   if (!duplicates.empty())
-    throw RegressInputError("--merge: " + std::to_string(duplicates.size()) + " cases appear in more than one shard: " + join(duplicates, ", ", 20));
+    throw RegressInputError("--merge: " + std::to_string(duplicates.size()) +
+                            " cases appear in more than one shard: " + join(duplicates, ", ", 20));
   std::sort(out.cases.begin(), out.cases.end(), [](const CaseResult& a, const CaseResult& b) { return a.index < b.index; });
   std::vector<std::string> missing;
   if (golden) {
@@ -125,11 +134,12 @@ RegressReport merge_reports(const std::vector<std::pair<std::string, RegressRepo
   for (int i = 0; i < out.corpus_size; ++i)
     if (!indices.count(i)) missing_indices.push_back(std::to_string(i));
   if (!missing.empty())
-    throw RegressInputError("--merge: " + std::to_string(missing.size()) + " cases of the golden file are in no shard (a shard missing?): " +
-                            join(missing, ", ", 20));
+    throw RegressInputError("--merge: " + std::to_string(missing.size()) +
+                            " cases of the golden file are in no shard (a shard missing?): " + join(missing, ", ", 20));
   if (!missing_indices.empty())
-    throw RegressInputError("--merge: the shards cover " + std::to_string(indices.size()) + " of the corpus's " + std::to_string(out.corpus_size) +
-                            " cases; missing corpus indices " + join(missing_indices, ", ", 20) + " (a shard missing?)");
+    throw RegressInputError("--merge: the shards cover " + std::to_string(indices.size()) + " of the corpus's " +
+                            std::to_string(out.corpus_size) + " cases; missing corpus indices " + join(missing_indices, ", ", 20) +
+                            " (a shard missing?)");
   for (CaseResult& c : out.cases) {
     if (golden) compare(c, golden_case(*golden, c.id));
     else if (c.error.empty()) c.failures = check_invariants(c);

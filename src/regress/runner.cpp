@@ -1,5 +1,5 @@
-// The regression suite's runner: the corpus (ordered mode pairs from ready and closed, simulated sessions through the teleoperation pipeline) and its metrics.
-// (see telegrasp/regress/regress.hpp and docs/regress.md).
+// The regression suite's runner: the corpus (ordered mode pairs from ready and closed, simulated sessions through the teleoperation
+// pipeline) and its metrics. (see telegrasp/regress/regress.hpp and docs/regress.md).
 #include "telegrasp/regress/regress.hpp"
 
 #include <algorithm>
@@ -15,10 +15,10 @@
 #include "telegrasp/collision/collision_checker.hpp"
 #include "telegrasp/intent/intent_detector.hpp"
 #include "telegrasp/intent/intent_evaluation.hpp"
-#include "telegrasp/pipeline/teleop_pipeline.hpp"
-#include "telegrasp/operator/simulated_operator.hpp"
 #include "telegrasp/mapping/mapper.hpp"
 #include "telegrasp/model/loader.hpp"
+#include "telegrasp/operator/simulated_operator.hpp"
+#include "telegrasp/pipeline/teleop_pipeline.hpp"
 #include "telegrasp/planning/mode_roadmap.hpp"
 #include "telegrasp/planning/supervisor.hpp"
 #include "telegrasp/planning/transition_planner.hpp"
@@ -45,7 +45,8 @@ struct RegressRunner::Hand {
 };
 
 RegressRunner::RegressRunner(const RegressOptions& options) : options_(options) {
-  if (options_.dense_samples < 100) throw RegressInputError("dense_samples: expected at least 100, got " + std::to_string(options_.dense_samples));
+  if (options_.dense_samples < 100)
+    throw RegressInputError("dense_samples: expected at least 100, got " + std::to_string(options_.dense_samples));
   if (options_.session_seeds < 0 || options_.session_seeds > 1000)
     throw RegressInputError("--seeds: expected 0..1000, got " + std::to_string(options_.session_seeds));
   if (options_.session_gestures < 1 || options_.session_gestures > 100)
@@ -222,7 +223,8 @@ CaseResult RegressRunner::run_session(Hand& h, const RegressCase& c) {
   const int basic = pipeline.mapper().hand_mode(ControlMode::kBasic);
   const double t0 = samples.front().t;
   if (!pipeline.reset(pipeline.roadmap()->ready(basic), t0))
-    throw std::runtime_error("the supervisor refused to start at mode " + m.modes[static_cast<size_t>(basic)].name + "'s ready configuration");
+    throw std::runtime_error("the supervisor refused to start at mode " + m.modes[static_cast<size_t>(basic)].name +
+                             "'s ready configuration");
   std::vector<IntentEvent> detected;
   CollisionChecker& cc = *h.verify;
   Eigen::VectorXd prev = pipeline.command();
@@ -242,7 +244,8 @@ CaseResult RegressRunner::run_session(Hand& h, const RegressCase& c) {
     in.samples = std::span<const OperatorSample>(samples.data() + first, next - first);
     const PipelineStep& out = pipeline.step(in);
     for (int e = 0; e < out.num_intent_events; ++e)
-      if (out.intent_events[static_cast<size_t>(e)].kind == IntentEvent::Kind::kGraspStart) detected.push_back(out.intent_events[static_cast<size_t>(e)]);
+      if (out.intent_events[static_cast<size_t>(e)].kind == IntentEvent::Kind::kGraspStart)
+        detected.push_back(out.intent_events[static_cast<size_t>(e)]);
     ++ticks;
     planned += out.planned && !out.plan_failed;
     refused += out.plan_failed;
@@ -275,7 +278,8 @@ CaseResult RegressRunner::run_session(Hand& h, const RegressCase& c) {
   r.metrics["max_step_ratio"] = max_ratio;
   r.metrics["collisions"] = collisions;
   r.metrics["margin_violations"] = margin_violations;
-  r.detail = std::to_string(labels.size()) + " gestures, " + std::to_string(samples.size()) + " samples, " + std::to_string(ticks) + " ticks";
+  r.detail =
+      std::to_string(labels.size()) + " gestures, " + std::to_string(samples.size()) + " samples, " + std::to_string(ticks) + " ticks";
   return r;
 }
 

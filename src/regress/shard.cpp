@@ -12,7 +12,6 @@
 #include <set>
 #include <sstream>
 
-
 #include "regress_support.hpp"
 
 namespace telegrasp {
@@ -39,7 +38,8 @@ std::optional<ShardSpec> shard_from_env(const EnvLookup& getenv) {
     if (step < 1) throw RegressInputError("SLURM_ARRAY_TASK_STEP: expected at least 1, got " + std::to_string(step));
     const bool have_min = env_set(getenv, "SLURM_ARRAY_TASK_MIN");
     const long min = have_min ? env_integer(getenv, "SLURM_ARRAY_TASK_MIN") : 0;
-    if (id < min) throw RegressInputError("SLURM_ARRAY_TASK_ID " + std::to_string(id) + " is below SLURM_ARRAY_TASK_MIN " + std::to_string(min));
+    if (id < min)
+      throw RegressInputError("SLURM_ARRAY_TASK_ID " + std::to_string(id) + " is below SLURM_ARRAY_TASK_MIN " + std::to_string(min));
     if ((id - min) % step != 0)
       throw RegressInputError("SLURM_ARRAY_TASK_ID " + std::to_string(id) + " is not on the array's step " + std::to_string(step) +
                               " from SLURM_ARRAY_TASK_MIN " + std::to_string(min));

@@ -126,9 +126,9 @@ struct TeleopService::Impl {
   std::vector<GestureLabel> labels;
   std::unique_ptr<TeleopPipeline> pipeline;
   std::unique_ptr<AsyncTransitionPlanner> async;
-  std::unique_ptr<SimulatedTask> task;   // the simulated task (simulated operator + simulated gripper)
-  SimHandDriver* task_hand = nullptr;    // the simulated gripper the task places its objects in
-  HandDriverState hand_state;            // the tick's copy of the hand's state (sized at bring-up)
+  std::unique_ptr<SimulatedTask> task;  // the simulated task (simulated operator + simulated gripper)
+  SimHandDriver* task_hand = nullptr;   // the simulated gripper the task places its objects in
+  HandDriverState hand_state;           // the tick's copy of the hand's state (sized at bring-up)
   TickStats stats;
   std::string end_reason = "duration reached";
 
@@ -173,16 +173,20 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   po.stale_input_s = config.stale_input_s;
   po.halt_after_s = config.halt_after_s;
   po.tick_period_s = 1.0 / config.rate_hz;
-  po.feedback_period_s = 10.0 / config.rate_hz;  // every tenth tick (100 Hz at the default 1 kHz)
+  po.feedback_period_s = 10.0 / config.rate_hz;                // every tenth tick (100 Hz at the default 1 kHz)
   po.hand_stale_s = std::max(0.1, 5.0 / I.driver->rate_hz());  // five of the device's periods, at least 100 ms
   I.pipeline = std::make_unique<TeleopPipeline>(I.robot, I.acm, po);
   PlanOptions plan;
   plan.margin_m = config.margin_m;
   I.async = std::make_unique<AsyncTransitionPlanner>(
-      I.robot, I.acm, plan, RoadmapOptions{}, [this](std::uint64_t, int to, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, const PlanResult& r) {
+      I.robot, I.acm, plan, RoadmapOptions{},
+      [this](std::uint64_t, int to, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, const PlanResult& r) {
         Impl& J = *impl_;
         const int from_mode = J.stats.hand_mode_now.load();
-        auto name = [&](int k) { return k >= 0 && k < static_cast<int>(J.robot->modes.size()) ? J.robot->modes[static_cast<size_t>(k)].name : std::string(record_value::kNoMode); };
+        auto name = [&](int k) {
+          return k >= 0 && k < static_cast<int>(J.robot->modes.size()) ? J.robot->modes[static_cast<size_t>(k)].name
+                                                                       : std::string(record_value::kNoMode);
+        };
         PlanRecord p;
         p.t = J.stats.t_now.load();
         p.from_mode = name(from_mode);
@@ -216,7 +220,8 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   std::vector<std::string> names, grasps;
   HeaderRecord header;
   if (I.task)
-    for (const TaskObject& o : I.task->objects()) names.push_back(o.name), grasps.push_back(o.grasp), header.objects.push_back(session_object(o));
+    for (const TaskObject& o : I.task->objects())
+      names.push_back(o.name), grasps.push_back(o.grasp), header.objects.push_back(session_object(o));
   I.recorder = std::make_unique<SessionRecorder>(I.robot, I.acm, names, grasps);
   header.rate_hz = config.rate_hz;
   header.margin_m = config.margin_m;
@@ -414,10 +419,8 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
         *I.task_hand, t0,
         [&I](const HoldCheck& r) {
           const TaskObject& o = I.task->objects()[static_cast<size_t>(r.object)];
-          if (!r.error.empty())
-            I.recorder->push_side(EventRecord{I.stats.t_now.load(), "hold_check_error", r.error});
-          else
-            I.recorder->push_side(HoldCheckRecord{I.stats.t_now.load(), o.name, o.grasp, r.held, r.slip_m, r.rotation_rad, r.reason});
+          if (!r.error.empty()) I.recorder->push_side(EventRecord{I.stats.t_now.load(), "hold_check_error", r.error});
+          else I.recorder->push_side(HoldCheckRecord{I.stats.t_now.load(), o.name, o.grasp, r.held, r.slip_m, r.rotation_rad, r.reason});
         },
         [&I] { return I.stats.t_now.load(); });
 
@@ -453,8 +456,7 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
       p.state = to_string(static_cast<PipelineState>(I.stats.state_now.load()));
       try {
         progress(p);
-      } catch (...) {
-      }
+      } catch (...) {}
     }
   }
   tick.join();
@@ -481,18 +483,28 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
       {"operator", c.operator_device},
       {"duration_s", t_end},
       {"end", I.end_reason},
-      {"grasps", {{"scripted", score.scripted}, {"detected", S.grasps.load()}, {"matched", score.correct}, {"wrong_mode", score.wrong_mode()}}},
+      {"grasps",
+       {{"scripted", score.scripted}, {"detected", S.grasps.load()}, {"matched", score.correct}, {"wrong_mode", score.wrong_mode()}}},
       {"mode_switches", S.mode_switches.load()},
       {"transitions", {{"requested", S.plan_requests.load()}, {"planned", plans}, {"refused", S.plans_refused.load()}}},
       {"holds", {{"validated", I.task ? I.task->holds_checked() : 0}, {"held", I.task ? I.task->holds_held() : 0}}},
       {"min_clearance_m", -1.0},
-      {"tick", {{"rate_hz", c.rate_hz}, {"ticks", S.work.count()}, {"work_p50_us", S.work.quantile(0.5)}, {"work_p99_us", S.work.quantile(0.99)},
-                {"work_max_us", S.work.max()}, {"overruns", S.overruns.load()}, {"wake_late_p50_us", S.lateness.quantile(0.5)},
-                {"wake_late_p99_us", S.lateness.quantile(0.99)}, {"wake_late_max_us", S.lateness.max()},
-                {"parts_p99_us", {{"input_intent_mapping", S.work_input.quantile(0.99)}, {"supervisor", S.work_supervisor.quantile(0.99)},
-                                  {"feedback", S.work_feedback.quantile(0.99)}}},
-                {"parts_max_us", {{"input_intent_mapping", S.work_input.max()}, {"supervisor", S.work_supervisor.max()},
-                                  {"feedback", S.work_feedback.max()}}}}},
+      {"tick",
+       {{"rate_hz", c.rate_hz},
+        {"ticks", S.work.count()},
+        {"work_p50_us", S.work.quantile(0.5)},
+        {"work_p99_us", S.work.quantile(0.99)},
+        {"work_max_us", S.work.max()},
+        {"overruns", S.overruns.load()},
+        {"wake_late_p50_us", S.lateness.quantile(0.5)},
+        {"wake_late_p99_us", S.lateness.quantile(0.99)},
+        {"wake_late_max_us", S.lateness.max()},
+        {"parts_p99_us",
+         {{"input_intent_mapping", S.work_input.quantile(0.99)},
+          {"supervisor", S.work_supervisor.quantile(0.99)},
+          {"feedback", S.work_feedback.quantile(0.99)}}},
+        {"parts_max_us",
+         {{"input_intent_mapping", S.work_input.max()}, {"supervisor", S.work_supervisor.max()}, {"feedback", S.work_feedback.max()}}}}},
       {"safety", {{"stale_input_events", S.stale_events.load()}, {"halts", S.halts.load()}, {"estop", S.estopped.load()}}},
       {"driver_faults", driver_faults},
       {"driver_fault_events", S.driver_faults_seen.load()},

@@ -31,9 +31,11 @@ void ServiceConfig::validate() const {
   check(gestures >= 1 && gestures <= 1000, *this, "operator.gestures", "1 .. 1000");
   check(udp_port >= 1 && udp_port <= 65535, *this, "operator.udp.port", "1 .. 65535");
   check(udp_peer_port >= 0 && udp_peer_port <= 65535, *this, "operator.udp.peer_port", "0 .. 65535");
-  check(operator_device != "udp" || !udp_key_file.empty(), *this, "operator.udp.key_file", "the pre-shared key file when operator.device is udp");
+  check(operator_device != "udp" || !udp_key_file.empty(), *this, "operator.udp.key_file",
+        "the pre-shared key file when operator.device is udp");
   check(std::isfinite(rate_hz) && rate_hz >= 100.0 && rate_hz <= 4000.0, *this, "rate_hz", "100 .. 4000 Hz");
-  check(std::isfinite(duration_s) && duration_s >= 0.0 && duration_s <= 86400.0, *this, "duration_s", "0 .. 86400 s (0: until the stream ends)");
+  check(std::isfinite(duration_s) && duration_s >= 0.0 && duration_s <= 86400.0, *this, "duration_s",
+        "0 .. 86400 s (0: until the stream ends)");
   check(std::isfinite(margin_m) && margin_m >= 0.0 && margin_m <= 0.02, *this, "margin_m", "0 .. 0.02 m");
   check(std::isfinite(stale_input_s) && stale_input_s >= 0.005 && stale_input_s <= 5.0, *this, "stale_input_s", "0.005 .. 5 s");
   check(std::isfinite(halt_after_s) && halt_after_s >= 0.0 && halt_after_s <= 60.0, *this, "halt_after_s", "0 .. 60 s");
@@ -63,8 +65,9 @@ ServiceConfig load_service_config(const std::filesystem::path& path) {
       throw ConfigError(line_of(n) + ": " + field + ": wrong type");
     }
   };
-  const std::set<std::string> top = {"hand", "gripper", "operator", "rate_hz", "duration_s", "margin_m", "stale_input_s", "halt_after_s",
-                                     "mapper", "ik_iterations", "feedback", "hold_validation", "task_objects", "sim", "realtime_priority"};
+  const std::set<std::string> top = {"hand",     "gripper",         "operator",     "rate_hz", "duration_s",
+                                     "margin_m", "stale_input_s",   "halt_after_s", "mapper",  "ik_iterations",
+                                     "feedback", "hold_validation", "task_objects", "sim",     "realtime_priority"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (!top.count(key)) throw ConfigError(line_of(kv.first) + ": unknown field '" + key + "'");
@@ -85,14 +88,16 @@ ServiceConfig load_service_config(const std::filesystem::path& path) {
   if (const YAML::Node sim = root["sim"]) {
     if (!sim.IsMap()) throw ConfigError(line_of(sim) + ": sim: expected a mapping");
     for (const auto& kv : sim)
-      if (kv.first.as<std::string>() != "real_time_factor") throw ConfigError(line_of(kv.first) + ": unknown field 'sim." + kv.first.as<std::string>() + "'");
+      if (kv.first.as<std::string>() != "real_time_factor")
+        throw ConfigError(line_of(kv.first) + ": unknown field 'sim." + kv.first.as<std::string>() + "'");
     if (sim["real_time_factor"]) get(sim["real_time_factor"], "sim.real_time_factor", c.sim_real_time_factor);
   }
   if (const YAML::Node op = root["operator"]) {
     if (!op.IsMap()) throw ConfigError(line_of(op) + ": operator: expected a mapping");
     const std::set<std::string> keys = {"device", "csv", "seed", "gestures", "udp"};
     for (const auto& kv : op)
-      if (!keys.count(kv.first.as<std::string>())) throw ConfigError(line_of(kv.first) + ": unknown field 'operator." + kv.first.as<std::string>() + "'");
+      if (!keys.count(kv.first.as<std::string>()))
+        throw ConfigError(line_of(kv.first) + ": unknown field 'operator." + kv.first.as<std::string>() + "'");
     if (op["device"]) get(op["device"], "operator.device", c.operator_device);
     if (op["csv"]) get(op["csv"], "operator.csv", c.operator_csv);
     if (op["seed"]) get(op["seed"], "operator.seed", c.operator_seed);
@@ -101,7 +106,8 @@ ServiceConfig load_service_config(const std::filesystem::path& path) {
       if (!u.IsMap()) throw ConfigError(line_of(u) + ": operator.udp: expected a mapping");
       const std::set<std::string> ukeys = {"bind", "port", "peer", "peer_port", "key_file", "allow_remote"};
       for (const auto& kv : u)
-        if (!ukeys.count(kv.first.as<std::string>())) throw ConfigError(line_of(kv.first) + ": unknown field 'operator.udp." + kv.first.as<std::string>() + "'");
+        if (!ukeys.count(kv.first.as<std::string>()))
+          throw ConfigError(line_of(kv.first) + ": unknown field 'operator.udp." + kv.first.as<std::string>() + "'");
       if (u["bind"]) get(u["bind"], "operator.udp.bind", c.udp_bind);
       if (u["port"]) get(u["port"], "operator.udp.port", c.udp_port);
       if (u["peer"]) get(u["peer"], "operator.udp.peer", c.udp_peer);

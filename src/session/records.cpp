@@ -158,7 +158,8 @@ class Fields {
     if (!j.is_object()) throw SessionRecordError(kind, "expected a JSON object");
     const std::string* k = record_kind_of(j);
     if (k == nullptr || *k != kind)
-      throw SessionRecordError(kind, std::string("expected a \"") + kind + "\" record, got " + (k ? "\"" + *k + "\"" : std::string("no kind")));
+      throw SessionRecordError(kind,
+                               std::string("expected a \"") + kind + "\" record, got " + (k ? "\"" + *k + "\"" : std::string("no kind")));
   }
   std::string path(const char* field) const { return field_path(kind_, field); }
   const json* find(const char* field) const {
@@ -258,7 +259,7 @@ void to_json(json& j, const SessionObject& r) {
 void to_json(json& j, const HeaderRecord& r) {
   json objects = json::array();
   for (const SessionObject& o : r.objects) objects.push_back(o);
-  j = {{f::kKind, record_kind::kHeader}, {f::kFormat, r.format},  {f::kRateHz, r.rate_hz},          {f::kMarginM, r.margin_m},
+  j = {{f::kKind, record_kind::kHeader},  {f::kFormat, r.format}, {f::kRateHz, r.rate_hz},        {f::kMarginM, r.margin_m},
        {f::kOperator, r.operator_device}, {f::kObjects, objects}, {f::kStartedUtc, r.started_utc}};
   if (r.hand) j[f::kHand] = *r.hand;
   if (r.actuation) j[f::kActuation] = *r.actuation;
@@ -289,8 +290,8 @@ void from_json(const json& j, HeaderRecord& r) {
 // ---- tick, sample, intent ----
 
 void to_json(json& j, const TickRecord& r) {
-  j = {{f::kKind, record_kind::kTick}, {f::kTime, r.t},         {f::kActuators, r.a},        {f::kTarget, r.target},
-       {f::kMeasured, r.measured},     {f::kMode, r.mode},      {f::kState, r.state},        {f::kClearanceM, r.clearance_m},
+  j = {{f::kKind, record_kind::kTick}, {f::kTime, r.t},           {f::kActuators, r.a},        {f::kTarget, r.target},
+       {f::kMeasured, r.measured},     {f::kMode, r.mode},        {f::kState, r.state},        {f::kClearanceM, r.clearance_m},
        {f::kGrasping, r.grasping},     {f::kAreaHat, r.area_hat}, {f::kAreaRate, r.area_rate}, {f::kDHat, r.d_hat},
        {f::kWorkUs, r.work_us}};
 }
@@ -329,7 +330,9 @@ void from_json(const json& j, SampleRecord& r) {
   r.tips.clear();
   for (std::size_t k = 0; k < tips.size(); ++k) {
     if (tips[k].is_null()) r.tips.emplace_back(std::nullopt);
-    else r.tips.emplace_back(fixed<3>(tips[k], [&] { return indexed(in.path(f::kTips), k); }, true));
+    else
+      r.tips.emplace_back(fixed<3>(
+          tips[k], [&] { return indexed(in.path(f::kTips), k); }, true));
   }
   r.glove = in.nullables(f::kGlove);
 }
@@ -348,9 +351,17 @@ void from_json(const json& j, IntentRecord& r) {
 // ---- plan, feedback ----
 
 void to_json(json& j, const PlanRecord& r) {
-  j = {{f::kKind, record_kind::kPlan}, {f::kTime, r.t},         {f::kFromMode, r.from_mode},   {f::kToMode, r.to_mode},
-       {f::kFrom, r.from},             {f::kGoal, r.goal},      {f::kStatus, r.status},        {f::kReason, r.reason},
-       {f::kWaypoints, r.waypoints},   {f::kTimesS, r.times_s}, {f::kMinClearanceM, r.min_clearance_m},
+  j = {{f::kKind, record_kind::kPlan},
+       {f::kTime, r.t},
+       {f::kFromMode, r.from_mode},
+       {f::kToMode, r.to_mode},
+       {f::kFrom, r.from},
+       {f::kGoal, r.goal},
+       {f::kStatus, r.status},
+       {f::kReason, r.reason},
+       {f::kWaypoints, r.waypoints},
+       {f::kTimesS, r.times_s},
+       {f::kMinClearanceM, r.min_clearance_m},
        {f::kPlanningS, r.planning_s}};
 }
 
@@ -361,7 +372,8 @@ void from_json(const json& j, PlanRecord& r) {
   r.to_mode = in.text(f::kToMode);
   r.status = in.text(f::kStatus);
   if (r.status != record_value::kPlanSolved && r.status != record_value::kPlanRefused)
-    throw SessionRecordError(in.path(f::kStatus), std::string("expected \"") + record_value::kPlanSolved + "\" or \"" + record_value::kPlanRefused + "\"");
+    throw SessionRecordError(in.path(f::kStatus),
+                             std::string("expected \"") + record_value::kPlanSolved + "\" or \"" + record_value::kPlanRefused + "\"");
   r.reason = in.text(f::kReason);
   r.from = in.find(f::kFrom) ? in.nullables(f::kFrom) : std::vector<double>{};
   r.goal = in.find(f::kGoal) ? in.nullables(f::kGoal) : std::vector<double>{};
@@ -371,8 +383,7 @@ void from_json(const json& j, PlanRecord& r) {
   if (need || in.find(f::kWaypoints)) {
     const json& wp = in.need(f::kWaypoints);
     if (!wp.is_array()) throw SessionRecordError(in.path(f::kWaypoints), "expected an array of actuator vectors");
-    for (std::size_t k = 0; k < wp.size(); ++k)
-      r.waypoints.push_back(nullables(wp[k], [&] { return indexed(in.path(f::kWaypoints), k); }));
+    for (std::size_t k = 0; k < wp.size(); ++k) r.waypoints.push_back(nullables(wp[k], [&] { return indexed(in.path(f::kWaypoints), k); }));
   }
   r.times_s = need || in.find(f::kTimesS) ? in.nullables(f::kTimesS) : std::vector<double>{};
   r.min_clearance_m = need || in.find(f::kMinClearanceM) ? in.nullable(f::kMinClearanceM) : kNaN;
@@ -390,7 +401,8 @@ void from_json(const json& j, FeedbackRecord& r) {
   if (!forces.is_array()) throw SessionRecordError(in.path(f::kForces), "expected an array of [fx, fy, fz]");
   r.forces.clear();
   for (std::size_t k = 0; k < forces.size(); ++k)
-    r.forces.push_back(fixed<3>(forces[k], [&] { return indexed(in.path(f::kForces), k); }, true));
+    r.forces.push_back(fixed<3>(
+        forces[k], [&] { return indexed(in.path(f::kForces), k); }, true));
   const json& vib = in.need(f::kVibration);
   if (!vib.is_array()) throw SessionRecordError(in.path(f::kVibration), "expected an array of integers");
   r.vibration.clear();
@@ -403,8 +415,8 @@ void from_json(const json& j, FeedbackRecord& r) {
 // ---- hold, hold_check, event, summary ----
 
 void to_json(json& j, const HoldRecord& r) {
-  j = {{f::kKind, record_kind::kHold}, {f::kTime, r.t},          {f::kObject, r.object},
-       {f::kGrasp, r.grasp},           {f::kActive, r.active},   {f::kActuators, r.a}};
+  j = {{f::kKind, record_kind::kHold}, {f::kTime, r.t},        {f::kObject, r.object},
+       {f::kGrasp, r.grasp},           {f::kActive, r.active}, {f::kActuators, r.a}};
 }
 
 void from_json(const json& j, HoldRecord& r) {
@@ -417,8 +429,14 @@ void from_json(const json& j, HoldRecord& r) {
 }
 
 void to_json(json& j, const HoldCheckRecord& r) {
-  j = {{f::kKind, record_kind::kHoldCheck}, {f::kTime, r.t},   {f::kObject, r.object},           {f::kGrasp, r.grasp},
-       {f::kHeld, r.held},                  {f::kSlipM, r.slip_m}, {f::kRotationRad, r.rotation_rad}, {f::kReason, r.reason}};
+  j = {{f::kKind, record_kind::kHoldCheck},
+       {f::kTime, r.t},
+       {f::kObject, r.object},
+       {f::kGrasp, r.grasp},
+       {f::kHeld, r.held},
+       {f::kSlipM, r.slip_m},
+       {f::kRotationRad, r.rotation_rad},
+       {f::kReason, r.reason}};
 }
 
 void from_json(const json& j, HoldCheckRecord& r) {

@@ -100,8 +100,7 @@ void SessionLogWriter::append(const nlohmann::json& record) {
   buffer_ += format_session_line(record);
   ++records_;
   const auto now = std::chrono::steady_clock::now();
-  if (buffer_.size() >= policy_.max_buffered_bytes ||
-      std::chrono::duration<double>(now - last_flush_).count() >= policy_.max_interval_s)
+  if (buffer_.size() >= policy_.max_buffered_bytes || std::chrono::duration<double>(now - last_flush_).count() >= policy_.max_interval_s)
     flush();
 }
 

@@ -1,8 +1,8 @@
 // Bullet's pair distances over a hand's collision primitives (contract in bullet_distance.hpp).
 #include "telegrasp/sim/bullet_distance.hpp"
 
-#include <btBulletCollisionCommon.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpa2.h>
+#include <btBulletCollisionCommon.h>
 
 #include <algorithm>
 #include <cmath>
@@ -24,9 +24,9 @@ constexpr double kScale = 1000.0;
 btTransform to_bt(const Pose& X) {
   const Eigen::Matrix3d& R = X.R;
   auto f = [](double v) { return static_cast<btScalar>(v); };
-  return btTransform(btMatrix3x3(f(R(0, 0)), f(R(0, 1)), f(R(0, 2)), f(R(1, 0)), f(R(1, 1)), f(R(1, 2)), f(R(2, 0)),
-                                 f(R(2, 1)), f(R(2, 2))),
-                     btVector3(f(kScale * X.p.x()), f(kScale * X.p.y()), f(kScale * X.p.z())));
+  return btTransform(
+      btMatrix3x3(f(R(0, 0)), f(R(0, 1)), f(R(0, 2)), f(R(1, 0)), f(R(1, 1)), f(R(1, 2)), f(R(2, 0)), f(R(2, 1)), f(R(2, 2))),
+      btVector3(f(kScale * X.p.x()), f(kScale * X.p.y()), f(kScale * X.p.z())));
 }
 
 }  // namespace
@@ -37,8 +37,8 @@ struct BulletPairDistance::Impl {
     int link = -1;
     std::unique_ptr<btCollisionShape> shape;
     btTransform X_BS = btTransform::getIdentity();  // at the current configuration (Bullet units)
-    Eigen::Vector3d centre_S;      // bounding sphere (Bullet's), in the shape frame (m)
-    double radius = 0.0;           // m
+    Eigen::Vector3d centre_S;                       // bounding sphere (Bullet's), in the shape frame (m)
+    double radius = 0.0;                            // m
     Eigen::Vector3d centre_B = Eigen::Vector3d::Zero();
   };
   struct Pair {
@@ -84,7 +84,8 @@ BulletPairDistance::BulletPairDistance(const HandModel& model, const AllowedColl
     if (s.link < 0 || s.link >= nl) throw ModelError("collision shape " + std::to_string(k) + ": link index out of range");
     Impl::Shape sh;
     sh.link = s.link;
-    sh.shape = make_bt_shape(s, "collision shape " + std::to_string(k) + " on link " + model.links[static_cast<size_t>(s.link)].name, kScale);
+    sh.shape =
+        make_bt_shape(s, "collision shape " + std::to_string(k) + " on link " + model.links[static_cast<size_t>(s.link)].name, kScale);
     btVector3 c;
     btScalar r;
     sh.shape->getBoundingSphere(c, r);

@@ -4,7 +4,9 @@
 namespace telegrasp {
 
 namespace {
-btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z())); }
+btVector3 to_bt(const Eigen::Vector3d& v) {
+  return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()), static_cast<btScalar>(v.z()));
+}
 }  // namespace
 
 std::unique_ptr<btCollisionShape> make_bt_shape(const CollisionShape& s, const std::string& where, double scale) {
@@ -27,8 +29,7 @@ std::unique_ptr<btCollisionShape> make_bt_shape(const CollisionShape& s, const s
       break;
     }
   }
-  if (s.kind != CollisionShape::Kind::kSphere && s.kind != CollisionShape::Kind::kCapsule)
-    out->setMargin(f(kBulletShapeMargin));
+  if (s.kind != CollisionShape::Kind::kSphere && s.kind != CollisionShape::Kind::kCapsule) out->setMargin(f(kBulletShapeMargin));
   return out;
 }
 

@@ -149,8 +149,9 @@ GraspPlan plan_grasp(const HandModel& m, const SimObject& object, const GraspPla
     if (!def) throw ModelError("grasp plan options: unknown grasp '" + g + "'");
   }
   // Only the grasps whose mode the hand has.
-  grasps.erase(std::remove_if(grasps.begin(), grasps.end(), [&](const std::string& g) { return m.find_mode(to_string(find_grasp(g)->mode)) < 0; }),
-               grasps.end());
+  grasps.erase(
+      std::remove_if(grasps.begin(), grasps.end(), [&](const std::string& g) { return m.find_mode(to_string(find_grasp(g)->mode)) < 0; }),
+      grasps.end());
   if (grasps.empty()) {
     plan.reason = "no taxonomy grasp of this hand fits a " + std::string(to_string(plan.shape.shape_class));
     return plan;
@@ -251,7 +252,8 @@ GraspPlan plan_grasp(const HandModel& m, const SimObject& object, const GraspPla
     if (cand.epsilon < kClosureEpsilon) cand.epsilon = 0.0;  // qhull round-off on a flat wrench set is no closure
     plan.ranked.push_back(std::move(cand));
   }
-  std::stable_sort(plan.ranked.begin(), plan.ranked.end(), [](const GraspCandidate& x, const GraspCandidate& y) { return x.epsilon > y.epsilon; });
+  std::stable_sort(plan.ranked.begin(), plan.ranked.end(),
+                   [](const GraspCandidate& x, const GraspCandidate& y) { return x.epsilon > y.epsilon; });
   const auto t1 = clock::now();
   plan.scoring_wall_s = std::chrono::duration<double>(t1 - t0).count();
 

@@ -63,8 +63,7 @@ Eigen::MatrixXd contact_wrenches(const std::vector<GraspContact>& contacts, cons
   return W;
 }
 
-double ferrari_canny_epsilon(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& c, double rho, double mu,
-                             int cone_edges) {
+double ferrari_canny_epsilon(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& c, double rho, double mu, int cone_edges) {
   if (contacts.size() < 2) return 0.0;
   return hull_origin_margin(contact_wrenches(contacts, c, rho, mu, cone_edges));
 }

@@ -17,9 +17,9 @@ namespace {
 
 struct Spec {
   const char* name;
-  const char* file;     // under objects_dir, or nullptr
-  const char* ycb;      // description of the model
-  double mass_kg;       // literature mass (MANIFEST), or the primitive's
+  const char* file;  // under objects_dir, or nullptr
+  const char* ycb;   // description of the model
+  double mass_kg;    // literature mass (MANIFEST), or the primitive's
   const char* power;
   const char* precision;
 };
@@ -29,8 +29,8 @@ const Spec kSpecs[] = {
     {"disk", nullptr, nullptr, 0.08, "power_disk", "precision_disk"},
     {"ball", "eleramp_pybullet-object-models/pybullet_object_models/ycb_objects/YcbTennisBall/model.urdf", "YCB 056 tennis ball", 0.058,
      "power_sphere", "precision_sphere"},
-    {"large-diameter cylinder", "eleramp_pybullet-object-models/pybullet_object_models/ycb_objects/YcbChipsCan/model.urdf", "YCB 001 chips can",
-     0.205, "large_diameter", "prismatic_2_finger"},
+    {"large-diameter cylinder", "eleramp_pybullet-object-models/pybullet_object_models/ycb_objects/YcbChipsCan/model.urdf",
+     "YCB 001 chips can", 0.205, "large_diameter", "prismatic_2_finger"},
     {"tray", nullptr, nullptr, 0.2, "medium_wrap", "parallel_extension"},
     {"small-diameter cylinder", "ChenEating716_pybullet-URDF-models/urdf_models/models/large_marker/model.urdf", "YCB 040 large marker",
      0.0158, "small_diameter", "prismatic_2_finger"},
@@ -42,10 +42,10 @@ const Spec kSpecs[] = {
      "medium_wrap", "palmar_pinch"},
     {"test tube", "ColinKohler_BulletArm/bulletarm/pybullet/urdf/object/test_tube/test_tube1.urdf", "BulletArm test tube", 0.03,
      "small_diameter", "tip_pinch"},
-    {"large tank", "eleramp_pybullet-object-models/pybullet_object_models/ycb_objects/YcbMustardBottle/model.urdf", "YCB 006 mustard bottle",
-     0.603, "large_diameter", "prismatic_2_finger"},
-    {"small tank", "eleramp_pybullet-object-models/pybullet_object_models/ycb_objects/YcbTomatoSoupCan/model.urdf", "YCB 005 tomato soup can",
-     0.349, "medium_wrap", "prismatic_2_finger"},
+    {"large tank", "eleramp_pybullet-object-models/pybullet_object_models/ycb_objects/YcbMustardBottle/model.urdf",
+     "YCB 006 mustard bottle", 0.603, "large_diameter", "prismatic_2_finger"},
+    {"small tank", "eleramp_pybullet-object-models/pybullet_object_models/ycb_objects/YcbTomatoSoupCan/model.urdf",
+     "YCB 005 tomato soup can", 0.349, "medium_wrap", "prismatic_2_finger"},
 };
 
 // Primitive stand-ins (sizes of the YCB objects they replace; disk and tray always).
@@ -114,26 +114,26 @@ GraspingReport run_grasping_test(const std::vector<const HandModel*>& hands, con
   std::string first_error;
   auto worker = [&] {
     for (size_t k; (k = next++) < jobs.size();) try {
-      const Job& j = jobs[k];
-      const TestObject& t = objects[j.object];
-      const HandModel& m = *hands[j.hand];
-      GraspingResult& r = rep.results[k];
-      r.object = t.name, r.hand = m.name, r.power = j.power;
-      r.grasp = j.power ? t.power_grasp : t.precision_grasp;
-      GraspPlanOptions po;
-      po.grasps = {r.grasp};
-      po.validate = 3;
-      const GraspPlan plan = plan_grasp(m, t.object, po);
-      r.planned = plan.found;
-      r.epsilon = plan.best.epsilon;
-      if (plan.found) r.hold = evaluate_hold(m, plan.best.hold);
-      else r.hold.reason = plan.reason;
-    } catch (const std::exception& e) {
-      // A bad hand or object: recorded, and the run fails once every worker is done.
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (first_error.empty()) first_error = e.what();
-      rep.results[k].hold.reason = e.what();
-    }
+        const Job& j = jobs[k];
+        const TestObject& t = objects[j.object];
+        const HandModel& m = *hands[j.hand];
+        GraspingResult& r = rep.results[k];
+        r.object = t.name, r.hand = m.name, r.power = j.power;
+        r.grasp = j.power ? t.power_grasp : t.precision_grasp;
+        GraspPlanOptions po;
+        po.grasps = {r.grasp};
+        po.validate = 3;
+        const GraspPlan plan = plan_grasp(m, t.object, po);
+        r.planned = plan.found;
+        r.epsilon = plan.best.epsilon;
+        if (plan.found) r.hold = evaluate_hold(m, plan.best.hold);
+        else r.hold.reason = plan.reason;
+      } catch (const std::exception& e) {
+        // A bad hand or object: recorded, and the run fails once every worker is done.
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (first_error.empty()) first_error = e.what();
+        rep.results[k].hold.reason = e.what();
+      }
   };
   std::vector<std::thread> pool;
   for (int i = 0; i < std::max(1, threads); ++i) pool.emplace_back(worker);
@@ -164,7 +164,8 @@ std::string GraspingReport::markdown() const {
      << " N cap did not move it). Grasp placed by the planner restricted to the grasp (100 candidates, Ferrari–Canny epsilon, best 3 "
         "validated). Friction "
      << fmt(SimOptions{}.friction, 1) << ", fingertip forces from the actuation files";
-  for (size_t h = 0; h < hands.size(); ++h) md << (h ? ", " : " (") << hands[h] << " " << fmt(tip_force_n.size() > h ? tip_force_n[h] : 0.0, 0) << " N";
+  for (size_t h = 0; h < hands.size(); ++h)
+    md << (h ? ", " : " (") << hands[h] << " " << fmt(tip_force_n.size() > h ? tip_force_n[h] : 0.0, 0) << " N";
   md << (hands.empty() ? "" : ")") << ".\n\n";
   md << "| object | model | mass kg |";
   for (const std::string& h : hands) md << " " << h << " power | " << h << " precision |";
@@ -176,7 +177,8 @@ std::string GraspingReport::markdown() const {
     for (const std::string& h : hands) md << " " << cell(find(t.name, h, true)) << " | " << cell(find(t.name, h, false)) << " |";
     md << "\n";
   }
-  md << "\n## Summary\n\n| hand | power grasps held | precision grasps held | median payload of held power grasps kg |\n|---|---|---|---|\n";
+  md << "\n## Summary\n\n| hand | power grasps held | precision grasps held | median payload of held power grasps kg "
+        "|\n|---|---|---|---|\n";
   struct Sum {
     int power = 0, precision = 0;
     double median = 0.0;
@@ -206,8 +208,8 @@ std::string GraspingReport::markdown() const {
     const Sum& S = sums[static_cast<size_t>(si - hands.begin())];
     md << "\n## The seed's conclusions against the simulation\n\n";
     const bool similar = std::abs(R.power - S.power) <= 2;
-    md << "- \"Both grippers had similar performance results in the power grasps test\": " << (similar ? "agrees" : "DISAGREES") << " — Robotiq "
-       << R.power << ", SVH " << S.power << " power grasps held (similar: within 2).\n";
+    md << "- \"Both grippers had similar performance results in the power grasps test\": " << (similar ? "agrees" : "DISAGREES")
+       << " — Robotiq " << R.power << ", SVH " << S.power << " power grasps held (similar: within 2).\n";
     // Payload on the objects both hands hold in power.
     std::vector<double> ratio;
     for (const TestObject& t : objects) {
@@ -217,7 +219,8 @@ std::string GraspingReport::markdown() const {
         ratio.push_back(a->hold.max_payload_kg / b->hold.max_payload_kg);
     }
     if (ratio.empty()) {
-      md << "- \"The Robotiq Gripper had higher payload capabilities\": cannot be checked — no object is held in a power grasp by both hands.\n";
+      md << "- \"The Robotiq Gripper had higher payload capabilities\": cannot be checked — no object is held in a power grasp by both "
+            "hands.\n";
     } else {
       std::sort(ratio.begin(), ratio.end());
       const double med = ratio[ratio.size() / 2];

@@ -4,12 +4,12 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <memory>
 
-#include "telegrasp/model/grasp_taxonomy.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/model/grasp_taxonomy.hpp"
 
 namespace telegrasp {
 
@@ -34,9 +34,7 @@ double shape_support(const CollisionShape& s, const Pose& X_HS, const Eigen::Vec
   return c;
 }
 
-double angle_between(const Eigen::Matrix3d& R0, const Eigen::Matrix3d& R1) {
-  return Eigen::AngleAxisd(R0.transpose() * R1).angle();
-}
+double angle_between(const Eigen::Matrix3d& R0, const Eigen::Matrix3d& R1) { return Eigen::AngleAxisd(R0.transpose() * R1).angle(); }
 
 bool finite_vector(const Eigen::VectorXd& v) { return v.allFinite(); }
 
@@ -132,7 +130,8 @@ HoldCase make_hold_case(const HandModel& m, const std::string& grasp, const SimO
       throw ModelError(m.name + ": unknown grasp '" + grasp + "' (expected one of: " + known + ")");
     }
     const int mi = m.find_mode(to_string(def->mode));
-    if (mi < 0) throw ModelError(m.name + ": grasp '" + grasp + "' needs mode '" + to_string(def->mode) + "', which this hand does not have");
+    if (mi < 0)
+      throw ModelError(m.name + ": grasp '" + grasp + "' needs mode '" + to_string(def->mode) + "', which this hand does not have");
     const Mode& mode = m.modes[static_cast<size_t>(mi)];
     from_mode.grasp = grasp;
     from_mode.open = mode.ready;
@@ -223,7 +222,8 @@ HoldCase make_hold_case(const HandModel& m, const std::string& grasp, const SimO
     }
   }
   if (!(best < 1e9))
-    throw ModelError(m.name + ": grasp '" + grasp + "': no placement of object '" + object.name + "' within 20 cm of the palm clears the open hand");
+    throw ModelError(m.name + ": grasp '" + grasp + "': no placement of object '" + object.name +
+                     "' within 20 cm of the palm clears the open hand");
   return c;
 }
 
@@ -235,14 +235,17 @@ HoldReport evaluate_hold(const HandModel& m, const HoldCase& c, const HoldOption
   if (!finite_vector(c.a_open) || !finite_vector(c.a_close) || !c.X_HO.p.allFinite() || !c.X_HO.R.allFinite() || !c.approach_H.allFinite())
     throw ModelError("hold '" + c.grasp + "': non-finite configuration or pose");
   if (c.object.pieces.empty()) throw ModelError("hold '" + c.grasp + "': the object has no collision pieces");
-  if (!(c.object.mass_kg >= 1e-4 && c.object.mass_kg <= 1e4)) throw ModelError("hold '" + c.grasp + "': the object needs a mass in 1e-4 .. 1e4 kg");
+  if (!(c.object.mass_kg >= 1e-4 && c.object.mass_kg <= 1e4))
+    throw ModelError("hold '" + c.grasp + "': the object needs a mass in 1e-4 .. 1e4 kg");
   if (!(o.phase_s > 0 && o.phase_s <= 60) || !(o.turn_s >= 0 && o.turn_s <= 10) || !(o.settle_max_s >= 0 && o.settle_max_s <= 10) ||
-      !(o.load_doubling_s > 0 && o.load_doubling_s <= 60) || !(o.load_max_n > 0 && o.load_max_n <= 1e5) || !(o.g_mps2 > 0 && o.g_mps2 <= 100) ||
-      !(o.slip_limit_m > 0 && o.slip_limit_m <= 1) || !(o.rotation_limit_rad > 0 && o.rotation_limit_rad <= M_PI) ||
-      !(o.shake_accel_mps2 >= 0 && o.shake_accel_mps2 <= 1000) || !(o.shake_hz > 0 && o.shake_hz <= 100))
-    throw ModelError("hold options: expected phase_s in (0, 60], turn_s and settle_max_s in [0, 10], load_doubling_s in (0, 60], "
-                     "load_max_n in (0, 1e5], g_mps2 in (0, 100], slip_limit_m in (0, 1], rotation_limit_rad in (0, pi], "
-                     "shake_accel_mps2 in [0, 1000], shake_hz in (0, 100]");
+      !(o.load_doubling_s > 0 && o.load_doubling_s <= 60) || !(o.load_max_n > 0 && o.load_max_n <= 1e5) ||
+      !(o.g_mps2 > 0 && o.g_mps2 <= 100) || !(o.slip_limit_m > 0 && o.slip_limit_m <= 1) ||
+      !(o.rotation_limit_rad > 0 && o.rotation_limit_rad <= M_PI) || !(o.shake_accel_mps2 >= 0 && o.shake_accel_mps2 <= 1000) ||
+      !(o.shake_hz > 0 && o.shake_hz <= 100))
+    throw ModelError(
+        "hold options: expected phase_s in (0, 60], turn_s and settle_max_s in [0, 10], load_doubling_s in (0, 60], "
+        "load_max_n in (0, 1e5], g_mps2 in (0, 100], slip_limit_m in (0, 1], rotation_limit_rad in (0, pi], "
+        "shake_accel_mps2 in [0, 1000], shake_hz in (0, 100]");
   if (!(o.sim.X_WB.p.isZero(0.0) && o.sim.X_WB.R.isIdentity(1e-12)))
     throw ModelError("hold options: sim.X_WB must be the identity (the hold works in the hand's base frame)");
   if (!(c.approach_H.norm() > 1e-9)) throw ModelError("hold '" + c.grasp + "': approach_H is zero");
@@ -341,8 +344,8 @@ HoldReport evaluate_hold(const HandModel& m, const HoldCase& c, const HoldOption
   const double g = o.g_mps2;
   const double mass = c.object.mass_kg;
   bool lost = false;
-  auto run_phase = [&](SimWorld& sim, int obj, const std::string& name, const Eigen::Vector3d& g_from,
-                       const Eigen::Vector3d& g_to, auto&& extra_force) {
+  auto run_phase = [&](SimWorld& sim, int obj, const std::string& name, const Eigen::Vector3d& g_from, const Eigen::Vector3d& g_to,
+                       auto&& extra_force) {
     HoldPhase ph;
     ph.name = name;
     const double t_start = sim.time_s();
@@ -387,7 +390,7 @@ HoldReport evaluate_hold(const HandModel& m, const HoldCase& c, const HoldOption
     Eigen::Vector3d g_prev = Eigen::Vector3d::Zero();
     if (o.gravity_test) {
       const char* names[6] = {"gravity +x", "gravity +y", "gravity +z", "gravity -x", "gravity -y", "gravity -z"};
-      const Eigen::Vector3d dirs[6] = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),
+      const Eigen::Vector3d dirs[6] = {Eigen::Vector3d::UnitX(),  Eigen::Vector3d::UnitY(),  Eigen::Vector3d::UnitZ(),
                                        -Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitZ()};
       for (int k = 0; k < 6 && !lost; ++k) {
         run_phase(sim, obj, names[k], g_prev, g * dirs[k], no_force);
@@ -413,8 +416,8 @@ HoldReport evaluate_hold(const HandModel& m, const HoldCase& c, const HoldOption
     R.slip_m = std::max(R.slip_m, ph.slip_m);
     R.rotation_rad = std::max(R.rotation_rad, ph.rotation_rad);
     if (!ph.held && R.reason.empty())
-      R.reason = ph.name + ": slip " + std::to_string(ph.slip_m * 1e3) + " mm, rotation " +
-                 std::to_string(ph.rotation_rad * 180.0 / M_PI) + " deg";
+      R.reason = ph.name + ": slip " + std::to_string(ph.slip_m * 1e3) + " mm, rotation " + std::to_string(ph.rotation_rad * 180.0 / M_PI) +
+                 " deg";
   }
   if (lost && R.reason.empty()) R.reason = "the object was dropped";
 

@@ -72,7 +72,8 @@ SimObject load_object_file(const std::filesystem::path& path, std::optional<doub
     stack.pop_back();
     const std::string where = path.string() + ": link '" + link->name + "'";
     if (link->inertial) {
-      if (!(link->inertial->mass >= 0.0) || !std::isfinite(link->inertial->mass)) throw ModelError(where + ": <mass>: expected a finite value >= 0");
+      if (!(link->inertial->mass >= 0.0) || !std::isfinite(link->inertial->mass))
+        throw ModelError(where + ": <mass>: expected a finite value >= 0");
       mass += link->inertial->mass;
     }
     for (const urdf::CollisionSharedPtr& c : link->collision_array) {
@@ -83,7 +84,9 @@ SimObject load_object_file(const std::filesystem::path& path, std::optional<doub
           const auto* mesh = static_cast<const urdf::Mesh*>(c->geometry.get());
           std::string file = mesh->filename;
           if (file.rfind("file://", 0) == 0) file = file.substr(7);
-          if (file.rfind("package://", 0) == 0) throw ModelError(where + ": mesh '" + file + "': package:// URIs are not supported for objects; use a path relative to the URDF");
+          if (file.rfind("package://", 0) == 0)
+            throw ModelError(where + ": mesh '" + file +
+                             "': package:// URIs are not supported for objects; use a path relative to the URDF");
           const std::filesystem::path fp = std::filesystem::path(file).is_absolute() ? std::filesystem::path(file) : dir / file;
           const Eigen::Vector3d scale(mesh->scale.x, mesh->scale.y, mesh->scale.z);
           if (!scale.allFinite() || !(scale.array() > 0).all()) throw ModelError(where + ": mesh scale: expected three values > 0");

@@ -85,8 +85,8 @@ std::vector<std::string> SimHandDriver::faults() const {
     if (!task_error_.empty()) out.push_back("simulation task failed: " + task_error_);
   }
   if (n > 0)
-    out.push_back("command refused " + std::to_string(n) + " time(s): last one had " + std::to_string(size) + " actuator values, expected " +
-                  std::to_string(model_->num_actuators()));
+    out.push_back("command refused " + std::to_string(n) + " time(s): last one had " + std::to_string(size) +
+                  " actuator values, expected " + std::to_string(model_->num_actuators()));
   return out;
 }
 
@@ -103,7 +103,8 @@ void SimHandDriver::measure(HandDriverState& s) {
       for (int qi = 0; qi < m.num_q(); ++qi) {
         const Coupling& c = m.couplings[static_cast<size_t>(qi)];
         if (c.actuator != ai) continue;
-        const double r = evaluate_coupling(c, m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])], av, nullptr) - q_scratch_[qi];
+        const double r =
+            evaluate_coupling(c, m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])], av, nullptr) - q_scratch_[qi];
         e += r * r;
       }
       return e;

@@ -1,16 +1,16 @@
 #include "telegrasp/sim/sim_world.hpp"
 
-#include <btBulletDynamicsCommon.h>
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointLimitConstraint.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "bullet_shapes.hpp"
@@ -107,7 +107,7 @@ struct SimWorld::Impl {
   // Under-actuation per actuator: its joints in chain order, the stage (how many are blocked) and,
   // per blocked joint, the target it had when it blocked.
   struct Chain {
-    std::vector<int> q;          // q indices, root first
+    std::vector<int> q;  // q indices, root first
     int stage = 0;
     std::vector<double> blocked_at;  // where joint k stopped
     double a_star = 0.0;             // free-motion actuator value of joint 0's block
@@ -127,7 +127,7 @@ struct SimWorld::Impl {
     int stalled = 0;
     bool engaged = false;
   };
-  std::vector<Ratchet> ratchets;  // per q index (limit null: not ratcheted)
+  std::vector<Ratchet> ratchets;                         // per q index (limit null: not ratcheted)
   std::vector<btMultiBodyJointLimitConstraint*> limits;  // per q index (null: unlimited joint)
   std::vector<LinkInertia> inertia;                      // per hand link, as built
 };
@@ -146,9 +146,7 @@ void SimWorld::collect_contacts(double dt) {
       const auto* lc = btMultiBodyLinkCollider::upcast(o);
       return lc ? lc->m_link + 1 : -1;
     };
-    auto object_of = [](const btCollisionObject* o) {
-      return btRigidBody::upcast(o) ? o->getUserIndex() : -1;
-    };
+    auto object_of = [](const btCollisionObject* o) { return btRigidBody::upcast(o) ? o->getUserIndex() : -1; };
     const int la = link_of(A), lb = link_of(B), oa = object_of(A), ob = object_of(B);
     for (int c = 0; c < pm->getNumContacts(); ++c) {
       const btManifoldPoint& p = pm->getContactPoint(c);
@@ -219,7 +217,8 @@ SimWorld::SimWorld(HandModelPtr model_ptr, const SimOptions& options)
   for (int l = 1; l < nl; ++l) {
     const Joint& j = m.joints[static_cast<size_t>(m.links[static_cast<size_t>(l)].parent_joint)];
     const int parent = j.parent_link;
-    if (parent >= l) throw ModelError(m.urdf_path.string() + ": links are not in topological order (link '" + m.links[static_cast<size_t>(l)].name + "')");
+    if (parent >= l)
+      throw ModelError(m.urdf_path.string() + ": links are not in topological order (link '" + m.links[static_cast<size_t>(l)].name + "')");
     const int i = l - 1;
     const btQuaternion rot = bt_quat(j.X_PJ.R.transpose());
     const btVector3 parent_com_to_pivot = bt(j.X_PJ.p - I.com_L[static_cast<size_t>(parent)]);
@@ -227,10 +226,12 @@ SimWorld::SimWorld(HandModelPtr model_ptr, const SimOptions& options)
     switch (j.type) {
       case JointType::kRevolute:
       case JointType::kContinuous:
-        I.hand->setupRevolute(i, mass[static_cast<size_t>(l)], inertia_of(l), parent - 1, rot, bt(j.axis_J), parent_com_to_pivot, pivot_to_com, true);
+        I.hand->setupRevolute(i, mass[static_cast<size_t>(l)], inertia_of(l), parent - 1, rot, bt(j.axis_J), parent_com_to_pivot,
+                              pivot_to_com, true);
         break;
       case JointType::kPrismatic:
-        I.hand->setupPrismatic(i, mass[static_cast<size_t>(l)], inertia_of(l), parent - 1, rot, bt(j.axis_J), parent_com_to_pivot, pivot_to_com, true);
+        I.hand->setupPrismatic(i, mass[static_cast<size_t>(l)], inertia_of(l), parent - 1, rot, bt(j.axis_J), parent_com_to_pivot,
+                               pivot_to_com, true);
         break;
       case JointType::kFixed:
         I.hand->setupFixed(i, mass[static_cast<size_t>(l)], inertia_of(l), parent - 1, rot, parent_com_to_pivot, pivot_to_com);
@@ -352,10 +353,12 @@ int SimWorld::add_object(const SimObject& object, const Pose& X_WO) {
   for (size_t k = 0; k < object.pieces.size(); ++k) {
     const CollisionShape& s = object.pieces[k];
     const std::string piece = where + ": piece " + std::to_string(k);
-    if (!s.X_LS.p.allFinite() || !s.X_LS.R.allFinite() || s.X_LS.p.norm() > 10.0) throw ModelError(piece + ": pose is not finite (or beyond 10 m)");
+    if (!s.X_LS.p.allFinite() || !s.X_LS.R.allFinite() || s.X_LS.p.norm() > 10.0)
+      throw ModelError(piece + ": pose is not finite (or beyond 10 m)");
     switch (s.kind) {
       case CollisionShape::Kind::kBox:
-        if (!size_ok(s.box_size.x()) || !size_ok(s.box_size.y()) || !size_ok(s.box_size.z())) throw ModelError(piece + ": box size: expected three edges in (0, 10] m");
+        if (!size_ok(s.box_size.x()) || !size_ok(s.box_size.y()) || !size_ok(s.box_size.z()))
+          throw ModelError(piece + ": box size: expected three edges in (0, 10] m");
         break;
       case CollisionShape::Kind::kSphere:
         if (!size_ok(s.radius)) throw ModelError(piece + ": sphere radius: expected (0, 10] m");
@@ -388,8 +391,7 @@ int SimWorld::add_object(const SimObject& object, const Pose& X_WO) {
     compound->calculatePrincipalAxisTransform(masses.data(), o.X_OP, inertia);
     // Re-pose the pieces in the principal frame P.
     const btTransform X_PO = o.X_OP.inverse();
-    for (int k = 0; k < compound->getNumChildShapes(); ++k)
-      compound->updateChildTransform(k, X_PO * compound->getChildTransform(k), false);
+    for (int k = 0; k < compound->getNumChildShapes(); ++k) compound->updateChildTransform(k, X_PO * compound->getChildTransform(k), false);
     compound->recalculateLocalAabb();
     const double scale = object.mass_kg / std::accumulate(masses.begin(), masses.end(), 0.0);
     inertia *= static_cast<btScalar>(scale);
@@ -417,7 +419,6 @@ int SimWorld::add_table(double z_top_m) {
   X.p = Eigen::Vector3d(0, 0, z_top_m - 0.025);
   return add_object(table, X);
 }
-
 
 void SimWorld::remove_object(int id) {
   auto& o = impl_->live(id);
@@ -457,7 +458,8 @@ double SimWorld::object_mass(int id) const { return impl_->live(id).mass; }
 
 void SimWorld::set_object_mass(int id, double mass_kg) {
   auto& o = impl_->live(id);
-  if (!(mass_kg >= 1e-4 && mass_kg <= 1e4) || o.mass <= 0) throw ModelError("sim: set_object_mass: expected a dynamic object and a mass in 1e-4 .. 1e4 kg");
+  if (!(mass_kg >= 1e-4 && mass_kg <= 1e4) || o.mass <= 0)
+    throw ModelError("sim: set_object_mass: expected a dynamic object and a mass in 1e-4 .. 1e4 kg");
   const btVector3 inv = o.body->getInvInertiaDiagLocal();
   btVector3 inertia(inv.x() > 0 ? 1 / inv.x() : 0, inv.y() > 0 ? 1 / inv.y() : 0, inv.z() > 0 ? 1 / inv.z() : 0);
   inertia *= static_cast<btScalar>(mass_kg / o.mass);
@@ -477,7 +479,8 @@ void SimWorld::reset_hand(const Eigen::Ref<const Eigen::VectorXd>& a_in) {
   const HandModel& m = *model_;
   Eigen::VectorXd a = m.home_actuators();
   for (int i = 0; i < a.size() && i < a_in.size(); ++i)
-    if (std::isfinite(a_in[i])) a[i] = std::clamp(a_in[i], m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max);
+    if (std::isfinite(a_in[i]))
+      a[i] = std::clamp(a_in[i], m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max);
   KinematicsData d(m);
   actuators_to_joints(m, a, d);
   for (int qi = 0; qi < m.num_q(); ++qi) {
@@ -516,7 +519,8 @@ void SimWorld::command(const Eigen::Ref<const Eigen::VectorXd>& a_in) {
   const HandModel& m = *model_;
   if (a_in.size() != m.num_actuators()) return;
   for (int i = 0; i < a_in.size(); ++i)
-    if (std::isfinite(a_in[i])) I.a_cmd[i] = std::clamp(a_in[i], m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max);
+    if (std::isfinite(a_in[i]))
+      I.a_cmd[i] = std::clamp(a_in[i], m.actuators[static_cast<size_t>(i)].min, m.actuators[static_cast<size_t>(i)].max);
   for (int qi = 0; qi < m.num_q(); ++qi) {
     const Coupling& c = m.couplings[static_cast<size_t>(qi)];
     const Joint& j = m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(qi)])];
@@ -574,7 +578,8 @@ void SimWorld::step(int steps) {
     // A ratcheted joint presses with its motor's full torque (a saturated motor is a constant torque;
     // applying it directly saves the motor's constraint row).
     for (size_t qi = 0; qi < I.ratchets.size(); ++qi)
-      if (I.ratchets[qi].engaged) I.hand->addJointTorque(I.q_mb_link[qi], I.ratchets[qi].dir * I.torque_limit[static_cast<Eigen::Index>(qi)]);
+      if (I.ratchets[qi].engaged)
+        I.hand->addJointTorque(I.q_mb_link[qi], I.ratchets[qi].dir * I.torque_limit[static_cast<Eigen::Index>(qi)]);
     I.world->stepSimulation(dt, 0, dt);
     I.t += dt;
     // Under-actuation: a joint that lags its target while stalled is blocked; the next joint takes over.
@@ -666,15 +671,14 @@ double SimWorld::link_pair_distance(int link_a, int link_b, double max_m) {
   Impl& I = *impl_;
   const int nl = static_cast<int>(model_->links.size());
   if (link_a < 0 || link_b < 0 || link_a >= nl || link_b >= nl) throw ModelError("sim: link index out of range");
-  auto collider = [&](int l) -> btCollisionObject* {
-    return l == 0 ? I.hand->getBaseCollider() : I.hand->getLink(l - 1).m_collider;
-  };
+  auto collider = [&](int l) -> btCollisionObject* { return l == 0 ? I.hand->getBaseCollider() : I.hand->getLink(l - 1).m_collider; };
   btCollisionObject* a = collider(link_a);
   btCollisionObject* b = collider(link_b);
   if (!a || !b) return std::numeric_limits<double>::infinity();
   struct Closest : btCollisionWorld::ContactResultCallback {
     double d = std::numeric_limits<double>::infinity();
-    btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int, const btCollisionObjectWrapper*, int, int) override {
+    btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int, const btCollisionObjectWrapper*, int,
+                             int) override {
       d = std::min<double>(d, cp.getDistance());
       return 0;
     }

@@ -11,16 +11,16 @@
 #include <random>
 #include <sstream>
 
-#include "telegrasp/collision/collision_checker.hpp"
-#include "telegrasp/collision/independent_check.hpp"
+#include "support/cli_run.hpp"
+#include "support/test_paths.hpp"
 #include "telegrasp/analysis/report.hpp"
 #include "telegrasp/analysis/validate.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
+#include "telegrasp/collision/independent_check.hpp"
 #include "telegrasp/model/random_actuators.hpp"
 #include "telegrasp/session/records.hpp"
 #include "telegrasp/session/session_log.hpp"
 #include "telegrasp/sim/hold.hpp"
-#include "support/cli_run.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
@@ -77,7 +77,10 @@ json hold(double t, bool active, const Eigen::VectorXd& a) {
 // A fixture per hand: the model, the allowed pairs, the independent check and the project's checker.
 struct Hand {
   explicit Hand(const std::string& n)
-      : name(n), model(test::bundled(n)), allowed(compute_allowed_collisions(model)), check(model, allowed, 0.001),
+      : name(n),
+        model(test::bundled(n)),
+        allowed(compute_allowed_collisions(model)),
+        check(model, allowed, 0.001),
         checker(model, allowed) {}
   std::string name;
   HandModel model;
@@ -488,13 +491,13 @@ TEST(IndependentCheck, AgreesWithTheProjectCheckerAwayFromTheBoundary) {
       const CollisionQuery q = h.checker.query(0.001);
       const double d = q.min_distance_m;
       collide += r.collision;
-      if (d > 1e-5 && r.collision) ++disagree;          // we call it colliding, the checker sees a gap
+      if (d > 1e-5 && r.collision) ++disagree;                                 // we call it colliding, the checker sees a gap
       if (d <= 0.0 && !r.collision && !(r.min_distance_m < 1e-5)) ++disagree;  // the checker sees contact, we a gap
       const bool ours = r.collision || r.margin_violation;
       if (std::abs(d - 0.001) > 2e-4 && ours != (d < 0.001)) ++margin_disagree;
     }
-    std::cout << name << ": " << collide << " of " << n << " colliding; disagreements " << disagree << ", on the margin "
-              << margin_disagree << "\n";
+    std::cout << name << ": " << collide << " of " << n << " colliding; disagreements " << disagree << ", on the margin " << margin_disagree
+              << "\n";
     EXPECT_GT(collide, 20);
     EXPECT_EQ(disagree, 0);
     EXPECT_EQ(margin_disagree, 0);
@@ -630,9 +633,11 @@ TEST_P(Performance, SixtySecondSessionValidatesQuickly) {
   write_session_report(dir / "long.html", log.records, r);
   const auto w4 = std::chrono::steady_clock::now();
   auto s = [](auto a, auto b) { return std::chrono::duration<double>(b - a).count(); };
-  std::printf("%s (%zu shapes, %d tested pairs), 60 s session: %zu records, %.1f MB; write %.2f s, read %.2f s, validate %.2f s (%zu configurations), report %.2f s (%.1f kB)\n",
-              h.name.c_str(), h.model.collision.size(), h.check.num_pairs(), log.records.size(), static_cast<double>(fs::file_size(p)) / 1e6, s(w0, w1), s(w1, w2), s(w2, w3),
-              r.configurations_checked, s(w3, w4), static_cast<double>(fs::file_size(dir / "long.html")) / 1e3);
+  std::printf(
+      "%s (%zu shapes, %d tested pairs), 60 s session: %zu records, %.1f MB; write %.2f s, read %.2f s, validate %.2f s (%zu "
+      "configurations), report %.2f s (%.1f kB)\n",
+      h.name.c_str(), h.model.collision.size(), h.check.num_pairs(), log.records.size(), static_cast<double>(fs::file_size(p)) / 1e6,
+      s(w0, w1), s(w1, w2), s(w2, w3), r.configurations_checked, s(w3, w4), static_cast<double>(fs::file_size(dir / "long.html")) / 1e3);
   expect_only(r, {});
   EXPECT_EQ(r.commands, 60000u);
   EXPECT_LT(s(w1, w3), 60.0);

@@ -68,10 +68,11 @@ TEST(DriverCli, DeviceRefusalsAndFaultsExitOne) {
 }
 
 TEST(DriverCli, BadInputExitsTwo) {
-  for (const char* args : {"driver", "driver --gripper bogus://x", "driver --gripper sim --actuators 1,2",
-                           "driver --gripper sim --actuators 300,0,0,0", "driver --gripper sim --mode pinch",
-                           "driver --gripper robotiq_3f_tcp://h:0", "driver --gripper robotiq_3f_tcp://h --home", "driver --gripper sim --timeout -1",
-                           "driver --gripper schunk_svh://ttyUSB0", "driver --gripper schunk_svh:///dev/null --activate"}) {
+  for (const char* args :
+       {"driver", "driver --gripper bogus://x", "driver --gripper sim --actuators 1,2", "driver --gripper sim --actuators 300,0,0,0",
+        "driver --gripper sim --mode pinch", "driver --gripper robotiq_3f_tcp://h:0", "driver --gripper robotiq_3f_tcp://h --home",
+        "driver --gripper sim --timeout -1", "driver --gripper schunk_svh://ttyUSB0",
+        "driver --gripper schunk_svh:///dev/null --activate"}) {
     const auto r = run_telegrasp(args);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("error:"), std::string::npos) << args;

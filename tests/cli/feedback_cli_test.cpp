@@ -7,9 +7,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "telegrasp/model/hand_model.hpp"
 #include "support/cli_run.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/model/hand_model.hpp"
 
 namespace telegrasp {
 namespace {
@@ -33,7 +33,8 @@ TEST(FeedbackCli, ACentredPressOnFingerAReachesTheThumbScaledToTheMaster) {
   while (std::getline(lines, line)) rows.push_back(nlohmann::json::parse(line));
   ASSERT_EQ(rows.size(), 2u);
   const auto thumb = rows[1]["forces"]["thumb"];
-  const double norm = std::sqrt(std::pow(thumb[0].get<double>(), 2) + std::pow(thumb[1].get<double>(), 2) + std::pow(thumb[2].get<double>(), 2));
+  const double norm =
+      std::sqrt(std::pow(thumb[0].get<double>(), 2) + std::pow(thumb[1].get<double>(), 2) + std::pow(thumb[2].get<double>(), 2));
   EXPECT_NEAR(norm, std::min(0.05 * F, 100.0 * 0.0167), 0.01 * F);
   for (const char* f : {"index", "middle"})
     for (int i = 0; i < 3; ++i) EXPECT_EQ(rows[1]["forces"][f][i].get<double>(), 0.0);
@@ -73,10 +74,13 @@ TEST(FeedbackCli, TheGloveGetsVibrationLevelsPerFinger) {
     angles.append(",").append(std::to_string(j.lower + 0.4 * (j.upper - j.lower)));
   }
   std::ofstream out(dir / "glove.csv");
-  out << header << "\n" << "0.0,150,150,150,132.3,800,800,800,800,800,800,800,800,800,800,800,800" << angles << "\n";
-  for (int k = 1; k <= 10; ++k) out << 0.0167 * k << ",150,150,150,132.3,1000,1000,1000,1000,800,800,800,800,800,800,800,800" << angles << "\n";
+  out << header << "\n"
+      << "0.0,150,150,150,132.3,800,800,800,800,800,800,800,800,800,800,800,800" << angles << "\n";
+  for (int k = 1; k <= 10; ++k)
+    out << 0.0167 * k << ",150,150,150,132.3,1000,1000,1000,1000,800,800,800,800,800,800,800,800" << angles << "\n";
   out.close();
-  const auto r = test::run_telegrasp("feedback --robot robotiq_3f --operator human_hand --input " + (dir / "glove.csv").string() + " --json");
+  const auto r =
+      test::run_telegrasp("feedback --robot robotiq_3f --operator human_hand --input " + (dir / "glove.csv").string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   std::istringstream lines(r.out);
   std::string line, last;

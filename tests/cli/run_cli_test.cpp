@@ -4,15 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <thread>
 #include <nlohmann/json.hpp>
+#include <thread>
 
-#include "telegrasp/operator/operator_csv.hpp"
-#include "telegrasp/operator/simulated_operator.hpp"
-#include "telegrasp/model/loader.hpp"
 #include "support/cli_run.hpp"
 #include "support/robotiq_peer.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/model/loader.hpp"
+#include "telegrasp/operator/operator_csv.hpp"
+#include "telegrasp/operator/simulated_operator.hpp"
 
 namespace telegrasp {
 namespace {
@@ -156,7 +156,7 @@ TEST(RunCli, DrivesARobotiqOverModbusAndHaltsWhenItsLinkIsLost) {
   const json s = json::parse(r.out);
   EXPECT_TRUE(peer.status().activated);
   EXPECT_TRUE(peer.last_command().individual_fingers && peer.last_command().individual_scissor);
-  EXPECT_GT(peer.writes(), 200u);  // ~100 Hz for the seconds before the silence
+  EXPECT_GT(peer.writes(), 200u);          // ~100 Hz for the seconds before the silence
   EXPECT_GT(peer.max_requested()[0], 20);  // finger A closed with the operator
   EXPECT_GE(s["driver_fault_events"].get<int>(), 1) << s.dump();
   bool lost = false;

@@ -20,8 +20,7 @@ struct CliRun {
 
 CliRun run_cli(const std::string& args) {
   const auto dir = test::temp_dir("cli");
-  const std::string cmd = test::telegrasp_binary().string() + " " + args + " >" + (dir / "out").string() + " 2>" +
-                          (dir / "err").string();
+  const std::string cmd = test::telegrasp_binary().string() + " " + args + " >" + (dir / "out").string() + " 2>" + (dir / "err").string();
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -64,7 +63,7 @@ TEST(TelegraspCli, FkJsonHasEveryLinkAndFingertip) {
   const auto& q = j["frames"]["finger_1_link_3"]["q"];
   const double qn = std::sqrt(q[0].get<double>() * q[0].get<double>() + q[1].get<double>() * q[1].get<double>() +
                               q[2].get<double>() * q[2].get<double>() + q[3].get<double>() * q[3].get<double>());
-  EXPECT_NEAR(qn, 1.0, 1e-9);       // a unit quaternion [w, x, y, z]
+  EXPECT_NEAR(qn, 1.0, 1e-9);          // a unit quaternion [w, x, y, z]
   EXPECT_GE(q[0].get<double>(), 0.0);  // w >= 0 as documented
   EXPECT_NEAR(j["joints"]["finger_middle_joint_1"].get<double>(), 100 * 1.2218 / 140, 1e-12);
 }
@@ -85,8 +84,8 @@ TEST(TelegraspCli, IkRoundTripThroughTheCommandLine) {
   std::string args = "ik --robot robotiq_3f --mode basic --json";
   for (const char* f : {"finger_a", "finger_b", "finger_c"}) {
     const auto& p = tips[f];
-    args += " --fingertip " + std::string(f) + "=" + std::to_string(p[0].get<double>()) + "," +
-            std::to_string(p[1].get<double>()) + "," + std::to_string(p[2].get<double>());
+    args += " --fingertip " + std::string(f) + "=" + std::to_string(p[0].get<double>()) + "," + std::to_string(p[1].get<double>()) + "," +
+            std::to_string(p[2].get<double>());
   }
   const CliRun r = run_cli(args);
   ASSERT_EQ(r.code, 0) << r.err;

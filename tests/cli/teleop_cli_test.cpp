@@ -24,8 +24,7 @@ std::string slurp(const std::filesystem::path& p) {
 }
 
 CliRun run_cli(const std::string& args, const std::filesystem::path& dir) {
-  const std::string cmd = test::telegrasp_binary().string() + " " + args + " >" + (dir / "out").string() + " 2>" +
-                          (dir / "err").string();
+  const std::string cmd = test::telegrasp_binary().string() + " " + args + " >" + (dir / "out").string() + " 2>" + (dir / "err").string();
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "out"), slurp(dir / "err")};
 }
@@ -41,9 +40,7 @@ std::vector<nlohmann::json> json_lines(const std::string& text) {
 TEST(TeleopCli, SimulateDetectCalibrateMap) {
   const auto dir = test::temp_dir("teleop_cli");
   const std::string op = (dir / "op.csv").string(), labels = (dir / "labels.jsonl").string();
-  CliRun r = run_cli("simulate-operator --seed 3 --gestures 8 --ranges training --output " + op + " --labels " + labels +
-                         " --json",
-                     dir);
+  CliRun r = run_cli("simulate-operator --seed 3 --gestures 8 --ranges training --output " + op + " --labels " + labels + " --json", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary["gestures"], 8);
@@ -76,18 +73,16 @@ TEST(TeleopCli, SimulateDetectCalibrateMap) {
   for (const char* robot : {"robotiq_3f", "schunk_svh"}) {
     for (const char* mapper : {"contact_sphere", "joint", "pose"}) {
       const std::string out = (dir / (std::string(robot) + mapper + ".csv")).string();
-      r = run_cli(std::string("map --input ") + op + " --robot " + robot + " --mapper " + mapper + " --output " + out +
-                      " --json",
-                  dir);
+      r = run_cli(std::string("map --input ") + op + " --robot " + robot + " --mapper " + mapper + " --output " + out + " --json", dir);
       ASSERT_EQ(r.code, 0) << robot << " " << mapper << ": " << r.err;
       std::ifstream in(out);
       std::string header;
       std::getline(in, header);
-      EXPECT_EQ(header, std::string("t,mode,") + (std::string(robot) == "robotiq_3f"
-                                                       ? "finger_a,finger_b,finger_c,scissor"
-                                                       : "Thumb_Flexion,Thumb_Opposition,Index_Finger_Distal,"
-                                                         "Index_Finger_Proximal,Middle_Finger_Distal,"
-                                                         "Middle_Finger_Proximal,Ring_Finger,Pinky,Finger_Spread"));
+      EXPECT_EQ(header,
+                std::string("t,mode,") + (std::string(robot) == "robotiq_3f" ? "finger_a,finger_b,finger_c,scissor"
+                                                                             : "Thumb_Flexion,Thumb_Opposition,Index_Finger_Distal,"
+                                                                               "Index_Finger_Proximal,Middle_Finger_Distal,"
+                                                                               "Middle_Finger_Proximal,Ring_Finger,Pinky,Finger_Spread"));
       int rows = 0, modes_seen = 0;
       std::set<std::string> modes;
       for (std::string line; std::getline(in, line); ++rows) {

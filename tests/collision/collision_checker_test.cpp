@@ -13,12 +13,12 @@
 #include <memory>
 #include <random>
 
-#include "telegrasp/collision/collision_checker.hpp"
-#include "telegrasp/model/random_actuators.hpp"
-#include "telegrasp/planning/transition_planner.hpp"
 #include "fcl_geometry.hpp"  // src/collision's private FCL geometry factory
 #include "support/independent_check.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
+#include "telegrasp/model/random_actuators.hpp"
+#include "telegrasp/planning/transition_planner.hpp"
 
 namespace telegrasp {
 namespace {
@@ -212,8 +212,8 @@ TEST_P(CheckerTest, ResultsDoNotDependOnCallHistory) {
     cc.set_configuration(from[i]);
     const CollisionQuery q = cc.query(0.001);
     const StepCheck s = cc.check_step(from[i], to[i], 0.001, 60);
-    return HistoryRecord{q.min_distance_m, q.closest_a, q.closest_b, s.safe, s.reached, s.start_clearance_m,
-                         s.motion_bound_m, s.advances, s.blocking_a, s.blocking_b};
+    return HistoryRecord{q.min_distance_m,    q.closest_a,      q.closest_b, s.safe,       s.reached,
+                         s.start_clearance_m, s.motion_bound_m, s.advances,  s.blocking_a, s.blocking_b};
   };
   CollisionChecker forward(m, acm), shuffled(m, acm);
   std::vector<HistoryRecord> in_order;
@@ -228,8 +228,8 @@ TEST_P(CheckerTest, ResultsDoNotDependOnCallHistory) {
   int blocked = 0;
   for (size_t n = from.size(); n-- > 0;) {
     const HistoryRecord r = run(shuffled, n);
-    EXPECT_TRUE(r == in_order[n]) << "query " << n << ": reached " << r.reached << " vs " << in_order[n].reached
-                                  << ", distance " << r.min_distance << " vs " << in_order[n].min_distance;
+    EXPECT_TRUE(r == in_order[n]) << "query " << n << ": reached " << r.reached << " vs " << in_order[n].reached << ", distance "
+                                  << r.min_distance << " vs " << in_order[n].min_distance;
     blocked += !r.step_safe;
   }
   EXPECT_GT(blocked, 10);  // the queries include blocked steps (where the safe fraction is computed)
@@ -281,7 +281,7 @@ TEST_P(CheckerTest, LinkClearancesAreOneCheckerPerLinkInOnePass) {
     EXPECT_EQ(least, q.min_distance_m) << n;  // the hand's clearance is the least link clearance
     touching += q.min_distance_m == 0.0;
   }
-  EXPECT_GT(touching, 10);  // contacts included
+  EXPECT_GT(touching, 10);                                                     // contacts included
   EXPECT_EQ(cc.pair_distance(0, 0), std::numeric_limits<double>::infinity());  // not a tested pair
 }
 
@@ -409,8 +409,8 @@ TEST(AllowedCollisions, AdjacentAndDefaultPairsAndNothingElse) {
   const HandModel m = test::bundled("robotiq_3f");
   const AllowedCollisions acm = compute_allowed_collisions(m);
   auto link = [&](const char* n) { return m.find_link(n); };
-  EXPECT_TRUE(acm.allowed(link("finger_1_link_1"), link("finger_1_link_2")));  // adjacent
-  EXPECT_TRUE(acm.allowed(link("palm"), link("finger_1_link_0")));             // adjacent
+  EXPECT_TRUE(acm.allowed(link("finger_1_link_1"), link("finger_1_link_2")));        // adjacent
+  EXPECT_TRUE(acm.allowed(link("palm"), link("finger_1_link_0")));                   // adjacent
   EXPECT_FALSE(acm.allowed(link("finger_1_link_3"), link("finger_middle_link_3")));  // A against C: checked
   EXPECT_FALSE(acm.allowed(link("finger_1_link_3"), link("finger_2_link_3")));       // B against C: checked
   // Every "default" pair is within 1 mm at home, checked with only the adjacent pairs allowed.
@@ -428,7 +428,7 @@ TEST(AllowedCollisions, AdjacentAndDefaultPairsAndNothingElse) {
   for (const auto& e : acm.entries) {
     if (e.reason != AllowedCollisions::Reason::kDefault) continue;
     EXPECT_NE(std::find(close.begin(), close.end(), std::make_pair(e.link_a, e.link_b)), close.end())
-          << m.links[static_cast<size_t>(e.link_a)].name << " - " << m.links[static_cast<size_t>(e.link_b)].name;
+        << m.links[static_cast<size_t>(e.link_a)].name << " - " << m.links[static_cast<size_t>(e.link_b)].name;
   }
   EXPECT_EQ(static_cast<int>(close.size()), defaults);
 }

@@ -38,11 +38,11 @@
 #include <vector>
 
 #include "dense_reference.hpp"
+#include "support/test_paths.hpp"
 #include "telegrasp/collision/collision_checker.hpp"
 #include "telegrasp/collision/independent_check.hpp"
 #include "telegrasp/model/random_actuators.hpp"
 #include "telegrasp/sim/bullet_distance.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
@@ -109,8 +109,8 @@ struct BulletBackend {
 
 struct PairRef {
   int la, lb;
-  double bound;        // a lower bound on max(distance, 0) (bounding spheres, coarse samples)
-  double ref = kInf;   // the dense reference (+inf: not computed, the pair is far)
+  double bound;       // a lower bound on max(distance, 0) (bounding spheres, coarse samples)
+  double ref = kInf;  // the dense reference (+inf: not computed, the pair is far)
 };
 
 struct ConfigRef {
@@ -133,7 +133,7 @@ struct HandData {
     std::string label;
     int la, lb;
     std::vector<Eigen::VectorXd> a;
-    std::vector<double> ref;                         // clamped at 0
+    std::vector<double> ref;  // clamped at 0
   };
   std::vector<Sweep> sweeps;
 };
@@ -182,7 +182,8 @@ const HandData& hand(const std::string& name) {
   }
   for (size_t k = 0; k < std::min<size_t>(h->deep.size(), 4); ++k) {
     const ConfigRef& hit = h->deep[k];
-    const auto deepest = std::min_element(hit.pairs.begin(), hit.pairs.end(), [](const PairRef& x, const PairRef& y) { return x.ref < y.ref; });
+    const auto deepest =
+        std::min_element(hit.pairs.begin(), hit.pairs.end(), [](const PairRef& x, const PairRef& y) { return x.ref < y.ref; });
     HandData::Sweep sw{hit.label, deepest->la, deepest->lb, {}, {}};
     const Eigen::VectorXd& a0 = h->free_poses.front().a;
     for (int s = 0; s <= 24; ++s) {
@@ -211,7 +212,9 @@ using Backends = ::testing::Types<CheckerBackend, IndependentBackend, BulletBack
 class BackendNames {
  public:
   template <class T>
-  static std::string GetName(int) { return T::kName; }
+  static std::string GetName(int) {
+    return T::kName;
+  }
 };
 TYPED_TEST_SUITE(CollisionConformance, Backends, BackendNames);
 
@@ -236,8 +239,8 @@ TYPED_TEST(CollisionConformance, KnownCollisionsAreDetected) {
   for (const std::string& name : kHands) {
     const HandData& h = hand(name);
     ASSERT_GE(h.deep.size(), 8u) << name << ": too few deeply colliding configurations in the sample";
-    std::printf("%s on %s: %zu configurations with a pair interpenetrating by >= %.0f mm\n", TypeParam::kName, name.c_str(),
-                h.deep.size(), kDeep_m * 1e3);
+    std::printf("%s on %s: %zu configurations with a pair interpenetrating by >= %.0f mm\n", TypeParam::kName, name.c_str(), h.deep.size(),
+                kDeep_m * 1e3);
     TypeParam b(h.model, h.acm);
     for (const ConfigRef& c : h.deep) {
       b.set(c.a);
@@ -245,9 +248,9 @@ TYPED_TEST(CollisionConformance, KnownCollisionsAreDetected) {
       EXPECT_LE(b.closest().distance_m, 0.0) << name << " " << c.label;
       for (const PairRef& p : c.pairs) {
         if (p.ref > -kDeep_m) continue;
-        EXPECT_LE(b.pair(p.la, p.lb), 0.0) << name << " " << c.label << ": " << h.model.links[static_cast<size_t>(p.la)].name
-                                           << " - " << h.model.links[static_cast<size_t>(p.lb)].name << " interpenetrate by >= "
-                                           << -p.ref * 1e3 << " mm";
+        EXPECT_LE(b.pair(p.la, p.lb), 0.0) << name << " " << c.label << ": " << h.model.links[static_cast<size_t>(p.la)].name << " - "
+                                           << h.model.links[static_cast<size_t>(p.lb)].name << " interpenetrate by >= " << -p.ref * 1e3
+                                           << " mm";
       }
     }
   }

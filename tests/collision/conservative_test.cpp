@@ -6,10 +6,10 @@
 
 #include <random>
 
-#include "telegrasp/collision/collision_checker.hpp"
-#include "telegrasp/model/random_actuators.hpp"
 #include "support/reference_collision.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 
 namespace telegrasp {
 namespace {
@@ -53,9 +53,8 @@ void report(const std::string& robot, const Rates& r) {
   ::testing::Test::RecordProperty(robot + "_mesh_collisions", r.mesh_collide);
   ::testing::Test::RecordProperty(robot + "_missed", r.missed);
   ::testing::Test::RecordProperty(robot + "_false_alarm_rate", std::to_string(static_cast<double>(r.false_alarms) / std::max(1, r.clear)));
-  std::printf("%s: %d configurations, meshes collide in %d (missed %d), clear in %d, false alarms %d (%.1f %%)\n",
-              robot.c_str(), r.configs, r.mesh_collide, r.missed, r.clear, r.false_alarms,
-              100.0 * r.false_alarms / std::max(1, r.clear));
+  std::printf("%s: %d configurations, meshes collide in %d (missed %d), clear in %d, false alarms %d (%.1f %%)\n", robot.c_str(), r.configs,
+              r.mesh_collide, r.missed, r.clear, r.false_alarms, 100.0 * r.false_alarms / std::max(1, r.clear));
 }
 
 TEST(CollisionConservative, RobotiqNeverMissesAMeshCollision) {

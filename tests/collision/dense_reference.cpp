@@ -9,7 +9,7 @@ namespace telegrasp::test {
 
 namespace {
 
-constexpr double kCoarse = 8.0;        // the lower bounds' covering radius, in fine ones
+constexpr double kCoarse = 8.0;           // the lower bounds' covering radius, in fine ones
 constexpr double kInitialCell_m = 0.004;  // the first grid on each face / segment
 
 }  // namespace
@@ -85,8 +85,7 @@ bool DenseReference::has_shapes(int link) const {
 void DenseReference::set_configuration(const Eigen::VectorXd& a) {
   actuators_to_joints(model_, a.cwiseMax(lo_).cwiseMin(hi_), data_);
   forward_kinematics(model_, data_);
-  for (size_t k = 0; k < shapes_.size(); ++k)
-    shapes_[k].X_BS = data_.X_BL[static_cast<size_t>(shapes_[k].link)] * model_.collision[k].X_LS;
+  for (size_t k = 0; k < shapes_.size(); ++k) shapes_[k].X_BS = data_.X_BL[static_cast<size_t>(shapes_[k].link)] * model_.collision[k].X_LS;
 }
 
 // Signed distance from q (in S's frame) to S's core: negative inside a box (minus the depth). 1-Lipschitz.

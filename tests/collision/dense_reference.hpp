@@ -46,11 +46,11 @@ class DenseReference {
   };
   struct Shape {
     int link;
-    int kind;                              // 0 box, 1 segment (capsule, sphere)
+    int kind;                                        // 0 box, 1 segment (capsule, sphere)
     Eigen::Vector3d half = Eigen::Vector3d::Zero();  // box half extents
-    double half_length = 0.0, radius = 0.0;           // segment half length (along S's z), sweep radius
-    double bound_r = 0.0;                  // bounding sphere about the shape origin
-    std::vector<Cell> cells;               // the core's surface, the initial grid
+    double half_length = 0.0, radius = 0.0;          // segment half length (along S's z), sweep radius
+    double bound_r = 0.0;                            // bounding sphere about the shape origin
+    std::vector<Cell> cells;                         // the core's surface, the initial grid
     Pose X_BS;
   };
   double surface_min(const Shape& P, const Shape& Q, double e, double* lower) const;

@@ -9,10 +9,10 @@
 #include <cmath>
 #include <thread>
 
-#include "telegrasp/driver/robotiq_driver.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/robotiq_peer.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/driver/robotiq_driver.hpp"
 
 namespace telegrasp {
 namespace {
@@ -95,8 +95,9 @@ TEST_P(RobotiqDriverTest, ExchangesAtTheDevicesRateAndNeverFaster) {
   const auto iv = peer.write_intervals_s();
   ASSERT_GT(iv.size(), static_cast<size_t>(expect_hz));
   const double period = 1.0 / expect_hz;
-  std::printf("%s: median %.3f ms, p10 %.3f ms, p90 %.3f ms, measured %.1f Hz\n", GetParam() == RobotiqPeer::Transport::kTcp ? "tcp" : "rtu",
-              1e3 * median(iv), 1e3 * quantile(iv, 0.1), 1e3 * quantile(iv, 0.9), d.measured_rate_hz());
+  std::printf("%s: median %.3f ms, p10 %.3f ms, p90 %.3f ms, measured %.1f Hz\n",
+              GetParam() == RobotiqPeer::Transport::kTcp ? "tcp" : "rtu", 1e3 * median(iv), 1e3 * quantile(iv, 0.1),
+              1e3 * quantile(iv, 0.9), d.measured_rate_hz());
   EXPECT_NEAR(median(iv), period, 0.1 * period);
   EXPECT_GT(quantile(iv, 0.1), 0.8 * period);  // paced, no bursts above the device's limit
   EXPECT_GT(d.measured_rate_hz(), 0.9 * expect_hz);

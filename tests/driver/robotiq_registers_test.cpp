@@ -113,8 +113,8 @@ TEST(RobotiqRegisters, SimplifiedControlZeroesTheIndividualBytes) {
   c.individual_scissor = true;
   d = decode_command(encode(c));
   EXPECT_EQ(d.position[kScissorAxis], 40);
-  EXPECT_EQ(encode(c)[1] >> 8, 0);           // byte 2 (reserved) stays 0 …
-  EXPECT_EQ(encode(c)[0] & 0x00FF, 0x0C);    // … and byte 1 carries rICF | rICS
+  EXPECT_EQ(encode(c)[1] >> 8, 0);         // byte 2 (reserved) stays 0 …
+  EXPECT_EQ(encode(c)[0] & 0x00FF, 0x0C);  // … and byte 1 carries rICF | rICS
 }
 
 TEST(RobotiqRegisters, FaultsHaveNamesAndModesParse) {

@@ -9,11 +9,11 @@
 #include <functional>
 #include <thread>
 
-#include "telegrasp/driver/svh_driver.hpp"
-#include "telegrasp/model/loader.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/svh_peer.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/driver/svh_driver.hpp"
+#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp {
 namespace {
@@ -159,8 +159,10 @@ TEST_F(SvhDriverTest, StartRunsTheEnableSequence) {
     mask = static_cast<std::uint16_t>(mask | (1u << ch));
     const auto& off = states[4 + 2 * static_cast<size_t>(ch)];
     const auto& on = states[5 + 2 * static_cast<size_t>(ch)];
-    EXPECT_EQ(off.state, (SvhControllerState{0x1F, 0x1F, static_cast<std::uint16_t>(0x200 | mask), static_cast<std::uint16_t>(0x200 | mask), 0, 0}));
-    EXPECT_EQ(on.state, (SvhControllerState{0x1F, 0x1F, static_cast<std::uint16_t>(0x200 | mask), static_cast<std::uint16_t>(0x200 | mask), 1, 1}));
+    EXPECT_EQ(off.state,
+              (SvhControllerState{0x1F, 0x1F, static_cast<std::uint16_t>(0x200 | mask), static_cast<std::uint16_t>(0x200 | mask), 0, 0}));
+    EXPECT_EQ(on.state,
+              (SvhControllerState{0x1F, 0x1F, static_cast<std::uint16_t>(0x200 | mask), static_cast<std::uint16_t>(0x200 | mask), 1, 1}));
     EXPECT_GE(on.t_s - off.t_s, 450e-6) << "the 500 µs delay, channel " << ch;
   }
   EXPECT_EQ(peer_.enabled_mask(), 0x1FF);
@@ -214,16 +216,18 @@ TEST_F(SvhDriverTest, HomingFindsThePeersStops) {
     EXPECT_NEAR(c.rad_per_tick, e.rad_per_tick, 1e-15) << svh_channel_name(ch);
   }
   // Every channel goes home; the normal speed is set again.
-  EXPECT_TRUE(wait_for([&] {
-    for (int ch = 0; ch < kSvhChannels; ++ch)
-      if (std::abs(peer_.position(ch) - expected_calibration(peer_, ch).home) > 1) return false;
-    return true;
-  }, 1.0));
+  EXPECT_TRUE(wait_for(
+      [&] {
+        for (int ch = 0; ch < kSvhChannels; ++ch)
+          if (std::abs(peer_.position(ch) - expected_calibration(peer_, ch).home) > 1) return false;
+        return true;
+      },
+      1.0));
   for (int ch = 0; ch < kSvhChannels; ++ch)
     EXPECT_FLOAT_EQ(peer_.position_settings(ch).dwmx, svh_default_position_settings()[static_cast<size_t>(ch)].dwmx) << ch;
   HandDriverState s;
   ASSERT_TRUE(wait_for([&] { return driver_->read_state(s) && s.ready && std::abs(s.actuators[0] - 10000 * 0.97 / 170000) < 1e-4; }, 1.0));
-  EXPECT_NEAR(s.actuators[3], 0.0, 1e-4);  // index proximal: P − 8000 is past its stop, home clamps to pos_min
+  EXPECT_NEAR(s.actuators[3], 0.0, 1e-4);                   // index proximal: P − 8000 is past its stop, home clamps to pos_min
   EXPECT_NEAR(s.actuators[8], 23000 * 0.58 / 45000, 1e-4);  // spread: home 25000 below the stop, 23000 below pos_max
   EXPECT_FALSE(s.fault) << all_faults(*driver_);
 }
@@ -238,11 +242,13 @@ TEST_F(SvhDriverTest, RadCommandsReachThePeerAsTicksAndReadBack) {
     const Expected e = expected_calibration(peer_, ch);
     want[static_cast<size_t>(ch)] = e.ref + static_cast<std::int32_t>(std::lround(a[ch] / e.rad_per_tick));
   }
-  ASSERT_TRUE(wait_for([&] {
-    for (int ch = 0; ch < kSvhChannels; ++ch)
-      if (std::abs(peer_.position(ch) - want[static_cast<size_t>(ch)]) > 1) return false;
-    return true;
-  }, 2.0));
+  ASSERT_TRUE(wait_for(
+      [&] {
+        for (int ch = 0; ch < kSvhChannels; ++ch)
+          if (std::abs(peer_.position(ch) - want[static_cast<size_t>(ch)]) > 1) return false;
+        return true;
+      },
+      2.0));
   for (int ch = 0; ch < kSvhChannels; ++ch) EXPECT_EQ(peer_.target(ch), want[static_cast<size_t>(ch)]) << svh_channel_name(ch);
   HandDriverState s;
   ASSERT_TRUE(wait_for([&] { return driver_->read_state(s) && (s.actuators - a).cwiseAbs().maxCoeff() < 1e-4; }, 1.0));
@@ -325,8 +331,8 @@ TEST_F(SvhDriverTest, NanOutOfRangeAndWrongSizeCommands) {
   const HandModel& m = svh_model();
   auto ticks = [&](int ch, double rad) { return cal[static_cast<size_t>(ch)].clamp(cal[static_cast<size_t>(ch)].to_ticks(rad)); };
   ASSERT_TRUE(wait_for([&] { return peer_.target(8) == cal[8].pos_min_ticks; }, 1.0));
-  EXPECT_EQ(peer_.target(0), t0);                 // NaN: kept
-  EXPECT_EQ(peer_.target(7), ticks(7, 0.3));      // +inf is non-finite too: kept
+  EXPECT_EQ(peer_.target(0), t0);             // NaN: kept
+  EXPECT_EQ(peer_.target(7), ticks(7, 0.3));  // +inf is non-finite too: kept
   // The actuation file's limits first: thumb opposition's 0.9879 rad and the proximal 0.79849 rad lie
   // inside the homed ranges (0.99, 0.8) ...
   EXPECT_EQ(peer_.target(1), ticks(1, m.actuators[1].max));
@@ -389,7 +395,8 @@ TEST_F(SvhDriverTest, DroppedRepliesAreNamedTimeouts) {
   EXPECT_FALSE(has_fault(*driver_, "reply timeout"));
   peer_.drop_replies(4);
   ASSERT_TRUE(wait_for([&] { return driver_->stats().reply_timeouts >= 4; }, 1.0));
-  EXPECT_TRUE(has_fault(*driver_, "reply timeout: 4 replies missing after 5.0 ms (last to GET_CONTROL_FEEDBACK_ALL)")) << all_faults(*driver_);
+  EXPECT_TRUE(has_fault(*driver_, "reply timeout: 4 replies missing after 5.0 ms (last to GET_CONTROL_FEEDBACK_ALL)"))
+      << all_faults(*driver_);
   const auto c0 = driver_->stats().cycles;
   EXPECT_TRUE(wait_for([&] { return driver_->stats().cycles > c0 + 5; }, 1.0));
   EXPECT_EQ(driver_->stats().link_losses, 0u);  // 4 < link_loss_timeouts

@@ -339,13 +339,13 @@ TEST(SvhParser, GoodFramesSurviveRandomGarbageBetweenThem) {
 
 TEST(SvhTicks, ScaleAndSignFromTheDefaultHomeSettings) {
   const auto& h = svh_default_home_settings();
-  EXPECT_NEAR(svh_rad_per_tick(h[3]), +2.000e-5, 1e-9);   // index proximal
-  EXPECT_NEAR(svh_rad_per_tick(h[5]), +2.000e-5, 1e-9);   // middle proximal
-  EXPECT_NEAR(svh_rad_per_tick(h[0]), -5.706e-6, 1e-9);   // thumb flexion
-  EXPECT_NEAR(svh_rad_per_tick(h[1]), -6.828e-6, 1e-9);   // thumb opposition
-  EXPECT_NEAR(svh_rad_per_tick(h[2]), -2.956e-5, 1e-8);   // index distal
-  EXPECT_NEAR(svh_rad_per_tick(h[6]), -2.178e-5, 1e-8);   // ring
-  EXPECT_NEAR(svh_rad_per_tick(h[8]), -1.289e-5, 1e-8);   // spread
+  EXPECT_NEAR(svh_rad_per_tick(h[3]), +2.000e-5, 1e-9);  // index proximal
+  EXPECT_NEAR(svh_rad_per_tick(h[5]), +2.000e-5, 1e-9);  // middle proximal
+  EXPECT_NEAR(svh_rad_per_tick(h[0]), -5.706e-6, 1e-9);  // thumb flexion
+  EXPECT_NEAR(svh_rad_per_tick(h[1]), -6.828e-6, 1e-9);  // thumb opposition
+  EXPECT_NEAR(svh_rad_per_tick(h[2]), -2.956e-5, 1e-8);  // index distal
+  EXPECT_NEAR(svh_rad_per_tick(h[6]), -2.178e-5, 1e-8);  // ring
+  EXPECT_NEAR(svh_rad_per_tick(h[8]), -1.289e-5, 1e-8);  // spread
   EXPECT_EQ(svh_homing_order(), (std::array<int, kSvhChannels>{3, 5, 1, 0, 8, 4, 2, 6, 7}));
   const auto& cur = svh_default_current_settings();
   const std::array<float, kSvhChannels> wmx = {500, 500, 300, 350, 300, 350, 300, 300, 500};

@@ -7,10 +7,10 @@
 #include <Eigen/SVD>
 #include <random>
 
-#include "telegrasp/feedback/glove_feedback.hpp"
-#include "telegrasp/feedback/master_feedback.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/feedback/glove_feedback.hpp"
+#include "telegrasp/feedback/master_feedback.hpp"
 
 namespace telegrasp {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "telegrasp/feedback/grasp_force_limiter.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/feedback/grasp_force_limiter.hpp"
 
 namespace telegrasp {
 namespace {

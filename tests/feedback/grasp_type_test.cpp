@@ -6,11 +6,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "support/test_paths.hpp"
 #include "telegrasp/feedback/grasp_type.hpp"
 #include "telegrasp/sim/hold.hpp"
 #include "telegrasp/sim/sim_world.hpp"
 #include "telegrasp/sim/tactile.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <random>
 
-#include "telegrasp/feedback/master_feedback.hpp"
-#include "telegrasp/model/random_actuators.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/feedback/master_feedback.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 
 namespace telegrasp {
 namespace {
@@ -57,7 +57,8 @@ TEST(MasterFeedback, GeneralisedForcesMatchFiniteDifferencesOfTheContactPoints) 
         const Eigen::Vector3d pm = d.X_BL[static_cast<size_t>(link)] * contacts[f].p_L;
         d.q = q0;
         forward_kinematics(robot, d);
-        const Eigen::Vector3d F_e = contacts[f].normal_force_n * (d.X_BL[static_cast<size_t>(link)].R * robot.fingertips[f].n_L.normalized());
+        const Eigen::Vector3d F_e =
+            contacts[f].normal_force_n * (d.X_BL[static_cast<size_t>(link)].R * robot.fingertips[f].n_L.normalized());
         expected[i] += F_e.dot((pp - pm) / (2 * h));
       }
     }

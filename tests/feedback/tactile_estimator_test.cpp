@@ -10,12 +10,12 @@
 #include <fstream>
 #include <random>
 
+#include "support/alloc_counter.hpp"
+#include "support/test_paths.hpp"
 #include "telegrasp/feedback/tactile_estimator.hpp"
 #include "telegrasp/model/loader.hpp"
 #include "telegrasp/sim/sim_world.hpp"
 #include "telegrasp/sim/tactile.hpp"
-#include "support/alloc_counter.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
@@ -26,7 +26,8 @@ std::array<int, 4> model_counts(const TactileCalibration& c, double u1, double u
   const double h = 0.5 * c.pitch_m;
   for (int k = 0; k < 4; ++k) {
     const double d1 = u1 - ((k & 1) ? h : -h), d2 = u2 - ((k & 2) ? h : -h);
-    r[static_cast<size_t>(k)] = base + static_cast<int>(std::lround(c.counts_per_newton * F * std::exp(-(d1 * d1 + d2 * d2) / (2 * c.spread_m * c.spread_m))));
+    r[static_cast<size_t>(k)] =
+        base + static_cast<int>(std::lround(c.counts_per_newton * F * std::exp(-(d1 * d1 + d2 * d2) / (2 * c.spread_m * c.spread_m))));
   }
   return r;
 }
@@ -97,8 +98,9 @@ TEST(TactileEstimator, AForcePressedOnAPadInBulletComesBackWithinTenPercent) {
     int points = 0;
     for (const SimContact& k : sim.contacts())
       if (k.object == ball && k.link == m.fingertips[0].link) bullet += k.normal_force_n, ++points;
-    std::printf("pressed %.1f N at (%.1f, %.1f) mm: estimate %.3f N at (%.2f, %.2f) mm, output %.3f N, flags %u; Bullet %.3f N on %d points\n", F,
-                u1 * 1e3, u2 * 1e3, o.estimate_n, o.u_m.x() * 1e3, o.u_m.y() * 1e3, o.normal_force_n, o.flags, bullet, points);
+    std::printf(
+        "pressed %.1f N at (%.1f, %.1f) mm: estimate %.3f N at (%.2f, %.2f) mm, output %.3f N, flags %u; Bullet %.3f N on %d points\n", F,
+        u1 * 1e3, u2 * 1e3, o.estimate_n, o.u_m.x() * 1e3, o.u_m.y() * 1e3, o.normal_force_n, o.flags, bullet, points);
     ASSERT_TRUE(o.contact);
     EXPECT_NEAR(o.estimate_n, F, 0.1 * F);
     EXPECT_NEAR(o.normal_force_n, F, 0.1 * F);

@@ -6,14 +6,14 @@
 #include <fstream>
 #include <sstream>
 
-#include "telegrasp/operator/calibration.hpp"
-#include "telegrasp/operator/glove_fk.hpp"
+#include "support/test_paths.hpp"
 #include "telegrasp/intent/intent_detector.hpp"
 #include "telegrasp/intent/intent_evaluation.hpp"
+#include "telegrasp/model/loader.hpp"
+#include "telegrasp/operator/calibration.hpp"
+#include "telegrasp/operator/glove_fk.hpp"
 #include "telegrasp/operator/operator_csv.hpp"
 #include "telegrasp/operator/simulated_operator.hpp"
-#include "telegrasp/model/loader.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
@@ -48,9 +48,8 @@ OperatorProfile clean_profile(std::uint64_t seed) {
 
 TEST(IntentDetector, SegmentsAndClassifiesEachModeOfACleanOperator) {
   const HandModel human = test::bundled("human_hand");
-  const std::vector<ControlMode> script{ControlMode::kBasic, ControlMode::kPinch, ControlMode::kScissor,
-                                        ControlMode::kRing,  ControlMode::kRing,  ControlMode::kScissor,
-                                        ControlMode::kPinch, ControlMode::kBasic};
+  const std::vector<ControlMode> script{ControlMode::kBasic, ControlMode::kPinch,   ControlMode::kScissor, ControlMode::kRing,
+                                        ControlMode::kRing,  ControlMode::kScissor, ControlMode::kPinch,   ControlMode::kBasic};
   SimulatedOperator op(human, clean_profile(5), script);
   const Detected d = run(op.generate());
   ASSERT_EQ(d.starts.size(), script.size());
@@ -83,8 +82,7 @@ TEST(IntentDetector, AStillHandWithTremorAndWigglesStartsNothing) {
         if (s.empty() || x.t > s.back().t) s.push_back(x);
       }
     const Detected d = run(s);
-    EXPECT_TRUE(d.starts.empty()) << "seed " << seed << ": " << d.starts.size() << " spurious grasps in "
-                                  << s.back().t << " s";
+    EXPECT_TRUE(d.starts.empty()) << "seed " << seed << ": " << d.starts.size() << " spurious grasps in " << s.back().t << " s";
   }
 }
 
@@ -98,7 +96,7 @@ TEST(IntentDetector, BadSamplesAreRejectedAndHeldWithoutEvents) {
     OperatorSample x = s[i];
     if (i % 50 == 25) x.p_D[kIndex].x() = NAN;
     if (i % 50 == 30) x.p_D[kThumb] += Eigen::Vector3d(0.3, 0, 0);  // a corrupt frame: 30 cm jump
-    if (i % 50 == 35) x.t = s[i - 1].t;                            // time not increasing
+    if (i % 50 == 35) x.t = s[i - 1].t;                             // time not increasing
     const IntentState before = det.state();
     const IntentState& st = det.update(x);
     if (st.fault != SampleFault::kNone) {
@@ -149,10 +147,10 @@ TEST(IntentDetector, ClassifierRulesFollowTheSeedsGestures) {
     f.relative = {g0, g1, g2, g3};
     return classify_gesture(f, o);
   };
-  EXPECT_EQ(mode(0.30, 0.00, 0.30, 0.30), ControlMode::kBasic);    // thumb closes, d1 steady
-  EXPECT_EQ(mode(0.30, 0.30, 0.30, 0.30), ControlMode::kPinch);    // d0 and d1 fall
-  EXPECT_EQ(mode(0.00, 0.40, -0.02, 0.02), ControlMode::kScissor); // d1 falls, d0 steady
-  EXPECT_EQ(mode(0.20, -0.30, 0.02, 0.40), ControlMode::kRing);    // d3 falls, d2 steady, middle leaves index
+  EXPECT_EQ(mode(0.30, 0.00, 0.30, 0.30), ControlMode::kBasic);     // thumb closes, d1 steady
+  EXPECT_EQ(mode(0.30, 0.30, 0.30, 0.30), ControlMode::kPinch);     // d0 and d1 fall
+  EXPECT_EQ(mode(0.00, 0.40, -0.02, 0.02), ControlMode::kScissor);  // d1 falls, d0 steady
+  EXPECT_EQ(mode(0.20, -0.30, 0.02, 0.40), ControlMode::kRing);     // d3 falls, d2 steady, middle leaves index
   // Pinch needs d0 and d1 both to fall: a thumb moving away with the middle closing is not a pinch.
   EXPECT_NE(mode(-0.05, -0.01, 0.10, 0.30), ControlMode::kPinch);
   EXPECT_NE(mode(0.0, 0.0, 0.0, 0.0), ControlMode::kPinch);
@@ -401,8 +399,7 @@ LeapClip read_leap(const std::filesystem::path& p) {
     for (std::string c; std::getline(ss, c, ',');) v.push_back(std::atof(c.c_str()));
     OperatorSample s;
     s.t = v[ct];
-    for (int f = 0; f < 3; ++f)
-      s.set(f, 1e-3 * Eigen::Vector3d(v[cf[f]], v[cf[f] + 1], v[cf[f] + 2]));  // Leap mm → m
+    for (int f = 0; f < 3; ++f) s.set(f, 1e-3 * Eigen::Vector3d(v[cf[f]], v[cf[f] + 1], v[cf[f] + 2]));  // Leap mm → m
     clip.samples.push_back(s);
     clip.t.push_back(v[ct]);
     clip.grab.push_back(v[cg]);

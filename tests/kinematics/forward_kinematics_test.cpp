@@ -4,11 +4,11 @@
 #include <cmath>
 #include <random>
 
+#include "support/reference_models.hpp"
+#include "support/test_paths.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/model/loader.hpp"
 #include "telegrasp/model/random_actuators.hpp"
-#include "support/reference_models.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
@@ -37,8 +37,7 @@ TEST(ForwardKinematics, RobotiqFingerEqualsSeedEquation1) {
     const std::string pre = m.links[link0].name.substr(0, m.links[link0].name.size() - 6);  // "finger_x"
     for (int trial = 0; trial < 500; ++trial) {
       update_kinematics(m, random_actuators(m, rng), d);
-      const double q1 = d.q[m.find_q(pre + "joint_1")], q2 = d.q[m.find_q(pre + "joint_2")],
-                   q3 = d.q[m.find_q(pre + "joint_3")];
+      const double q1 = d.q[m.find_q(pre + "joint_1")], q2 = d.q[m.find_q(pre + "joint_2")], q3 = d.q[m.find_q(pre + "joint_3")];
       // Paper angles.
       const double qf1 = -(q1 + beta1);
       const double qf2 = -(q2 - 0.52 - beta1);

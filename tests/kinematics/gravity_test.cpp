@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <random>
 
+#include "support/test_paths.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/sim/sim_world.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {

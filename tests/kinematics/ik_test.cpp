@@ -3,9 +3,9 @@
 
 #include <random>
 
+#include "support/test_paths.hpp"
 #include "telegrasp/kinematics/ik.hpp"
 #include "telegrasp/model/random_actuators.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {

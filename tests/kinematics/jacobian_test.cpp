@@ -3,9 +3,9 @@
 
 #include <random>
 
+#include "support/test_paths.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/model/random_actuators.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
@@ -75,8 +75,7 @@ TEST_P(FingertipJacobian, ActuatorJacobianAndCouplingMatchCentralDifferences) {
   EXPECT_LT((d.J_a - d.J_q * coupling_jacobian(m, d)).norm(), 1e-12);
 }
 
-INSTANTIATE_TEST_SUITE_P(BundledHands, FingertipJacobian,
-                         ::testing::Values("robotiq_3f", "schunk_svh", "human_hand", "haptic_3f"));
+INSTANTIATE_TEST_SUITE_P(BundledHands, FingertipJacobian, ::testing::Values("robotiq_3f", "schunk_svh", "human_hand", "haptic_3f"));
 
 }  // namespace
 }  // namespace telegrasp

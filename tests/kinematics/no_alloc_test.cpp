@@ -7,11 +7,11 @@
 #include <new>
 #include <random>
 
+#include "support/alloc_counter.hpp"
+#include "support/test_paths.hpp"
 #include "telegrasp/kinematics/ik.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/model/random_actuators.hpp"
-#include "support/alloc_counter.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
@@ -65,8 +65,7 @@ TEST_P(KinematicsNoAlloc, ForwardKinematicsJacobiansAndIk) {
   EXPECT_EQ(guard.count(), 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(BundledHands, KinematicsNoAlloc,
-                         ::testing::Values("robotiq_3f", "schunk_svh", "human_hand", "haptic_3f"));
+INSTANTIATE_TEST_SUITE_P(BundledHands, KinematicsNoAlloc, ::testing::Values("robotiq_3f", "schunk_svh", "human_hand", "haptic_3f"));
 
 }  // namespace
 }  // namespace telegrasp

@@ -1,9 +1,9 @@
 // Seed 000 eqs. 4–7: A·θ_M = q_F from the maximal-closure echo θ_M = [204 142 138 59].
 #include <gtest/gtest.h>
 
+#include "support/test_paths.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/kinematics/robotiq_linear_map.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {

@@ -6,12 +6,12 @@
 #include <fstream>
 #include <random>
 
+#include "support/test_paths.hpp"
 #include "telegrasp/geometry/min_sphere.hpp"
-#include "telegrasp/model/grasp_taxonomy.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/mapping/mapper.hpp"
+#include "telegrasp/model/grasp_taxonomy.hpp"
 #include "telegrasp/model/loader.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {

@@ -7,11 +7,11 @@
 #include <new>
 #include <random>
 
-#include "telegrasp/intent/intent_detector.hpp"
-#include "telegrasp/operator/simulated_operator.hpp"
-#include "telegrasp/mapping/mapper.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/intent/intent_detector.hpp"
+#include "telegrasp/mapping/mapper.hpp"
+#include "telegrasp/operator/simulated_operator.hpp"
 
 namespace telegrasp {
 namespace {

@@ -2,13 +2,13 @@
 // much: the volume ratio per link is recorded and bounded. Meshes load through the project's assimp path.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <urdf_model/model.h>
+#include <cmath>
 
-#include "telegrasp/kinematics/kinematics.hpp"
-#include "telegrasp/model/loader.hpp"
 #include "support/reference_models.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp {
 namespace {
@@ -48,8 +48,7 @@ double volume(const CollisionShape& s) {
   return 0.0;
 }
 
-void check_coverage(const HandModel& m, const urdf::ModelInterface& ref, const fs::path& package_root,
-                    const std::string& package) {
+void check_coverage(const HandModel& m, const urdf::ModelInterface& ref, const fs::path& package_root, const std::string& package) {
   int links_checked = 0;
   for (size_t li = 0; li < m.links.size(); ++li) {
     const auto link = ref.getLink(m.links[li].name);
@@ -100,8 +99,7 @@ void check_coverage(const HandModel& m, const urdf::ModelInterface& ref, const f
 TEST(CollisionGeometry, RobotiqPrimitivesCoverTheUpstreamMeshes) {
   TELEGRASP_REQUIRE_SHARED(shared);
   const auto ref = test::reference_robotiq(shared);
-  check_coverage(test::bundled("robotiq_3f"), *ref,
-                 shared / "reference/robots/ros-industrial_robotiq/robotiq_3f_gripper_visualization",
+  check_coverage(test::bundled("robotiq_3f"), *ref, shared / "reference/robots/ros-industrial_robotiq/robotiq_3f_gripper_visualization",
                  "robotiq_3f_gripper_visualization");
 }
 
@@ -109,8 +107,7 @@ TEST(CollisionGeometry, SvhPrimitivesCoverTheUpstreamMeshes) {
   TELEGRASP_REQUIRE_SHARED(shared);
   const auto ref = test::reference_svh(shared);
   check_coverage(test::bundled("schunk_svh"), *ref,
-                 shared / "reference/robots/SCHUNK-SE-Co-KG_schunk_svh_ros_driver/schunk_svh_description",
-                 "schunk_svh_description");
+                 shared / "reference/robots/SCHUNK-SE-Co-KG_schunk_svh_ros_driver/schunk_svh_description", "schunk_svh_description");
 }
 
 // The fingertip pad normals face the grasp: part-closed in basic mode, finger A's pad looks toward B and C.

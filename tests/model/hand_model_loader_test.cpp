@@ -3,8 +3,8 @@
 
 #include <fstream>
 
-#include "telegrasp/model/loader.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp {
 namespace {
@@ -32,9 +32,9 @@ TEST(HandModelLoader, BundledHandsHaveTheUpstreamNamesAndTheirParts) {
   for (const char* mode : {"basic", "pinch", "wide", "scissor", "ring"}) EXPECT_GE(r.find_mode(mode), 0) << mode;
 
   const HandModel s = test::bundled("schunk_svh");
-  const std::vector<std::string> channels{"Thumb_Flexion", "Thumb_Opposition", "Index_Finger_Distal",
-                                          "Index_Finger_Proximal", "Middle_Finger_Distal", "Middle_Finger_Proximal",
-                                          "Ring_Finger", "Pinky", "Finger_Spread"};
+  const std::vector<std::string> channels{"Thumb_Flexion",        "Thumb_Opposition",       "Index_Finger_Distal", "Index_Finger_Proximal",
+                                          "Middle_Finger_Distal", "Middle_Finger_Proximal", "Ring_Finger",         "Pinky",
+                                          "Finger_Spread"};
   ASSERT_EQ(s.num_actuators(), 9);
   for (int i = 0; i < 9; ++i) {
     EXPECT_EQ(s.actuators[i].name, channels[i]);
@@ -96,7 +96,8 @@ TEST(HandModelLoader, LoadsTheUpstreamRobotiqMeshesThroughPackageUris) {
   write(dir / "palm_only.urdf", R"(<robot name="r">
   <link name="palm"><collision><geometry><mesh filename="package://robotiq_3f_gripper_visualization/meshes/robotiq-3f-gripper_articulated/collision/palm.STL"/></geometry></collision></link>
 </robot>)");
-  write(dir / "palm_only.actuation.yaml", "format: telegrasp-actuation/1\nname: r\nactuators: [{name: none, unit: '-', min: 0, max: 1, max_speed: 1}]\n");
+  write(dir / "palm_only.actuation.yaml",
+        "format: telegrasp-actuation/1\nname: r\nactuators: [{name: none, unit: '-', min: 0, max: 1, max_speed: 1}]\n");
   LoadOptions opt;
   opt.package_paths.push_back(shared / "reference/robots/ros-industrial_robotiq");
   const HandModel m = load_robot((dir / "palm_only.urdf").string(), std::nullopt, opt);
@@ -143,7 +144,8 @@ TEST_P(HandModelLoaderBadInput, NamesFileElementAndExpectation) {
     ADD_FAILURE() << c.label << ": loaded without error";
   } catch (const ModelError& e) {
     const std::string msg = e.what();
-    for (const char* needle : c.must_mention) EXPECT_NE(msg.find(needle), std::string::npos) << c.label << ": '" << msg << "' lacks '" << needle << "'";
+    for (const char* needle : c.must_mention)
+      EXPECT_NE(msg.find(needle), std::string::npos) << c.label << ": '" << msg << "' lacks '" << needle << "'";
   }
   fs::remove_all(dir);
 }
@@ -153,21 +155,39 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         BadCase{"malformed xml", "<robot name='t'><link name='base'>", nullptr, {"hand.urdf", "malformed XML"}},
         BadCase{"not a robot", "<hand/>", nullptr, {"hand.urdf", "expected <robot>"}},
-        BadCase{"nan limit", R"(<robot name="t"><link name="base"/><link name="l1"/>
+        BadCase{"nan limit",
+                R"(<robot name="t"><link name="base"/><link name="l1"/>
   <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
-  <limit lower="nan" upper="1" effort="1" velocity="1"/></joint></robot>)", nullptr, {"hand.urdf", "j1", "lower", "finite"}},
-        BadCase{"missing parent link", R"(<robot name="t"><link name="base"/>
-  <joint name="j1" type="fixed"><parent link="nowhere"/><child link="base"/></joint></robot>)", nullptr, {"hand.urdf", "invalid URDF"}},
-        BadCase{"floating joint", R"(<robot name="t"><link name="base"/><link name="l1"/>
-  <joint name="j1" type="floating"><parent link="base"/><child link="l1"/></joint></robot>)", nullptr, {"hand.urdf", "j1", "floating", "expected revolute"}},
-        BadCase{"inverted limits", R"(<robot name="t"><link name="base"/><link name="l1"/>
+  <limit lower="nan" upper="1" effort="1" velocity="1"/></joint></robot>)",
+                nullptr,
+                {"hand.urdf", "j1", "lower", "finite"}},
+        BadCase{"missing parent link",
+                R"(<robot name="t"><link name="base"/>
+  <joint name="j1" type="fixed"><parent link="nowhere"/><child link="base"/></joint></robot>)",
+                nullptr,
+                {"hand.urdf", "invalid URDF"}},
+        BadCase{"floating joint",
+                R"(<robot name="t"><link name="base"/><link name="l1"/>
+  <joint name="j1" type="floating"><parent link="base"/><child link="l1"/></joint></robot>)",
+                nullptr,
+                {"hand.urdf", "j1", "floating", "expected revolute"}},
+        BadCase{"inverted limits",
+                R"(<robot name="t"><link name="base"/><link name="l1"/>
   <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
-  <limit lower="1" upper="-1" effort="1" velocity="1"/></joint></robot>)", nullptr, {"hand.urdf", "j1", "lower <= upper"}},
-        BadCase{"missing mesh", R"(<robot name="t"><link name="base"><collision><geometry><mesh filename="nope.stl"/></geometry></collision></link><link name="l1"/>
+  <limit lower="1" upper="-1" effort="1" velocity="1"/></joint></robot>)",
+                nullptr,
+                {"hand.urdf", "j1", "lower <= upper"}},
+        BadCase{
+            "missing mesh",
+            R"(<robot name="t"><link name="base"><collision><geometry><mesh filename="nope.stl"/></geometry></collision></link><link name="l1"/>
   <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
-  <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)", nullptr, {"hand.urdf", "base", "nope.stl", "not found"}},
+  <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)",
+            nullptr,
+            {"hand.urdf", "base", "nope.stl", "not found"}},
         BadCase{"malformed yaml", nullptr, "format: [unclosed\n", {"actuation.yaml", "malformed YAML"}},
-        BadCase{"underactuated not a boolean", nullptr, R"(format: telegrasp-actuation/1
+        BadCase{"underactuated not a boolean",
+                nullptr,
+                R"(format: telegrasp-actuation/1
 name: t
 urdf: hand.urdf
 actuators:
@@ -176,61 +196,92 @@ couplings:
   - {joint: j1, actuator: m, multiplier: 1}
 modes:
   - {name: basic, ready: {m: 0}, closing: {m: 1}}
-)", {"actuation.yaml", "actuators[0].underactuated", "true or false"}},
+)",
+                {"actuation.yaml", "actuators[0].underactuated", "true or false"}},
         BadCase{"wrong format", nullptr, "format: other/2\nname: t\n", {"actuation.yaml", "format", "telegrasp-actuation/1"}},
-        BadCase{"unknown joint", nullptr, R"(format: telegrasp-actuation/1
+        BadCase{"unknown joint",
+                nullptr,
+                R"(format: telegrasp-actuation/1
 name: t
 urdf: hand.urdf
 actuators: [{name: m, unit: rad, min: -1, max: 1, max_speed: 1}]
 couplings: [{joint: j9, actuator: m, multiplier: 1}]
-)", {"actuation.yaml:5", "couplings[0].joint", "j9"}},
-        BadCase{"unknown actuator", nullptr, R"(format: telegrasp-actuation/1
+)",
+                {"actuation.yaml:5", "couplings[0].joint", "j9"}},
+        BadCase{"unknown actuator",
+                nullptr,
+                R"(format: telegrasp-actuation/1
 name: t
 urdf: hand.urdf
 actuators: [{name: m, unit: rad, min: -1, max: 1, max_speed: 1}]
 couplings: [{joint: j1, actuator: motor, multiplier: 1}]
-)", {"couplings[0].actuator", "motor"}},
-        BadCase{"uncoupled joint", nullptr, R"(format: telegrasp-actuation/1
+)",
+                {"couplings[0].actuator", "motor"}},
+        BadCase{"uncoupled joint",
+                nullptr,
+                R"(format: telegrasp-actuation/1
 name: t
 urdf: hand.urdf
 actuators: [{name: m, unit: rad, min: -1, max: 1, max_speed: 1}]
-)", {"actuation.yaml", "j1", "neither coupled", "held"}},
-        BadCase{"nan number", nullptr, R"(format: telegrasp-actuation/1
+)",
+                {"actuation.yaml", "j1", "neither coupled", "held"}},
+        BadCase{"nan number",
+                nullptr,
+                R"(format: telegrasp-actuation/1
 name: t
 urdf: hand.urdf
 actuators: [{name: m, unit: rad, min: .nan, max: 1, max_speed: 1}]
-)", {"actuation.yaml:4", "actuators[0].min", "finite"}},
-        BadCase{"text for number", nullptr, R"(format: telegrasp-actuation/1
+)",
+                {"actuation.yaml:4", "actuators[0].min", "finite"}},
+        BadCase{"text for number",
+                nullptr,
+                R"(format: telegrasp-actuation/1
 name: t
 urdf: hand.urdf
 actuators: [{name: m, unit: rad, min: low, max: 1, max_speed: 1}]
-)", {"actuators[0].min", "expected a number", "low"}},
-        BadCase{"knots not increasing", nullptr, R"(format: telegrasp-actuation/1
+)",
+                {"actuators[0].min", "expected a number", "low"}},
+        BadCase{"knots not increasing",
+                nullptr,
+                R"(format: telegrasp-actuation/1
 name: t
 urdf: hand.urdf
 actuators: [{name: m, unit: rad, min: -1, max: 1, max_speed: 1}]
 couplings: [{joint: j1, actuator: m, knots: [[0, 0], [0, 1]]}]
-)", {"couplings[0].knots[1]", "strictly increasing"}},
-        BadCase{"unknown key", nullptr, R"(format: telegrasp-actuation/1
+)",
+                {"couplings[0].knots[1]", "strictly increasing"}},
+        BadCase{"unknown key",
+                nullptr,
+                R"(format: telegrasp-actuation/1
 name: t
 urdf: hand.urdf
 actuators: [{name: m, unit: rad, min: -1, max: 1, max_speed: 1, speed: 3}]
-)", {"actuators[0]", "unknown key 'speed'", "max_speed"}},
-        BadCase{"mode out of range", nullptr, R"(format: telegrasp-actuation/1
+)",
+                {"actuators[0]", "unknown key 'speed'", "max_speed"}},
+        BadCase{"mode out of range",
+                nullptr,
+                R"(format: telegrasp-actuation/1
 name: t
 urdf: hand.urdf
 actuators: [{name: m, unit: rad, min: -1, max: 1, max_speed: 1}]
 couplings: [{joint: j1, actuator: m, multiplier: 1}]
 modes: [{name: basic, ready: {m: 7}, closing: {m: 1}}]
-)", {"modes[0].ready.m", "expected within"}},
-        BadCase{"fingertip on unknown link", nullptr, R"(format: telegrasp-actuation/1
+)",
+                {"modes[0].ready.m", "expected within"}},
+        BadCase{"fingertip on unknown link",
+                nullptr,
+                R"(format: telegrasp-actuation/1
 name: t
 urdf: hand.urdf
 actuators: [{name: m, unit: rad, min: -1, max: 1, max_speed: 1}]
 couplings: [{joint: j1, actuator: m, multiplier: 1}]
 fingertips: [{name: tip, link: l7, position: [0, 0, 0]}]
-)", {"fingertips[0].link", "l7"}},
-        BadCase{"missing urdf", nullptr, "format: telegrasp-actuation/1\nname: t\nurdf: gone.urdf\nactuators: []\n", {"gone.urdf", "cannot open"}}));
+)",
+                {"fingertips[0].link", "l7"}},
+        BadCase{"missing urdf",
+                nullptr,
+                "format: telegrasp-actuation/1\nname: t\nurdf: gone.urdf\nactuators: []\n",
+                {"gone.urdf", "cannot open"}}));
 
 TEST(HandModelLoader, UnknownRobotNameListsTheBundledOnes) {
   try {

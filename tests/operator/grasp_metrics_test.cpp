@@ -6,11 +6,11 @@
 #include <map>
 #include <random>
 
-#include "telegrasp/geometry/min_sphere.hpp"
-#include "telegrasp/operator/grasp_metrics.hpp"
-#include "telegrasp/model/grasp_taxonomy.hpp"
-#include "telegrasp/intent/line_fit_differentiator.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/geometry/min_sphere.hpp"
+#include "telegrasp/intent/line_fit_differentiator.hpp"
+#include "telegrasp/model/grasp_taxonomy.hpp"
+#include "telegrasp/operator/grasp_metrics.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -119,9 +119,9 @@ TEST(MinEnclosingSphere, MatchesBruteForceOnRandomAndDegenerateSets) {
     const int n = 1 + trial % 6;
     std::vector<Eigen::Vector3d> p;
     for (int i = 0; i < n; ++i) p.emplace_back(u(rng), u(rng), u(rng));
-    if (trial % 7 == 1 && n >= 3) p[2] = 0.5 * (p[0] + p[1]);                 // collinear
+    if (trial % 7 == 1 && n >= 3) p[2] = 0.5 * (p[0] + p[1]);                               // collinear
     if (trial % 7 == 2 && n >= 4) p[3] = p[0] + 0.3 * (p[1] - p[0]) + 0.2 * (p[2] - p[0]);  // coplanar
-    if (trial % 7 == 3 && n >= 2) p[1] = p[0];                                 // coincident
+    if (trial % 7 == 3 && n >= 2) p[1] = p[0];                                              // coincident
     const Sphere w = min_enclosing_sphere(p);
     const Sphere b = brute_force(p);
     ASSERT_GE(b.radius, 0.0);
@@ -160,7 +160,8 @@ TEST(GraspTaxonomy, TwelveGraspsInTableOneWithModes) {
   EXPECT_EQ(find_grasp("no_such_grasp"), nullptr);
   for (const auto& g : grasp_table()) {
     EXPECT_EQ(find_grasp(g.name), &g);
-    for (char c : g.name) EXPECT_TRUE(std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '_') << g.name;
+    for (char c : g.name)
+      EXPECT_TRUE(std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '_') << g.name;
   }
   EXPECT_EQ(closing_metric(ControlMode::kBasic), 0);
   EXPECT_EQ(closing_metric(ControlMode::kPinch), 0);
@@ -177,7 +178,7 @@ TEST(GraspTaxonomy, NamesAndNumbersAgreeWithTheReferenceTaxonomies) {
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " absent";
   std::ifstream in(path);
   std::string line;
-  std::getline(in, line);  // header: feix_id,name,type,opposition,thumb,vf1,vf2,vf3,cutkosky_id,...
+  std::getline(in, line);                                   // header: feix_id,name,type,opposition,thumb,vf1,vf2,vf3,cutkosky_id,...
   std::map<int, std::pair<std::string, std::string>> feix;  // id → snake name, cutkosky id
   while (std::getline(in, line)) {
     std::vector<std::string> c;

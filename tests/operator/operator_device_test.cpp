@@ -10,9 +10,9 @@
 #include <sstream>
 #include <thread>
 
+#include "support/test_paths.hpp"
 #include "telegrasp/operator/operator_csv.hpp"
 #include "telegrasp/operator/operator_device.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {

@@ -16,9 +16,9 @@
 #include <thread>
 #include <vector>
 
-#include "telegrasp/operator/udp_link.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/operator/udp_link.hpp"
 
 namespace telegrasp {
 namespace {
@@ -55,8 +55,7 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 OperatorSample odd_sample(double t) {
   OperatorSample s;
   s.t = t;
-  for (int f = 0; f < kNumOperatorFingers; ++f)
-    s.set(f, Eigen::Vector3d(0.1 * f + 1e-17, -0.0, std::nextafter(0.05 * f, 1.0)));
+  for (int f = 0; f < kNumOperatorFingers; ++f) s.set(f, Eigen::Vector3d(0.1 * f + 1e-17, -0.0, std::nextafter(0.05 * f, 1.0)));
   s.p_D[4].z() = std::numeric_limits<double>::denorm_min();
   s.p_D[3].y() = std::numeric_limits<double>::quiet_NaN();  // dropped device value: passed through
   s.has_glove = true;
@@ -70,7 +69,8 @@ void expect_same(const OperatorSample& a, const OperatorSample& b) {
   EXPECT_EQ(a.has_glove, b.has_glove);
   for (int f = 0; f < kNumOperatorFingers; ++f)
     for (int k = 0; k < 3; ++k) EXPECT_TRUE(same_bits(a.p_D[static_cast<size_t>(f)][k], b.p_D[static_cast<size_t>(f)][k])) << f << "," << k;
-  for (int j = 0; j < kNumGloveJoints; ++j) EXPECT_TRUE(same_bits(a.glove_q[static_cast<size_t>(j)], b.glove_q[static_cast<size_t>(j)])) << j;
+  for (int j = 0; j < kNumGloveJoints; ++j)
+    EXPECT_TRUE(same_bits(a.glove_q[static_cast<size_t>(j)], b.glove_q[static_cast<size_t>(j)])) << j;
 }
 
 TEST(UdpLinkWire, DatagramSizesAreFixed) {
@@ -315,13 +315,13 @@ TEST(UdpLink, MalformedAndReflectedDatagramsAreCounted) {
   const LinkCodec& codec = client.codec();
   LinkBuffer buf{};
   const size_t n = codec.encode_sample(10, 0, odd_sample(1.0), buf);
-  ASSERT_TRUE(client.send_raw({buf.data(), 0}));        // empty
-  ASSERT_TRUE(client.send_raw({buf.data(), 20}));       // shorter than header + tag
+  ASSERT_TRUE(client.send_raw({buf.data(), 0}));   // empty
+  ASSERT_TRUE(client.send_raw({buf.data(), 20}));  // shorter than header + tag
   std::vector<std::uint8_t> big(1400, 0xAB);
-  ASSERT_TRUE(client.send_raw(big));                    // oversized
+  ASSERT_TRUE(client.send_raw(big));  // oversized
   std::vector<std::uint8_t> extra(buf.begin(), buf.begin() + static_cast<long>(n));
   extra.push_back(0);
-  ASSERT_TRUE(client.send_raw(extra));                  // one byte too many
+  ASSERT_TRUE(client.send_raw(extra));  // one byte too many
   LinkBuffer h{};
   codec.encode_heartbeat(LinkKind::kSample, 11, 0, h);  // authenticated, sample kind with no payload
   ASSERT_TRUE(client.send_raw({h.data(), kHeartbeatDatagramBytes}));
@@ -365,7 +365,7 @@ TEST(UdpLink, FuzzedDatagramsAreCountedWithoutCrash) {
         d.resize(rng() % (2 * n));
         if (d.size() == n) d.push_back(1);
       }
-      if (d.size() >= 2) d[0] = kLinkVersion;  // get past the cheapest check more often
+      if (d.size() >= 2) d[0] = kLinkVersion;                                             // get past the cheapest check more often
       if (d.size() == n && std::equal(d.begin(), d.end(), valid.begin())) d[n - 1] ^= 1;  // changes cancelled out
       ASSERT_TRUE(client.send_raw(d));
       ++sent;

@@ -94,7 +94,8 @@ TEST_P(Pipeline, WholeStepAllocatesNothingAndKeepsEveryCommandSafe) {
       CountAllocations count(CountAllocations::Scope::kThisThread);
       const PipelineStep& st = pipeline.step(in);
       n = count.count();
-      for (int e = 0; e < st.num_intent_events; ++e) grasps += st.intent_events[static_cast<size_t>(e)].kind == IntentEvent::Kind::kGraspStart;
+      for (int e = 0; e < st.num_intent_events; ++e)
+        grasps += st.intent_events[static_cast<size_t>(e)].kind == IntentEvent::Kind::kGraspStart;
       switches += st.mode_switched;
       feedbacks += st.feedback_due;
       holds += st.hold_started >= 0;
@@ -115,10 +116,10 @@ TEST_P(Pipeline, WholeStepAllocatesNothingAndKeepsEveryCommandSafe) {
   }
   EXPECT_EQ(allocations, 0);
   EXPECT_GE(grasps, 6);
-  EXPECT_GE(switches, 2);                 // mode changes were planned and executed
-  EXPECT_GT(feedbacks, 1000);             // 100 Hz feedback over the session
-  EXPECT_GE(holds, 1);                    // pads pressed on a scripted object
-  EXPECT_LE(scenario.started, grasps);    // grasp starts within a gesture's window asked the scenario
+  EXPECT_GE(switches, 2);               // mode changes were planned and executed
+  EXPECT_GT(feedbacks, 1000);           // 100 Hz feedback over the session
+  EXPECT_GE(holds, 1);                  // pads pressed on a scripted object
+  EXPECT_LE(scenario.started, grasps);  // grasp starts within a gesture's window asked the scenario
   EXPECT_GE(scenario.started, grasps - 1);
   EXPECT_GE(releases, 1);
   EXPECT_GE(faults, 1);
@@ -199,8 +200,8 @@ TEST(PipelineSafety, HandNotReadyOrSilentHaltsCommandingAndEstopHalts) {
     PipelineInput in;
     in.t = t;
     in.samples = std::span<const OperatorSample>(&samples[static_cast<size_t>(k)], 1);
-    ds.ready = !(t > 0.2 && t < 0.3);   // not ready for 100 ms
-    if (t < 0.4 || t > 0.6) ++ds.seq;   // the state stops coming for 200 ms
+    ds.ready = !(t > 0.2 && t < 0.3);  // not ready for 100 ms
+    if (t < 0.4 || t > 0.6) ++ds.seq;  // the state stops coming for 200 ms
     in.hand = &ds;
     in.estop = t > 0.8;
     const PipelineStep& st = p.step(in);

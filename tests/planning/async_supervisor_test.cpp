@@ -6,11 +6,11 @@
 #include <chrono>
 #include <thread>
 
-#include "telegrasp/planning/async_planner.hpp"
-#include "telegrasp/planning/supervisor.hpp"
 #include "support/alloc_counter.hpp"
 #include "support/independent_check.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/planning/async_planner.hpp"
+#include "telegrasp/planning/supervisor.hpp"
 
 namespace telegrasp {
 namespace {

@@ -5,11 +5,11 @@
 
 #include <random>
 
+#include "support/independent_check.hpp"
+#include "support/test_paths.hpp"
 #include "telegrasp/collision/collision_checker.hpp"
 #include "telegrasp/planning/mode_roadmap.hpp"
 #include "telegrasp/planning/transition_planner.hpp"
-#include "support/independent_check.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
@@ -48,7 +48,8 @@ TEST(TransitionPlanner, MediumWrapToPalmarPinchMustOpenTurnAndClose) {
   for (size_t k = 1; k < p.trajectory.waypoints.size(); ++k) {
     const double dt = p.trajectory.times_s[k] - p.trajectory.times_s[k - 1];
     for (int i = 0; i < m.num_actuators(); ++i)
-      EXPECT_LE(std::abs(p.trajectory.waypoints[k][i] - p.trajectory.waypoints[k - 1][i]), m.actuators[static_cast<size_t>(i)].max_speed * dt + 1e-9);
+      EXPECT_LE(std::abs(p.trajectory.waypoints[k][i] - p.trajectory.waypoints[k - 1][i]),
+                m.actuators[static_cast<size_t>(i)].max_speed * dt + 1e-9);
   }
   // The roadmap gives an equally safe transition.
   const PlanResult q = roadmap.transition(wrap, palmar);
@@ -71,8 +72,8 @@ TEST_P(ModePairs, EveryOrderedPairFromReadyAndClosedIsSolvedAndDenselyClear) {
         const Eigen::VectorXd from = from_closed ? roadmap.closed(static_cast<int>(a)) : roadmap.ready(static_cast<int>(a));
         for (const Eigen::VectorXd& to : {roadmap.ready(static_cast<int>(b)), roadmap.closed(static_cast<int>(b))}) {
           const PlanResult p = roadmap.transition(from, to);
-          ASSERT_EQ(p.status, PlanResult::Status::kSolved) << m.modes[a].name << (from_closed ? ".closed" : ".ready") << " -> "
-                                                           << m.modes[b].name << ": " << p.reason;
+          ASSERT_EQ(p.status, PlanResult::Status::kSolved)
+              << m.modes[a].name << (from_closed ? ".closed" : ".ready") << " -> " << m.modes[b].name << ": " << p.reason;
           EXPECT_EQ(dense_collisions(m, acm, p.trajectory.waypoints, 0.001), 0);
           EXPECT_LT((p.trajectory.waypoints.front() - from).norm(), 1e-12);
           EXPECT_LT((p.trajectory.waypoints.back() - to).norm(), 1e-12);

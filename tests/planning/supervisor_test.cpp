@@ -8,10 +8,10 @@
 #include <cstdlib>
 #include <random>
 
-#include "telegrasp/planning/supervisor.hpp"
 #include "support/independent_check.hpp"
 #include "support/reference_collision.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/planning/supervisor.hpp"
 
 namespace telegrasp {
 namespace {
@@ -54,8 +54,8 @@ TEST_P(SupervisorProperty, NeverEmitsACollidingCommandOrStep) {
       const double kind = u(rng);
       for (int i = 0; i < target.size(); ++i) {
         const Actuator& act = m.actuators[static_cast<size_t>(i)];
-        if (kind < 0.5) target[i] = md.ready[i] + u(rng) * (act.max - act.min) * md.closing[i];  // along the mode
-        else if (kind < 0.9) target[i] = act.min + u(rng) * (act.max - act.min);                  // anywhere
+        if (kind < 0.5) target[i] = md.ready[i] + u(rng) * (act.max - act.min) * md.closing[i];     // along the mode
+        else if (kind < 0.9) target[i] = act.min + u(rng) * (act.max - act.min);                    // anywhere
         else target[i] = act.min - 0.5 * (act.max - act.min) + 2.0 * u(rng) * (act.max - act.min);  // out of range
       }
       if (kind > 0.97) target[0] = NAN;
@@ -100,9 +100,10 @@ TEST_P(SupervisorProperty, NeverEmitsACollidingCommandOrStep) {
     }
   }
   EXPECT_EQ(mesh_collisions, 0) << "of " << mesh_checks << " commands checked against the upstream meshes";
-  std::printf("%s: %d targets, %ld ticks, %ld transitions (%ld refused), %ld held, %ld limited, %ld collisions, %ld limit violations, "
-              "%ld mesh checks\n",
-              GetParam().c_str(), targets, ticks, transitions, refused, held, limited, collisions, limit_violations, mesh_checks);
+  std::printf(
+      "%s: %d targets, %ld ticks, %ld transitions (%ld refused), %ld held, %ld limited, %ld collisions, %ld limit violations, "
+      "%ld mesh checks\n",
+      GetParam().c_str(), targets, ticks, transitions, refused, held, limited, collisions, limit_violations, mesh_checks);
   EXPECT_EQ(collisions, 0);
   EXPECT_EQ(limit_violations, 0);
   EXPECT_GT(transitions, targets / 100);  // mode changes were exercised
@@ -141,7 +142,7 @@ TEST(Supervisor, AModeChangeWithTheHandClosedAvoidsTheStraightCollision) {
   for (int k = 0; k <= 200; ++k)
     straight_collides |= independent.collides(roadmap.closed(basic) + (k / 200.0) * (target - roadmap.closed(basic)));
   EXPECT_TRUE(straight_collides);
-  EXPECT_LT((sup.command() - target).norm(), 1.0);                            // and reached the operator
+  EXPECT_LT((sup.command() - target).norm(), 1.0);  // and reached the operator
 }
 
 }  // namespace

@@ -12,8 +12,8 @@
 #include <set>
 #include <sstream>
 
-#include "telegrasp/regress/regress.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/regress/regress.hpp"
 
 namespace telegrasp {
 namespace {
@@ -203,11 +203,12 @@ TEST(RegressGeometry, ALinkTwoMillimetresLongerFails) {
   const std::string xml = junit_xml(rep);
   EXPECT_NE(xml.find("<failure message=\""), std::string::npos);
   EXPECT_NE(xml.find("link_clearance_m.finger_1_link_3"), std::string::npos);
-  std::cout << "2 mm longer: " << rep.failed() << " of " << rep.cases.size() << " cases out of tolerance, e.g.\n  "
-            << rep.cases[static_cast<size_t>(std::find_if(rep.cases.begin(), rep.cases.end(), [](const CaseResult& c) { return !c.passed(); }) -
-                                             rep.cases.begin())]
-                   .failures.front()
-            << "\n";
+  std::cout
+      << "2 mm longer: " << rep.failed() << " of " << rep.cases.size() << " cases out of tolerance, e.g.\n  "
+      << rep.cases[static_cast<size_t>(std::find_if(rep.cases.begin(), rep.cases.end(), [](const CaseResult& c) { return !c.passed(); }) -
+                                       rep.cases.begin())]
+             .failures.front()
+      << "\n";
 }
 
 // ---- sharding ----
@@ -261,12 +262,14 @@ TEST(RegressShard, ReadsSlurmArrays) {
   EXPECT_EQ(s->index, 2);
   EXPECT_EQ(s->count, 4);
   // --array=1-10 with COUNT and MIN (Slurm sets all of them).
-  s = shard_from_env(env({{"SLURM_ARRAY_TASK_ID", "10"}, {"SLURM_ARRAY_TASK_MIN", "1"}, {"SLURM_ARRAY_TASK_MAX", "10"}, {"SLURM_ARRAY_TASK_COUNT", "10"}}));
+  s = shard_from_env(env(
+      {{"SLURM_ARRAY_TASK_ID", "10"}, {"SLURM_ARRAY_TASK_MIN", "1"}, {"SLURM_ARRAY_TASK_MAX", "10"}, {"SLURM_ARRAY_TASK_COUNT", "10"}}));
   ASSERT_TRUE(s);
   EXPECT_EQ(s->index, 9);
   EXPECT_EQ(s->count, 10);
   // --array=0-12:4 → tasks 0, 4, 8, 12.
-  s = shard_from_env(env({{"SLURM_ARRAY_TASK_ID", "8"}, {"SLURM_ARRAY_TASK_MIN", "0"}, {"SLURM_ARRAY_TASK_MAX", "12"}, {"SLURM_ARRAY_TASK_STEP", "4"}}));
+  s = shard_from_env(
+      env({{"SLURM_ARRAY_TASK_ID", "8"}, {"SLURM_ARRAY_TASK_MIN", "0"}, {"SLURM_ARRAY_TASK_MAX", "12"}, {"SLURM_ARRAY_TASK_STEP", "4"}}));
   ASSERT_TRUE(s);
   EXPECT_EQ(s->index, 2);
   EXPECT_EQ(s->count, 4);
@@ -298,8 +301,8 @@ TEST(RegressShard, ReadsKubernetesIndexedJobs) {
   EXPECT_THROW(shard_from_env(env({{"JOB_COMPLETION_INDEX", "3"}, {"TELEGRASP_SHARD_COUNT", "3"}})), RegressInputError);
   EXPECT_THROW(shard_from_env(env({{"JOB_COMPLETION_INDEX", "0"}, {"TELEGRASP_SHARD_COUNT", "0"}})), RegressInputError);
   // Slurm wins when both are present (a Slurm job on a Kubernetes node).
-  s = shard_from_env(env({{"JOB_COMPLETION_INDEX", "0"}, {"TELEGRASP_SHARD_COUNT", "2"}, {"SLURM_ARRAY_TASK_ID", "1"},
-                          {"SLURM_ARRAY_TASK_COUNT", "2"}}));
+  s = shard_from_env(
+      env({{"JOB_COMPLETION_INDEX", "0"}, {"TELEGRASP_SHARD_COUNT", "2"}, {"SLURM_ARRAY_TASK_ID", "1"}, {"SLURM_ARRAY_TASK_COUNT", "2"}}));
   ASSERT_TRUE(s);
   EXPECT_EQ(s->source, "SLURM_ARRAY_TASK_ID");
   EXPECT_EQ(s->index, 1);
@@ -397,14 +400,19 @@ CaseResult pair_case(double clearance, double duration) {
   r.id = "pairs/x/a.ready->b.ready";
   r.hand = "x";
   r.part = "pairs";
-  r.metrics = {{"status", "solved"}, {"min_clearance_m", clearance}, {"duration_s", duration}, {"waypoints", 3},
-               {"dense_collisions", 0}, {"margin_m", 0.001}, {"link_clearance_m.tip", clearance + 0.001}};
+  r.metrics = {{"status", "solved"},
+               {"min_clearance_m", clearance},
+               {"duration_s", duration},
+               {"waypoints", 3},
+               {"dense_collisions", 0},
+               {"margin_m", 0.001},
+               {"link_clearance_m.tip", clearance + 0.001}};
   return r;
 }
 
 json golden_entry(double clearance, double duration) {
-  json metrics = {{"status", "solved"}, {"min_clearance_m", clearance}, {"duration_s", duration}, {"waypoints", 3},
-                  {"dense_collisions", 0}, {"link_clearance_m.tip", clearance + 0.001}};
+  json metrics = {{"status", "solved"}, {"min_clearance_m", clearance}, {"duration_s", duration},
+                  {"waypoints", 3},     {"dense_collisions", 0},        {"link_clearance_m.tip", clearance + 0.001}};
   json tol = json::object();
   for (const auto& [k, v] : metrics.items()) {
     (void)v;
@@ -477,7 +485,9 @@ TEST(RegressCompare, InvariantsHoldWhateverTheGoldenSays) {
   s.part = "sessions";
   s.metrics = {{"collisions", 0}, {"margin_violations", 0}, {"max_step_ratio", 1.2}};
   compare(s, nullptr);
-  EXPECT_EQ(std::count_if(s.failures.begin(), s.failures.end(), [](const std::string& f) { return f.rfind("invariant: max_step_ratio", 0) == 0; }), 1);
+  EXPECT_EQ(std::count_if(s.failures.begin(), s.failures.end(),
+                          [](const std::string& f) { return f.rfind("invariant: max_step_ratio", 0) == 0; }),
+            1);
 }
 
 TEST(RegressCompare, BadGoldenFilesNameTheField) {

@@ -274,14 +274,26 @@ std::vector<KindCase> kind_cases() {
   PlanRecord refused = sample_plan();
   refused.status = record_value::kPlanRefused;
   return {
-      {record_kind::kTick, sample_tick(), {"t", "a", "target", "measured", "mode", "state", "clearance_m", "grasping", "area_hat", "area_rate", "d_hat", "work_us"}, {}},
+      {record_kind::kTick,
+       sample_tick(),
+       {"t", "a", "target", "measured", "mode", "state", "clearance_m", "grasping", "area_hat", "area_rate", "d_hat", "work_us"},
+       {}},
       {record_kind::kSample, sample_sample(), {"t", "seq", "tips", "glove"}, {}},
       {record_kind::kIntent, IntentRecord{1.0, record_value::kGraspStart, "basic"}, {"t", "event", "mode"}, {}},
-      {record_kind::kPlan, sample_plan(), {"t", "from_mode", "to_mode", "status", "reason", "waypoints", "times_s", "min_clearance_m", "planning_s"}, {"from", "goal"}},
-      {record_kind::kPlan, refused, {"t", "from_mode", "to_mode", "status", "reason"}, {"from", "goal", "waypoints", "times_s", "min_clearance_m", "planning_s"}},
+      {record_kind::kPlan,
+       sample_plan(),
+       {"t", "from_mode", "to_mode", "status", "reason", "waypoints", "times_s", "min_clearance_m", "planning_s"},
+       {"from", "goal"}},
+      {record_kind::kPlan,
+       refused,
+       {"t", "from_mode", "to_mode", "status", "reason"},
+       {"from", "goal", "waypoints", "times_s", "min_clearance_m", "planning_s"}},
       {record_kind::kFeedback, FeedbackRecord{2.0, {{1, 2, 3}}, {1}}, {"t", "forces", "vibration"}, {}},
       {record_kind::kHold, HoldRecord{3.0, "can", "medium_wrap", true, {1, 2, 3, 4}}, {"t", "object", "grasp", "active", "a"}, {}},
-      {record_kind::kHoldCheck, HoldCheckRecord{4.0, "can", "medium_wrap", true, 0.001, 0.01, ""}, {"t", "object", "grasp", "held", "slip_m", "rotation_rad", "reason"}, {}},
+      {record_kind::kHoldCheck,
+       HoldCheckRecord{4.0, "can", "medium_wrap", true, 0.001, 0.01, ""},
+       {"t", "object", "grasp", "held", "slip_m", "rotation_rad", "reason"},
+       {}},
       {record_kind::kEvent, EventRecord{5.0, "halt", "no input"}, {"t", "what", "detail"}, {}},
   };
 }
@@ -471,11 +483,11 @@ TEST(SessionRecords, NamesAreTheFormats) {
   EXPECT_EQ(keys(json(HoldRecord{})), (S{"k", "t", "object", "grasp", "active", "a"}));
   EXPECT_EQ(keys(json(HoldCheckRecord{})), (S{"k", "t", "object", "grasp", "held", "slip_m", "rotation_rad", "reason"}));
   EXPECT_EQ(keys(json(EventRecord{})), (S{"k", "t", "what", "detail"}));
-  const std::vector<std::pair<const char*, const char*>> kinds{
-      {record_kind::kHeader, "header"}, {record_kind::kTick, "tick"},         {record_kind::kSample, "sample"},
-      {record_kind::kIntent, "intent"}, {record_kind::kPlan, "plan"},         {record_kind::kFeedback, "feedback"},
-      {record_kind::kHold, "hold"},     {record_kind::kHoldCheck, "hold_check"}, {record_kind::kEvent, "event"},
-      {record_kind::kSummary, "summary"}};
+  const std::vector<std::pair<const char*, const char*>> kinds{{record_kind::kHeader, "header"}, {record_kind::kTick, "tick"},
+                                                               {record_kind::kSample, "sample"}, {record_kind::kIntent, "intent"},
+                                                               {record_kind::kPlan, "plan"},     {record_kind::kFeedback, "feedback"},
+                                                               {record_kind::kHold, "hold"},     {record_kind::kHoldCheck, "hold_check"},
+                                                               {record_kind::kEvent, "event"},   {record_kind::kSummary, "summary"}};
   for (const auto& [constant, name] : kinds) EXPECT_STREQ(constant, name);
   EXPECT_STREQ(record_value::kNoMode, "none");
   EXPECT_STREQ(record_value::kStateTransition, "transition");

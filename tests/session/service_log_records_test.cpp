@@ -80,8 +80,8 @@ TEST(ServiceLog, ReadsBackIntoRecordsThatMatchTheSummary) {
   EXPECT_EQ(static_cast<long>(r.ticks.size()), s["tick"]["ticks"].get<long>());
   EXPECT_GT(r.ticks.size(), 5000u);
   EXPECT_EQ(static_cast<long>(r.plans.size()), s["transitions"]["planned"].get<long>());
-  const auto grasp_starts = std::count_if(r.intents.begin(), r.intents.end(),
-                                          [](const auto& x) { return x.record.event == record_value::kGraspStart; });
+  const auto grasp_starts =
+      std::count_if(r.intents.begin(), r.intents.end(), [](const auto& x) { return x.record.event == record_value::kGraspStart; });
   EXPECT_EQ(grasp_starts, s["grasps"]["detected"].get<long>());
   EXPECT_GE(grasp_starts, 1);
   EXPECT_EQ(static_cast<long>(r.hold_checks.size()), s["holds"]["validated"].get<long>());

@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/test_paths.hpp"
 #include "telegrasp/session/records.hpp"
 #include "telegrasp/session/session_log.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
@@ -31,11 +31,20 @@ void spit(const fs::path& p, const std::string& text) {
 
 std::vector<json> sample_records(int n) {
   std::vector<json> r;
-  r.push_back({{rf::kKind, record_kind::kHeader}, {rf::kFormat, kSessionFormat}, {rf::kHand, "robotiq_3f"}, {rf::kRateHz, 1000}, {rf::kMarginM, 0.001},
-               {rf::kOperator, "simulated \"quoted\" ünïcode\nnewline"}, {rf::kObjects, json::array()}});
+  r.push_back({{rf::kKind, record_kind::kHeader},
+               {rf::kFormat, kSessionFormat},
+               {rf::kHand, "robotiq_3f"},
+               {rf::kRateHz, 1000},
+               {rf::kMarginM, 0.001},
+               {rf::kOperator, "simulated \"quoted\" ünïcode\nnewline"},
+               {rf::kObjects, json::array()}});
   for (int i = 0; i < n; ++i) {
-    json t = {{rf::kKind, i % 3 == 0 ? record_kind::kSample : record_kind::kTick}, {rf::kTime, i * 1e-3 + 1e-12}, {rf::kActuators, {0.1 * i, 1e-300, -2.5, 255.0}},
-              {rf::kMode, "basic"}, {rf::kGrasping, i % 2 == 0}, {rf::kDHat, {0.01, nullptr, 0.03, 1.0 / 3.0}}};
+    json t = {{rf::kKind, i % 3 == 0 ? record_kind::kSample : record_kind::kTick},
+              {rf::kTime, i * 1e-3 + 1e-12},
+              {rf::kActuators, {0.1 * i, 1e-300, -2.5, 255.0}},
+              {rf::kMode, "basic"},
+              {rf::kGrasping, i % 2 == 0},
+              {rf::kDHat, {0.01, nullptr, 0.03, 1.0 / 3.0}}};
     r.push_back(t);
   }
   r.push_back({{rf::kKind, record_kind::kSummary}, {"ticks", n}});
@@ -181,7 +190,8 @@ TEST(SessionLog, CorruptMiddleRecordNamesTheLine) {
 
 TEST(SessionLog, RecordsWithoutKindOrTimeAreCorrupt) {
   const auto dir = test::temp_dir("session_log_kt");
-  for (const json& bad : {json{{rf::kTime, 1.0}}, json{{rf::kKind, record_kind::kTick}}, json{{rf::kKind, 3}, {rf::kTime, 1.0}}, json::array({1, 2})}) {
+  for (const json& bad :
+       {json{{rf::kTime, 1.0}}, json{{rf::kKind, record_kind::kTick}}, json{{rf::kKind, 3}, {rf::kTime, 1.0}}, json::array({1, 2})}) {
     const fs::path p = dir / "kt.log";
     std::string text = format_session_line({{rf::kKind, record_kind::kHeader}, {rf::kFormat, kSessionFormat}});
     text += format_session_line(bad);  // format_session_line itself does not judge

@@ -13,10 +13,10 @@
 #include <cstdio>
 #include <random>
 
-#include "telegrasp/collision/collision_checker.hpp"
-#include "telegrasp/sim/sim_world.hpp"
 #include "support/independent_check.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/collision/collision_checker.hpp"
+#include "telegrasp/sim/sim_world.hpp"
 
 namespace telegrasp {
 namespace {
@@ -44,7 +44,8 @@ TEST_P(BulletCollisionSuite, BulletNeverSeesACollisionTheCheckerMissesAndFclArbi
     cc.colliding_pairs(ours1, 0.001);
     sim.reset_hand(a);
     auto in = [](const std::vector<std::pair<int, int>>& v, int x, int y) {
-      return std::any_of(v.begin(), v.end(), [&](const auto& p) { return (p.first == x && p.second == y) || (p.first == y && p.second == x); });
+      return std::any_of(v.begin(), v.end(),
+                         [&](const auto& p) { return (p.first == x && p.second == y) || (p.first == y && p.second == x); });
     };
     configs_in_collision += !ours0.empty();
     for (int x = 0; x < static_cast<int>(m.links.size()); ++x)
@@ -60,15 +61,20 @@ TEST_P(BulletCollisionSuite, BulletNeverSeesACollisionTheCheckerMissesAndFclArbi
           const bool fcl_hit = fcl_check.pair_collides(a, x, y);
           fcl_sides_with_checker += fcl_hit == ours_hit;
           std::printf("  %s - %s config %d: Bullet %.2f mm, checker %s, FCL %s\n", m.links[static_cast<size_t>(x)].name.c_str(),
-                      m.links[static_cast<size_t>(y)].name.c_str(), k, d * 1e3, ours_hit ? "colliding" : ours_near ? "within 1 mm" : "clear",
+                      m.links[static_cast<size_t>(y)].name.c_str(), k, d * 1e3,
+                      ours_hit    ? "colliding"
+                      : ours_near ? "within 1 mm"
+                                  : "clear",
                       fcl_hit ? "colliding" : "clear");
           // Bullet finding a collision the checker does not see would be unsafe: never allowed.
           EXPECT_FALSE(bullet_hit && !ours_near);
         }
       }
   }
-  std::printf("%s: %d configurations (%d in self-collision), colliding pairs: Bullet %d, checker %d, disagreements %d (FCL sides with the checker in %d)\n",
-              GetParam().c_str(), n, configs_in_collision, bullet_colliding, ours_colliding, disagreements, fcl_sides_with_checker);
+  std::printf(
+      "%s: %d configurations (%d in self-collision), colliding pairs: Bullet %d, checker %d, disagreements %d (FCL sides with the checker "
+      "in %d)\n",
+      GetParam().c_str(), n, configs_in_collision, bullet_colliding, ours_colliding, disagreements, fcl_sides_with_checker);
   // Where they disagree, FCL's exact primitive test is the arbiter: it must side with the checker.
   EXPECT_EQ(fcl_sides_with_checker, disagreements);
   EXPECT_GT(ours_colliding, 10) << "the suite must include colliding configurations";

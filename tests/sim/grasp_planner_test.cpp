@@ -5,8 +5,8 @@
 
 #include <cstdio>
 
-#include "telegrasp/sim/grasp_planner.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/sim/grasp_planner.hpp"
 
 namespace telegrasp {
 namespace {
@@ -40,9 +40,10 @@ TEST(GraspPlanner, CandidatesComeFromTheTaxonomyForTheShape) {
 }
 
 void print(const char* what, const GraspPlan& p) {
-  std::printf("%s: %s, %zu candidates, found %d: %s eps %.3f (%d fingers/palm), held %d slip %.2f mm; scoring %.3f s, validation %.3f s (%zu)\n",
-              what, to_string(p.shape.shape_class), p.ranked.size(), p.found, p.best.grasp.c_str(), p.best.epsilon, p.best.touching_groups,
-              p.best_report.held, p.best_report.slip_m * 1e3, p.scoring_wall_s, p.validation_wall_s, p.validated.size());
+  std::printf(
+      "%s: %s, %zu candidates, found %d: %s eps %.3f (%d fingers/palm), held %d slip %.2f mm; scoring %.3f s, validation %.3f s (%zu)\n",
+      what, to_string(p.shape.shape_class), p.ranked.size(), p.found, p.best.grasp.c_str(), p.best.epsilon, p.best.touching_groups,
+      p.best_report.held, p.best_report.slip_m * 1e3, p.scoring_wall_s, p.validation_wall_s, p.validated.size());
 }
 
 TEST(GraspPlanner, PlansACanAndABallThatBulletHolds) {

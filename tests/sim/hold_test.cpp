@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "telegrasp/sim/hold.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/sim/hold.hpp"
 
 namespace telegrasp {
 namespace {
@@ -14,7 +14,8 @@ void print(const char* what, const HoldReport& r) {
   std::printf("%s: grasped %d held %d slip %.2f mm rot %.2f deg payload %.2f kg%s max force %.1f N sim %.1f s wall %.2f s %s\n", what,
               r.grasped, r.held, r.slip_m * 1e3, r.rotation_rad * 180 / M_PI, r.max_payload_kg, r.payload_at_cap ? " (cap)" : "",
               r.max_contact_force_n, r.sim_time_s, r.wall_time_s, r.reason.c_str());
-  for (const HoldPhase& p : r.phases) std::printf("   %s slip %.2f mm rot %.2f deg\n", p.name.c_str(), p.slip_m * 1e3, p.rotation_rad * 180 / M_PI);
+  for (const HoldPhase& p : r.phases)
+    std::printf("   %s slip %.2f mm rot %.2f deg\n", p.name.c_str(), p.slip_m * 1e3, p.rotation_rad * 180 / M_PI);
   for (size_t f = 0; f < r.finger_names.size(); ++f) std::printf("   %s: %d links\n", r.finger_names[f].c_str(), r.contacts_per_finger[f]);
 }
 

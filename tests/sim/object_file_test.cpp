@@ -6,8 +6,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "telegrasp/sim/object_file.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/sim/object_file.hpp"
 
 namespace telegrasp {
 namespace {
@@ -36,16 +36,11 @@ TEST(ObjectFile, TheReferenceObjectUrdfsLoadAsTheyAre) {
     Eigen::Vector3d bbox_mm;
   };
   const std::vector<Row> rows = {
-      {ycb + "YcbTennisBall/model.urdf", 1, 0.058, {63, 64, 63}},
-      {ycb + "YcbChipsCan/model.urdf", 1, 0.205, {75, 75, 242}},
-      {ycb + "YcbScissors/model.urdf", 14, 0.082, {205, 88, 20}},
-      {ycb + "YcbMustardBottle/model.urdf", 4, 0.603, {99, 59, 190}},
-      {ycb + "YcbTomatoSoupCan/model.urdf", 1, 0.349, {65, 66, 102}},
-      {chen + "phillips_screwdriver/model.urdf", 4, 0.1, {217, 35, 35}},
-      {chen + "large_marker/model.urdf", 3, 0.1, {121, 20, 19}},
-      {chen + "knife/model.urdf", 17, 0.1, {215, 21, 17}},
-      {chen + "plate/model.urdf", 48, 0.1, {261, 263, 29}},
-      {chen + "mug/model.urdf", 62, 0.1, {118, 94, 82}},
+      {ycb + "YcbTennisBall/model.urdf", 1, 0.058, {63, 64, 63}},     {ycb + "YcbChipsCan/model.urdf", 1, 0.205, {75, 75, 242}},
+      {ycb + "YcbScissors/model.urdf", 14, 0.082, {205, 88, 20}},     {ycb + "YcbMustardBottle/model.urdf", 4, 0.603, {99, 59, 190}},
+      {ycb + "YcbTomatoSoupCan/model.urdf", 1, 0.349, {65, 66, 102}}, {chen + "phillips_screwdriver/model.urdf", 4, 0.1, {217, 35, 35}},
+      {chen + "large_marker/model.urdf", 3, 0.1, {121, 20, 19}},      {chen + "knife/model.urdf", 17, 0.1, {215, 21, 17}},
+      {chen + "plate/model.urdf", 48, 0.1, {261, 263, 29}},           {chen + "mug/model.urdf", 62, 0.1, {118, 94, 82}},
   };
   for (const Row& r : rows) {
     SCOPED_TRACE(r.path);
@@ -79,16 +74,17 @@ TEST(ObjectFile, TheReferenceObjectUrdfsLoadAsTheyAre) {
   EXPECT_NEAR(load_object_file(root / (chen + "knife/model.urdf"), 0.031).mass_kg, 0.031, 1e-12);
 }
 
-void write(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream(p) << text;
-}
+void write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
 
 std::string cube_obj(const std::string& name, double x0, int base) {
   std::string s = "o " + name + "\n";
   for (int k = 0; k < 8; ++k)
-    s += "v " + std::to_string(x0 + (k & 1 ? 0.01 : 0.0)) + " " + std::to_string(k & 2 ? 0.01 : 0.0) + " " + std::to_string(k & 4 ? 0.01 : 0.0) + "\n";
-  const int f[12][3] = {{1, 3, 2}, {2, 3, 4}, {5, 6, 7}, {6, 8, 7}, {1, 2, 5}, {2, 6, 5}, {3, 7, 4}, {4, 7, 8}, {1, 5, 3}, {3, 5, 7}, {2, 4, 6}, {4, 8, 6}};
-  for (const auto& t : f) s += "f " + std::to_string(base + t[0]) + " " + std::to_string(base + t[1]) + " " + std::to_string(base + t[2]) + "\n";
+    s += "v " + std::to_string(x0 + (k & 1 ? 0.01 : 0.0)) + " " + std::to_string(k & 2 ? 0.01 : 0.0) + " " +
+         std::to_string(k & 4 ? 0.01 : 0.0) + "\n";
+  const int f[12][3] = {{1, 3, 2}, {2, 3, 4}, {5, 6, 7}, {6, 8, 7}, {1, 2, 5}, {2, 6, 5},
+                        {3, 7, 4}, {4, 7, 8}, {1, 5, 3}, {3, 5, 7}, {2, 4, 6}, {4, 8, 6}};
+  for (const auto& t : f)
+    s += "f " + std::to_string(base + t[0]) + " " + std::to_string(base + t[1]) + " " + std::to_string(base + t[2]) + "\n";
   return s;
 }
 
@@ -117,13 +113,16 @@ TEST(ObjectFile, MalformedFilesAreRefusedWithTheFileAndTheReason) {
   const auto dir = test::temp_dir("object_bad");
   write(dir / "cube.obj", cube_obj("c", 0.0, 0));
   const std::string head = "<?xml version=\"1.0\"?><robot name=\"o\">";
-  write(dir / "missing_mesh.urdf", head + "<link name=\"a\"><inertial><mass value=\"0.1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial>"
-                                          "<collision><geometry><mesh filename=\"nothere.obj\"/></geometry></collision></link></robot>");
+  write(dir / "missing_mesh.urdf", head +
+                                       "<link name=\"a\"><inertial><mass value=\"0.1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" "
+                                       "iyz=\"0\" izz=\"1\"/></inertial>"
+                                       "<collision><geometry><mesh filename=\"nothere.obj\"/></geometry></collision></link></robot>");
   expect_error(dir / "missing_mesh.urdf", "nothere.obj");
-  write(dir / "hinge.urdf", head + "<link name=\"a\"><collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision></link>"
-                                   "<link name=\"b\"><collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision></link>"
-                                   "<joint name=\"lid\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 1\"/>"
-                                   "<limit lower=\"0\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>");
+  write(dir / "hinge.urdf", head +
+                                "<link name=\"a\"><collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision></link>"
+                                "<link name=\"b\"><collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision></link>"
+                                "<joint name=\"lid\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 1\"/>"
+                                "<limit lower=\"0\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint></robot>");
   expect_error(dir / "hinge.urdf", "lid");
   write(dir / "empty.urdf", head + "<link name=\"a\"/></robot>");
   expect_error(dir / "empty.urdf", "no <collision>");

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <thread>
 
+#include "support/test_paths.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/sim/sim_driver.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
@@ -25,8 +25,8 @@ TEST(SimDriver, RunsInRealTimeAtItsRateAndFollowsCommands) {
   EXPECT_THROW(drv.world(), DriverError);
   Eigen::VectorXd a = m.modes[0].ready;
   a[0] = 200;
-  a[1] = 300;                      // clamped to 255
-  a[2] = std::nan("");             // keeps the previous value (home 0)
+  a[1] = 300;           // clamped to 255
+  a[2] = std::nan("");  // keeps the previous value (home 0)
   drv.command(a);
   const auto t0 = std::chrono::steady_clock::now();
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
@@ -47,7 +47,8 @@ TEST(SimDriver, RunsInRealTimeAtItsRateAndFollowsCommands) {
   KinematicsData d(m);
   actuators_to_joints(m, expected, d);
   ASSERT_EQ(s.q.size(), m.num_q());
-  for (int i = 0; i < m.num_q(); ++i) EXPECT_NEAR(s.q[i], d.q[i], 0.03) << m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(i)])].name;
+  for (int i = 0; i < m.num_q(); ++i)
+    EXPECT_NEAR(s.q[i], d.q[i], 0.03) << m.joints[static_cast<size_t>(m.q_joint[static_cast<size_t>(i)])].name;
   EXPECT_NEAR(s.actuators[0], 200.0, 3.0);
   EXPECT_NEAR(s.actuators[2], 0.0, 3.0);
   actuators_to_joints(m, s.actuators, d);

@@ -6,11 +6,11 @@
 #include <memory>
 #include <random>
 
+#include "support/test_paths.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/model/random_actuators.hpp"
 #include "telegrasp/sim/hold.hpp"
 #include "telegrasp/sim/sim_world.hpp"
-#include "telegrasp/model/random_actuators.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
@@ -167,8 +167,10 @@ HoldRun hold_cylinder(double friction = -1.0) {
   const Pose X1 = sim.object_pose(cyl);
   r.slip_m = (X1.p - X0.p).norm();
   r.rotation_rad = Eigen::AngleAxisd(X0.R.transpose() * X1.R).angle();
-  std::printf("hold: %d contacts, slip %.2f mm, rotation %.2f deg, max speed %.2f mm/s (20 ms windows; per step %.1f), wander over the last s %.3f mm\n",
-              r.contacts, 1e3 * r.slip_m, r.rotation_rad * 180 / M_PI, 1e3 * r.max_speed_mps, 1e3 * r.max_step_speed_mps, 1e3 * r.wander_m);
+  std::printf(
+      "hold: %d contacts, slip %.2f mm, rotation %.2f deg, max speed %.2f mm/s (20 ms windows; per step %.1f), wander over the last s %.3f "
+      "mm\n",
+      r.contacts, 1e3 * r.slip_m, r.rotation_rad * 180 / M_PI, 1e3 * r.max_speed_mps, 1e3 * r.max_step_speed_mps, 1e3 * r.wander_m);
   return r;
 }
 

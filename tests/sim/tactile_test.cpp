@@ -8,11 +8,11 @@
 #include <cstdio>
 #include <fstream>
 
+#include "support/test_paths.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/model/loader.hpp"
 #include "telegrasp/sim/sim_world.hpp"
 #include "telegrasp/sim/tactile.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
@@ -130,8 +130,8 @@ Press press(double force_n, bool behind) {
   }
   for (const SimContact& c : sim.contacts())
     if (c.link == tip.link && c.object == ball) out.force_n += c.normal_force_n;
-  std::printf("press %.2f N%s: %.1f zeroed counts, Bullet %.2f N on the distal link, max raw %d\n", force_n,
-              behind ? " (behind)" : "", out.counts, out.force_n, out.max_raw);
+  std::printf("press %.2f N%s: %.1f zeroed counts, Bullet %.2f N on the distal link, max raw %d\n", force_n, behind ? " (behind)" : "",
+              out.counts, out.force_n, out.max_raw);
   return out;
 }
 
@@ -164,7 +164,8 @@ TEST(Tactile, AKnownForceOnAFlatPadCentreReadsTheClosedFormCounts) {
     for (const SimContact& c : sim.contacts())
       if (c.link == m.fingertips[0].link && c.object == ball) bullet += c.normal_force_n;
     const TactileOptions& o = tac.options();
-    const double expected = kTactileCells * o.counts_per_newton * F * std::exp(-2.0 * std::pow(0.5 * o.pitch_m, 2) / (2.0 * o.spread_m * o.spread_m));
+    const double expected =
+        kTactileCells * o.counts_per_newton * F * std::exp(-2.0 * std::pow(0.5 * o.pitch_m, 2) / (2.0 * o.spread_m * o.spread_m));
     std::printf("flat pad %.1f N: %.1f zeroed counts (closed form %.1f), Bullet %.3f N\n", F, counts, expected, bullet);
     EXPECT_NEAR(bullet, F, 0.02 * F);
     EXPECT_NEAR(counts, expected, 0.1 * expected + 4.0);  // + noise of 4 cells in two frames

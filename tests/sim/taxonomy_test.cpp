@@ -5,9 +5,9 @@
 
 #include <cstdio>
 
+#include "support/test_paths.hpp"
 #include "telegrasp/model/grasp_taxonomy.hpp"
 #include "telegrasp/sim/grasping_test.hpp"
-#include "support/test_paths.hpp"
 
 namespace telegrasp {
 namespace {
@@ -15,8 +15,17 @@ namespace {
 TEST(TaxonomyTest, TheSeedsObjectsBothHandsPowerAndPrecision) {
   const std::filesystem::path shared = test::shared_dir();
   const std::vector<TestObject> objects = cutkosky_test_objects(shared.empty() ? std::filesystem::path() : shared / "reference/objects");
-  const std::vector<std::string> names = {"disk", "ball", "large-diameter cylinder", "tray", "small-diameter cylinder", "pen/pencil",
-                                          "screwdriver", "cutting tool", "test tube", "large tank", "small tank"};
+  const std::vector<std::string> names = {"disk",
+                                          "ball",
+                                          "large-diameter cylinder",
+                                          "tray",
+                                          "small-diameter cylinder",
+                                          "pen/pencil",
+                                          "screwdriver",
+                                          "cutting tool",
+                                          "test tube",
+                                          "large tank",
+                                          "small tank"};
   ASSERT_EQ(objects.size(), names.size());
   for (size_t i = 0; i < names.size(); ++i) {
     EXPECT_EQ(objects[i].name, names[i]);

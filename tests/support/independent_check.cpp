@@ -18,6 +18,8 @@ IndependentCheck::~IndependentCheck() = default;
 
 bool IndependentCheck::collides(const Eigen::VectorXd& a) { return impl_->check.collides(a); }
 
-bool IndependentCheck::pair_collides(const Eigen::VectorXd& a, int link_a, int link_b) { return impl_->check.pair_collides(a, link_a, link_b); }
+bool IndependentCheck::pair_collides(const Eigen::VectorXd& a, int link_a, int link_b) {
+  return impl_->check.pair_collides(a, link_a, link_b);
+}
 
 }  // namespace telegrasp::test

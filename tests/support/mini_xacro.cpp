@@ -129,9 +129,11 @@ class ExprParser {
       const bool eq_op = op == "==" || op == "!=";
       if (a.num.has_value() != b.num.has_value() && !eq_op) throw ExprError("cannot order string and number");
       const int c = a.num.has_value() != b.num.has_value() ? 1
-                    : a.num ? (*a.num < *b.num ? -1 : *a.num > *b.num ? 1 : 0) : a.text.compare(b.text);
-      return boolean(op == "==" ? c == 0 : op == "!=" ? c != 0 : op == "<=" ? c <= 0
-                     : op == ">=" ? c >= 0 : op == "<" ? c < 0 : c > 0);
+                    : a.num                                ? (*a.num < *b.num   ? -1
+                                                              : *a.num > *b.num ? 1
+                                                                                : 0)
+                                                           : a.text.compare(b.text);
+      return boolean(op == "==" ? c == 0 : op == "!=" ? c != 0 : op == "<=" ? c <= 0 : op == ">=" ? c >= 0 : op == "<" ? c < 0 : c > 0);
     }
     return a;
   }
@@ -370,8 +372,10 @@ class Expander {
     } else if (tag == "property") {
       const std::string name = attr(e, "name", env);
       const char* scope = e.Attribute("scope");
-      Env* target = !scope ? &env : std::string_view(scope) == "global" ? &global_
-                                  : std::string_view(scope) == "parent" && env.parent ? env.parent : nullptr;
+      Env* target = !scope                                              ? &env
+                    : std::string_view(scope) == "global"               ? &global_
+                    : std::string_view(scope) == "parent" && env.parent ? env.parent
+                                                                        : nullptr;
       if (!target) fail(env.file, construct, "unsupported scope for '" + name + "'");
       if (const char* v = e.Attribute("value")) {
         target->props[name] = subst(v, env, construct + " " + name);
@@ -444,8 +448,7 @@ std::string expand_xacro_string(const std::string& xml, const std::string& base_
 }
 
 std::string expand_xacro_file(const std::string& path, const XacroOptions& opts) {
-  return Expander(opts).run(read_file(path, path, "expand_xacro_file"), path,
-                            fs::absolute(path).parent_path().string());
+  return Expander(opts).run(read_file(path, path, "expand_xacro_file"), path, fs::absolute(path).parent_path().string());
 }
 
 }  // namespace telegrasp::test

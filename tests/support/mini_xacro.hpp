@@ -45,8 +45,7 @@ struct XacroOptions {
 // Expands xacro XML text (as if it were a file located in base_dir, for
 // relative includes). Returns the URDF XML as a string. Throws
 // std::runtime_error naming the file and construct on anything unsupported.
-std::string expand_xacro_string(const std::string& xml, const std::string& base_dir,
-                                const XacroOptions& opts);
+std::string expand_xacro_string(const std::string& xml, const std::string& base_dir, const XacroOptions& opts);
 std::string expand_xacro_file(const std::string& path, const XacroOptions& opts);
 
 }  // namespace telegrasp::test

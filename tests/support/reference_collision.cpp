@@ -8,8 +8,8 @@
 #include <stdexcept>
 
 #include "fcl_geometry.hpp"  // src/collision's private FCL geometry factory (meshes as BVHs)
-#include "telegrasp/model/loader.hpp"
 #include "support/reference_models.hpp"
+#include "telegrasp/model/loader.hpp"
 
 namespace telegrasp::test {
 

@@ -1,8 +1,8 @@
 #include "support/reference_models.hpp"
 
+#include <urdf_parser/urdf_parser.h>
 #include <functional>
 #include <stdexcept>
-#include <urdf_parser/urdf_parser.h>
 
 #include "support/mini_xacro.hpp"
 
@@ -46,21 +46,20 @@ urdf::ModelInterfaceSharedPtr reference_svh(const fs::path& shared) {
 std::map<std::string, Eigen::Isometry3d> reference_fk(const urdf::ModelInterface& model, const std::string& root_link,
                                                       const std::map<std::string, double>& q) {
   std::map<std::string, Eigen::Isometry3d> out;
-  std::function<void(const urdf::LinkConstSharedPtr&, const Eigen::Isometry3d&)> walk =
-      [&](const urdf::LinkConstSharedPtr& link, const Eigen::Isometry3d& X) {
-        out[link->name] = X;
-        for (const auto& j : link->child_joints) {
-          const auto it = q.find(j->name);
-          const double v = it == q.end() ? 0.0 : it->second;
-          const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
-          Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
-          if (j->type == urdf::Joint::REVOLUTE || j->type == urdf::Joint::CONTINUOUS)
-            M.linear() = Eigen::AngleAxisd(v, axis.normalized()).toRotationMatrix();
-          else if (j->type == urdf::Joint::PRISMATIC)
-            M.translation() = v * axis;
-          walk(model.getLink(j->child_link_name), X * iso(j->parent_to_joint_origin_transform) * M);
-        }
-      };
+  std::function<void(const urdf::LinkConstSharedPtr&, const Eigen::Isometry3d&)> walk = [&](const urdf::LinkConstSharedPtr& link,
+                                                                                            const Eigen::Isometry3d& X) {
+    out[link->name] = X;
+    for (const auto& j : link->child_joints) {
+      const auto it = q.find(j->name);
+      const double v = it == q.end() ? 0.0 : it->second;
+      const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
+      Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
+      if (j->type == urdf::Joint::REVOLUTE || j->type == urdf::Joint::CONTINUOUS)
+        M.linear() = Eigen::AngleAxisd(v, axis.normalized()).toRotationMatrix();
+      else if (j->type == urdf::Joint::PRISMATIC) M.translation() = v * axis;
+      walk(model.getLink(j->child_link_name), X * iso(j->parent_to_joint_origin_transform) * M);
+    }
+  };
   const auto root = model.getLink(root_link);
   if (!root) throw std::runtime_error("reference model has no link " + root_link);
   walk(root, Eigen::Isometry3d::Identity());

@@ -3,12 +3,12 @@
 // tests can compare the project's own models against them.
 #pragma once
 
+#include <urdf_model/model.h>
+#include <urdf_world/types.h>
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <map>
 #include <string>
-#include <urdf_model/model.h>
-#include <urdf_world/types.h>
 
 namespace telegrasp::test {
 

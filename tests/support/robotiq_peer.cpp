@@ -23,9 +23,7 @@ using robotiq::FingerStatus;
 using robotiq::InitStatus;
 using robotiq::Mode;
 
-double now_s() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
 modbus_t* as_ctx(void* p) { return static_cast<modbus_t*>(p); }
 modbus_mapping_t* as_map(void* p) { return static_cast<modbus_mapping_t*>(p); }
@@ -168,9 +166,14 @@ void RobotiqPeer::step_emulation(double dt) {
   if (s.fault != 0x0A) s.fault = injected_fault_;
   // Motion requested during a mode change is delayed (0x06).
   std::array<int, 4> target{};
-  for (int f = 0; f < 3; ++f) target[static_cast<size_t>(f)] = c.individual_fingers ? c.position[static_cast<size_t>(f)] : c.position[robotiq::kA];
+  for (int f = 0; f < 3; ++f)
+    target[static_cast<size_t>(f)] = c.individual_fingers ? c.position[static_cast<size_t>(f)] : c.position[robotiq::kA];
   if (c.individual_scissor) target[robotiq::kScissorAxis] = c.position[robotiq::kScissorAxis];
-  else target[robotiq::kScissorAxis] = s.mode == Mode::kBasic ? 137 : s.mode == Mode::kPinch ? 220 : s.mode == Mode::kWide ? 30 : c.position[robotiq::kA];
+  else
+    target[robotiq::kScissorAxis] = s.mode == Mode::kBasic   ? 137
+                                    : s.mode == Mode::kPinch ? 220
+                                    : s.mode == Mode::kWide  ? 30
+                                                             : c.position[robotiq::kA];
   if (changing && c.go)
     for (int f = 0; f < 3; ++f)
       if (target[static_cast<size_t>(f)] > std::lround(position_[static_cast<size_t>(f)])) s.fault = 0x06;
@@ -199,7 +202,7 @@ void RobotiqPeer::step_emulation(double dt) {
     moving += st == FingerStatus::kMoving;
     reached += st == FingerStatus::kReached;
   }
-  s.motion = moving > 0 ? robotiq::MotionStatus::kMoving
+  s.motion = moving > 0     ? robotiq::MotionStatus::kMoving
              : reached == 4 ? robotiq::MotionStatus::kAllReached
              : reached == 0 ? robotiq::MotionStatus::kAllStopped
                             : robotiq::MotionStatus::kSomeStopped;
@@ -226,7 +229,9 @@ void RobotiqPeer::after_request(const std::uint8_t* query, int /*length*/) {
   if (command_.go)
     for (int f = 0; f < 4; ++f) {
       const bool used = f == 0 || (f == 3 ? command_.individual_scissor : command_.individual_fingers);
-      if (used) max_requested_[static_cast<size_t>(f)] = std::max<int>(max_requested_[static_cast<size_t>(f)], command_.position[static_cast<size_t>(f)]);
+      if (used)
+        max_requested_[static_cast<size_t>(f)] =
+            std::max<int>(max_requested_[static_cast<size_t>(f)], command_.position[static_cast<size_t>(f)]);
     }
   const double t = now_s();
   if (last_write_t_ >= 0) {

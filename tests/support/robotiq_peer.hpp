@@ -27,7 +27,7 @@ class RobotiqPeer {
   RobotiqPeer(const RobotiqPeer&) = delete;
   RobotiqPeer& operator=(const RobotiqPeer&) = delete;
 
-  int port() const { return port_; }                  ///< TCP: the listening port on 127.0.0.1
+  int port() const { return port_; }                     ///< TCP: the listening port on 127.0.0.1
   const std::string& device() const { return device_; }  ///< RTU: the pseudo-terminal the driver opens
   std::string uri() const;
 

@@ -11,8 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 namespace telegrasp::test {
@@ -220,7 +220,9 @@ void SvhPeer::run() {
 
 void SvhPeer::byte(std::uint8_t b, double t) {
   switch (pstate_) {
-    case 0: if (b == 0x4C) pstate_ = 1; break;
+    case 0:
+      if (b == 0x4C) pstate_ = 1;
+      break;
     case 1: pstate_ = b == 0xAA ? 2 : (b == 0x4C ? 1 : 0); break;
     case 2: p_index_ = b, pstate_ = 3; break;
     case 3: p_address_ = b, pstate_ = 4; break;

@@ -60,10 +60,10 @@ class SvhPeer {
   std::int32_t target(int ch) const;
   /// Channels whose motors run (reset bit, 12 V and both controllers on).
   std::uint16_t enabled_mask() const;
-  std::uint64_t frames(SvhCommand cmd) const;          ///< well-formed host frames with this command
+  std::uint64_t frames(SvhCommand cmd) const;  ///< well-formed host frames with this command
   std::uint64_t frames_while_silent(SvhCommand cmd) const;
-  std::uint64_t bad_frames() const;                    ///< host frames with a bad checksum/length
-  std::uint64_t host_frames_not_72_bytes() const;      ///< the host must pad every frame to 64 data bytes
+  std::uint64_t bad_frames() const;                ///< host frames with a bad checksum/length
+  std::uint64_t host_frames_not_72_bytes() const;  ///< the host must pad every frame to 64 data bytes
   std::vector<SvhPeerStateRecord> controller_states() const;
   SvhPositionSettings position_settings(int ch) const;
   SvhCurrentSettings current_settings(int ch) const;
@@ -72,10 +72,10 @@ class SvhPeer {
   void clear_seen();
 
   // ---- fault injection ----
-  void drop_replies(int n);      ///< the next n replies are not sent
-  void corrupt_replies(int n);   ///< the next n replies go out with a wrong ck1
+  void drop_replies(int n);                                     ///< the next n replies are not sent
+  void corrupt_replies(int n);                                  ///< the next n replies go out with a wrong ck1
   void inject_garbage(const std::vector<std::uint8_t>& bytes);  ///< written before the next reply
-  void set_silent(bool silent);  ///< frames are read but neither acted upon nor answered
+  void set_silent(bool silent);                                 ///< frames are read but neither acted upon nor answered
   void set_current_override(int ch, std::optional<int> current_ma);
   void hang_up();  ///< closes the pty (the driver sees a hang-up) and removes the link
   void resume();   ///< a new pty behind the same link

@@ -23,6 +23,6 @@ std::filesystem::path temp_dir(const std::string& tag);
 
 }  // namespace telegrasp::test
 
-#define TELEGRASP_REQUIRE_SHARED(path_var)                                                  \
-  const std::filesystem::path path_var = ::telegrasp::test::shared_dir();                   \
+#define TELEGRASP_REQUIRE_SHARED(path_var)                                \
+  const std::filesystem::path path_var = ::telegrasp::test::shared_dir(); \
   if (path_var.empty()) GTEST_SKIP() << "../shared reference material is absent; skipping"

@@ -4,21 +4,21 @@
 // 0.2 mm. Prints URDF <collision> elements and the volume over the convex-hull-free bound (the
 // per-link vertex AABB volume) so the choice can be judged. Run:
 //   fit_collision_boxes robotiq_3f|schunk_svh [link ...]
+#include <urdf_model/model.h>
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cstdio>
 #include <iostream>
-#include <urdf_model/model.h>
 
-#include "telegrasp/model/loader.hpp"
 #include "support/reference_models.hpp"
 #include "support/test_paths.hpp"
+#include "telegrasp/model/loader.hpp"
 
 using namespace telegrasp;
 
 struct Box {
-  Eigen::Matrix3d R;   // columns: box axes in the link frame
-  Eigen::Vector3d c;   // centre in the link frame
+  Eigen::Matrix3d R;  // columns: box axes in the link frame
+  Eigen::Vector3d c;  // centre in the link frame
   Eigen::Vector3d size;
   double volume() const { return size.prod(); }
 };
@@ -153,18 +153,20 @@ int main(int argc, char** argv) {
     }
     double vol = 0;
     for (const auto& b : best) vol += b.volume();
-    std::printf("    <!-- %s: %zu box(es), volume %.3g m^3 = %.2f x its vertex AABB -->\n", link_m.name.c_str(), best.size(),
-                vol, vol / aabb);
+    std::printf("    <!-- %s: %zu box(es), volume %.3g m^3 = %.2f x its vertex AABB -->\n", link_m.name.c_str(), best.size(), vol,
+                vol / aabb);
     for (const Box& b : best) {
       const Eigen::Vector3d rpy = b.R.eulerAngles(2, 1, 0);  // yaw, pitch, roll
-      const Eigen::Matrix3d check = (Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitZ()) *
-                                     Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
-                                     Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitX())).toRotationMatrix();
+      const Eigen::Matrix3d check =
+          (Eigen::AngleAxisd(rpy[0], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+           Eigen::AngleAxisd(rpy[2], Eigen::Vector3d::UnitX()))
+              .toRotationMatrix();
       if ((check - b.R).norm() > 1e-9) std::fprintf(stderr, "rpy round trip failed for %s\n", link_m.name.c_str());
       const Eigen::Vector3d size = b.size + Eigen::Vector3d::Constant(0.0004);  // 0.2 mm each side
-      std::printf("    <collision name=\"box\">\n      <origin xyz=\"%.5f %.5f %.5f\" rpy=\"%.5f %.5f %.5f\"/>\n"
-                  "      <geometry><box size=\"%.5f %.5f %.5f\"/></geometry>\n    </collision>\n",
-                  b.c.x(), b.c.y(), b.c.z(), rpy[2], rpy[1], rpy[0], size.x(), size.y(), size.z());
+      std::printf(
+          "    <collision name=\"box\">\n      <origin xyz=\"%.5f %.5f %.5f\" rpy=\"%.5f %.5f %.5f\"/>\n"
+          "      <geometry><box size=\"%.5f %.5f %.5f\"/></geometry>\n    </collision>\n",
+          b.c.x(), b.c.y(), b.c.z(), rpy[2], rpy[1], rpy[0], size.x(), size.y(), size.z());
     }
   }
   return 0;

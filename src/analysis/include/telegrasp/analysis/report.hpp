@@ -29,7 +29,7 @@ struct ReportOptions {
 std::string session_report_html(const std::vector<nlohmann::json>& records, const ValidationReport& report,
                                 const ReportOptions& options = {});
 /// Writes it; throws SessionLogError naming the path when it cannot.
-void write_session_report(const std::filesystem::path& path, const std::vector<nlohmann::json>& records,
-                          const ValidationReport& report, const ReportOptions& options = {});
+void write_session_report(const std::filesystem::path& path, const std::vector<nlohmann::json>& records, const ValidationReport& report,
+                          const ReportOptions& options = {});
 
 }  // namespace telegrasp

@@ -13,7 +13,7 @@ namespace telegrasp {
 
 struct PlotSeries {
   std::string name;
-  std::string colour;      ///< any SVG colour
+  std::string colour;        ///< any SVG colour
   std::vector<double> t, v;  ///< equal sizes; NaN values are gaps
 };
 
@@ -63,7 +63,7 @@ class SvgPlot {
 
 /// Min/max-preserving downsampling of a series (NaN values are gaps and stay gaps): at most about
 /// max_points points, each bucket represented by its minimum and maximum in time order.
-void downsample_minmax(const std::vector<double>& t, const std::vector<double>& v, std::size_t max_points,
-                       std::vector<double>& t_out, std::vector<double>& v_out);
+void downsample_minmax(const std::vector<double>& t, const std::vector<double>& v, std::size_t max_points, std::vector<double>& t_out,
+                       std::vector<double>& v_out);
 
 }  // namespace telegrasp

@@ -35,9 +35,9 @@ struct AllowedCollisions {
 };
 
 struct AllowedCollisionOptions {
-  int samples = 4000;            ///< random configurations (uniform in actuator space)
-  double always_fraction = 0.95; ///< a pair in contact in at least this fraction is "always" allowed
-  double default_margin_m = 0.001; ///< "in contact at the default configuration" means closer than this
+  int samples = 4000;               ///< random configurations (uniform in actuator space)
+  double always_fraction = 0.95;    ///< a pair in contact in at least this fraction is "always" allowed
+  double default_margin_m = 0.001;  ///< "in contact at the default configuration" means closer than this
   std::uint64_t seed = 1;
 };
 

@@ -54,25 +54,25 @@
 namespace telegrasp {
 
 struct CollisionQuery {
-  bool collision = false;        ///< some tested pair closer than the margin
-  double min_distance_m = 0.0;   ///< over tested pairs; 0 when touching or penetrating (and when nothing is tested)
+  bool collision = false;              ///< some tested pair closer than the margin
+  double min_distance_m = 0.0;         ///< over tested pairs; 0 when touching or penetrating (and when nothing is tested)
   int closest_a = -1, closest_b = -1;  ///< report indices of the closest pair, closest_a < closest_b (links; −1 − id for objects)
   static constexpr int kMaxReported = 16;
-  int num_colliding = 0;         ///< pairs closer than the margin (the first kMaxReported listed)
+  int num_colliding = 0;  ///< pairs closer than the margin (the first kMaxReported listed)
   std::array<std::pair<int, int>, kMaxReported> colliding{};
 };
 
 /// The clearance of one link: the smallest distance over the tested pairs that involve it.
 struct LinkClearance {
-  double min_distance_m = 0.0;   ///< 0 when touching or penetrating; +infinity when the link has no tested pair
+  double min_distance_m = 0.0;         ///< 0 when touching or penetrating; +infinity when the link has no tested pair
   int closest_a = -1, closest_b = -1;  ///< that pair's report indices (closest_a < closest_b; one is the link); −1 when none
 };
 
 struct StepCheck {
-  bool safe = false;             ///< the whole step keeps every tested pair farther apart than the margin
-  double reached = 0.0;          ///< fraction of the step proven safe (1 when safe)
+  bool safe = false;               ///< the whole step keeps every tested pair farther apart than the margin
+  double reached = 0.0;            ///< fraction of the step proven safe (1 when safe)
   double start_clearance_m = 0.0;  ///< a lower bound on the smallest pair distance at a0 (m)
-  double motion_bound_m = 0.0;   ///< largest pair displacement bound over the whole step (m)
+  double motion_bound_m = 0.0;     ///< largest pair displacement bound over the whole step (m)
   int advances = 0;
   int blocking_a = -1, blocking_b = -1;  ///< the pair that stopped the step (links, −1 − id for objects)
 };
@@ -88,8 +88,7 @@ class CollisionChecker {
 
   /// An environment or grasped-object shape, posed in B (shape.link is ignored). touch_allowed: links
   /// that may touch it (a grasped object against the fingers holding it). Returns the object id.
-  int add_object(const std::string& name, const CollisionShape& shape, const Pose& X_BO,
-                 const std::vector<int>& touch_allowed = {});
+  int add_object(const std::string& name, const CollisionShape& shape, const Pose& X_BO, const std::vector<int>& touch_allowed = {});
   void set_object_pose(int id, const Pose& X_BO);
   void remove_object(int id);  ///< ids of the other objects stay valid
   void remove_objects();
@@ -115,8 +114,8 @@ class CollisionChecker {
   void link_clearances(std::vector<LinkClearance>& out);
   /// Conservative-advancement check of the straight step a0 → a1 (leaves the configuration at a1 when
   /// safe, else at the last proven-safe point).
-  StepCheck check_step(const Eigen::Ref<const Eigen::VectorXd>& a0, const Eigen::Ref<const Eigen::VectorXd>& a1,
-                       double margin_m = 0.0, int max_advances = 24);
+  StepCheck check_step(const Eigen::Ref<const Eigen::VectorXd>& a0, const Eigen::Ref<const Eigen::VectorXd>& a1, double margin_m = 0.0,
+                       int max_advances = 24);
   /// Every colliding pair (report indices) at the current configuration; allocates (for analysis and set-up).
   void colliding_pairs(std::vector<std::pair<int, int>>& out, double margin_m = 0.0);
   /// Shorthand: configuration valid (collision-free with margin and inside the actuator limits).

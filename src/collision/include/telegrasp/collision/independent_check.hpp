@@ -33,7 +33,7 @@ struct IndependentResult {
   /// Smallest distance over the pairs examined (m): < 0 is not reported (0 on collision); pairs the
   /// AABB cull rejected are farther than the margin, so +inf means "at least the margin".
   double min_distance_m = std::numeric_limits<double>::infinity();
-  int link_a = -1, link_b = -1;   ///< the worst pair (colliding, else closest examined), link indices
+  int link_a = -1, link_b = -1;  ///< the worst pair (colliding, else closest examined), link indices
 };
 
 class IndependentCollisionCheck {

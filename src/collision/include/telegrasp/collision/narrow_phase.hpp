@@ -28,8 +28,7 @@
 namespace telegrasp {
 
 /// Distance between the segments p ± u and q ± v (Ericson, Real-Time Collision Detection 5.1.9).
-inline double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& u, const Eigen::Vector3d& q,
-                               const Eigen::Vector3d& v) {
+inline double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& u, const Eigen::Vector3d& q, const Eigen::Vector3d& v) {
   // Parametrise as P(s) = p − u + s·2u, s ∈ [0, 1].
   const Eigen::Vector3d p1 = p - u, d1 = 2 * u, q1 = q - v, d2 = 2 * v, r = p1 - q1;
   const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
@@ -58,8 +57,7 @@ inline double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& 
 }
 
 /// Distance from point p to the box (c, R, h); 0 inside.
-inline double point_box_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Matrix3d& R,
-                                 const Eigen::Vector3d& h) {
+inline double point_box_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& c, const Eigen::Matrix3d& R, const Eigen::Vector3d& h) {
   const Eigen::Vector3d q = R.transpose() * (p - c);
   return (q.cwiseAbs() - h).cwiseMax(0.0).norm();
 }
@@ -70,8 +68,8 @@ constexpr int kBoxAxes = 15;
 /// Gap between the projections of boxes A (axes Ra, half extents ha) and B (Rb, hb) on separating axis
 /// `axis` (0–2: A's axes, 3–5: B's, 6–14: A's axis (axis − 6)/3 × B's axis (axis − 6)%3), t = c_B − c_A.
 /// A lower bound on the distance between the boxes; −1e9 for a degenerate (parallel-edge) cross product.
-inline double box_axis_gap(const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha, const Eigen::Matrix3d& Rb,
-                           const Eigen::Vector3d& hb, const Eigen::Vector3d& t, int axis) {
+inline double box_axis_gap(const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha, const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb,
+                           const Eigen::Vector3d& t, int axis) {
   Eigen::Vector3d L;
   if (axis < 3) {
     L = Ra.col(axis);
@@ -90,20 +88,20 @@ inline double box_axis_gap(const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha,
 
 /// The largest box_axis_gap over the 15 axes: > 0 exactly when the boxes are disjoint (the
 /// separating-axis theorem), and never more than their distance.
-double box_separation(const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha, const Eigen::Matrix3d& Rb,
-                      const Eigen::Vector3d& hb, const Eigen::Vector3d& t);
+double box_separation(const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha, const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb,
+                      const Eigen::Vector3d& t);
 
 /// Exact distance between two DISJOINT boxes: the closest points of two disjoint convex polyhedra lie on
 /// a vertex–face or edge–edge pair, so the minimum over the 16 vertex-to-box and the 144 edge–edge
 /// distances is the distance (edge pairs whose midpoints are too far apart to beat the least so far are
 /// skipped). (For intersecting boxes the value is meaningless: test box_separation.)
-double box_box_distance(const Eigen::Vector3d& ca, const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha,
-                        const Eigen::Vector3d& cb, const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb);
+double box_box_distance(const Eigen::Vector3d& ca, const Eigen::Matrix3d& Ra, const Eigen::Vector3d& ha, const Eigen::Vector3d& cb,
+                        const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb);
 
 /// Distance from the segment c ± u to the box (cb, Rb, hb); 0 when they meet. The point–box distance is
 /// convex along the segment: a ternary search to ~1e-12 of the segment length.
-double segment_box_distance(const Eigen::Vector3d& c, const Eigen::Vector3d& u, const Eigen::Vector3d& cb,
-                            const Eigen::Matrix3d& Rb, const Eigen::Vector3d& hb);
+double segment_box_distance(const Eigen::Vector3d& c, const Eigen::Vector3d& u, const Eigen::Vector3d& cb, const Eigen::Matrix3d& Rb,
+                            const Eigen::Vector3d& hb);
 
 /// Exact distance between two boxes (full edge lengths size_A, size_B, posed in a common frame); 0 when
 /// they intersect.

@@ -27,15 +27,15 @@ struct DriverError : std::runtime_error {
 };
 
 struct HandDriverState {
-  double t_s = 0.0;           ///< device time of the sample (s since start)
-  std::uint64_t seq = 0;      ///< state sample number (0: none yet)
-  Eigen::VectorXd actuators;  ///< measured actuator positions
-  Eigen::VectorXd q;          ///< joint positions, HandModel q order (empty when the device reports none)
+  double t_s = 0.0;                             ///< device time of the sample (s since start)
+  std::uint64_t seq = 0;                        ///< state sample number (0: none yet)
+  Eigen::VectorXd actuators;                    ///< measured actuator positions
+  Eigen::VectorXd q;                            ///< joint positions, HandModel q order (empty when the device reports none)
   std::vector<std::array<int, 4>> tactile_raw;  ///< per fingertip (empty without tactile sensors)
   std::uint64_t tactile_seq = 0;                ///< tactile sample number (advances at the sensor's rate)
   double tactile_t_s = 0.0;
-  bool ready = false;   ///< activated / homed and accepting commands
-  bool fault = false;   ///< a fault is latched (faults() says which)
+  bool ready = false;  ///< activated / homed and accepting commands
+  bool fault = false;  ///< a fault is latched (faults() says which)
 };
 
 /// Copies every field of `from` into `to` — what read_state() hands out. Allocation-free once `to`'s

@@ -33,9 +33,9 @@
 #include <memory>
 #include <mutex>
 
-#include "telegrasp/util/pi_mutex.hpp"
 #include <string>
 #include <thread>
+#include "telegrasp/util/pi_mutex.hpp"
 
 #include "telegrasp/driver/hand_driver.hpp"
 #include "telegrasp/driver/robotiq_registers.hpp"
@@ -48,15 +48,15 @@ struct RobotiqDriverOptions {
   Transport transport = Transport::kTcp;
   std::string host = "192.168.1.11";  ///< TCP: the gripper's factory address
   int port = robotiq::kTcpPort;
-  int unit = robotiq::kTcpUnit;       ///< TCP unit id (the manual: 2)
+  int unit = robotiq::kTcpUnit;         ///< TCP unit id (the manual: 2)
   std::string device = "/dev/ttyUSB0";  ///< RTU serial device
-  int baud = robotiq::kRtuBaud;       ///< RTU: 115200 8N1
-  int slave = robotiq::kRtuSlave;     ///< RTU slave id (9)
-  double rate_hz = 0.0;               ///< 0: the device's limit (100 Hz TCP, 200 Hz RTU); at most that
+  int baud = robotiq::kRtuBaud;         ///< RTU: 115200 8N1
+  int slave = robotiq::kRtuSlave;       ///< RTU slave id (9)
+  double rate_hz = 0.0;                 ///< 0: the device's limit (100 Hz TCP, 200 Hz RTU); at most that
   double response_timeout_s = 0.05;
-  std::uint8_t speed = 255;           ///< rSP* for every finger
-  std::uint8_t force = 255;           ///< rFR* for every finger (set_force_limit changes it)
-  int open_threshold_counts = 10;     ///< fingers A, B, C at or below this count as open (mode changes)
+  std::uint8_t speed = 255;        ///< rSP* for every finger
+  std::uint8_t force = 255;        ///< rFR* for every finger (set_force_limit changes it)
+  int open_threshold_counts = 10;  ///< fingers A, B, C at or below this count as open (mode changes)
   double reconnect_initial_s = 0.05, reconnect_max_s = 2.0;
 };
 
@@ -93,8 +93,8 @@ class RobotiqDriver final : public HandDriver {
   /// A per-object grip-force limit (N) as the force request of every finger (approximate scaling).
   void set_force_limit(double force_n) noexcept;
 
-  robotiq::Status status() const;     ///< the latest status decoded
-  double measured_rate_hz() const;    ///< exchanged cycles per second over the last second
+  robotiq::Status status() const;   ///< the latest status decoded
+  double measured_rate_hz() const;  ///< exchanged cycles per second over the last second
   std::uint64_t cycles() const { return cycles_.load(); }
   bool link_up() const { return link_up_.load(); }
 

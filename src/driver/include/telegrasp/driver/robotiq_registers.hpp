@@ -53,12 +53,12 @@ std::optional<Mode> parse_mode(std::string_view name);
 enum Finger : int { kA = 0, kB = 1, kC = 2, kScissorAxis = 3 };
 
 struct Command {
-  bool activate = false;         ///< rACT
-  Mode mode = Mode::kBasic;      ///< rMOD (ignored by the gripper with rICS)
-  bool go = false;               ///< rGTO: go to the requested position
-  bool auto_release = false;     ///< rATR: emergency automatic release
-  bool individual_fingers = false;  ///< rICF
-  bool individual_scissor = false;  ///< rICS
+  bool activate = false;                   ///< rACT
+  Mode mode = Mode::kBasic;                ///< rMOD (ignored by the gripper with rICS)
+  bool go = false;                         ///< rGTO: go to the requested position
+  bool auto_release = false;               ///< rATR: emergency automatic release
+  bool individual_fingers = false;         ///< rICF
+  bool individual_scissor = false;         ///< rICS
   std::array<std::uint8_t, 4> position{};  ///< rPRA, rPRB, rPRC, rPRS (0 open … 255 closed)
   std::array<std::uint8_t, 4> speed{};     ///< rSPA … rSPS
   std::array<std::uint8_t, 4> force{};     ///< rFRA … rFRS
@@ -72,16 +72,16 @@ enum class MotionStatus : std::uint8_t { kMoving = 0, kSomeStopped = 1, kAllStop
 enum class FingerStatus : std::uint8_t { kMoving = 0, kContactOpening = 1, kContactClosing = 2, kReached = 3 };
 
 struct Status {
-  bool activated = false;        ///< gACT
-  Mode mode = Mode::kBasic;      ///< gMOD
-  bool going = false;            ///< gGTO
-  InitStatus init = InitStatus::kReset;          ///< gIMC
-  MotionStatus motion = MotionStatus::kMoving;   ///< gSTA
-  std::array<FingerStatus, 4> finger{};          ///< gDTA, gDTB, gDTC, gDTS
-  std::uint8_t fault = 0;                        ///< gFLT (low nibble)
-  std::array<std::uint8_t, 4> request_echo{};    ///< gPRA … gPRS
-  std::array<std::uint8_t, 4> position{};        ///< gPOA … gPOS
-  std::array<std::uint8_t, 4> current{};         ///< gCUA … gCUS (device units; ≈ 0.1 A each, not calibrated)
+  bool activated = false;                       ///< gACT
+  Mode mode = Mode::kBasic;                     ///< gMOD
+  bool going = false;                           ///< gGTO
+  InitStatus init = InitStatus::kReset;         ///< gIMC
+  MotionStatus motion = MotionStatus::kMoving;  ///< gSTA
+  std::array<FingerStatus, 4> finger{};         ///< gDTA, gDTB, gDTC, gDTS
+  std::uint8_t fault = 0;                       ///< gFLT (low nibble)
+  std::array<std::uint8_t, 4> request_echo{};   ///< gPRA … gPRS
+  std::array<std::uint8_t, 4> position{};       ///< gPOA … gPOS
+  std::array<std::uint8_t, 4> current{};        ///< gCUA … gCUS (device units; ≈ 0.1 A each, not calibrated)
 };
 
 Registers encode(const Command& c);

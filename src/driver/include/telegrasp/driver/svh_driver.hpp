@@ -53,9 +53,9 @@
 #include <cstdint>
 #include <mutex>
 
-#include "telegrasp/util/pi_mutex.hpp"
 #include <string>
 #include <thread>
+#include "telegrasp/util/pi_mutex.hpp"
 
 #include "telegrasp/driver/hand_driver.hpp"
 #include "telegrasp/driver/serial_port.hpp"
@@ -68,30 +68,30 @@ namespace telegrasp {
 std::array<double, kSvhChannels> svh_default_current_limits_ma() noexcept;
 
 struct SvhDriverOptions {
-  std::string device;                 ///< e.g. /dev/ttyUSB0 or a /dev/serial/by-id/... link
-  double rate_hz = 100.0;             ///< command/feedback cycles per second, 100 … 500
-  double reply_timeout_s = 0.008;     ///< per reply (a frame pair takes ~1.4 ms on the wire)
-  double homing_timeout_s = 10.0;     ///< per channel: how long the encoder may stand still before the stop, (0, 120]
+  std::string device;              ///< e.g. /dev/ttyUSB0 or a /dev/serial/by-id/... link
+  double rate_hz = 100.0;          ///< command/feedback cycles per second, 100 … 500
+  double reply_timeout_s = 0.008;  ///< per reply (a frame pair takes ~1.4 ms on the wire)
+  double homing_timeout_s = 10.0;  ///< per channel: how long the encoder may stand still before the stop, (0, 120]
   std::array<double, kSvhChannels> current_limit_ma = svh_default_current_limits_ma();  ///< (0, 1000] each
-  double reconnect_backoff_s = 0.1;   ///< first reopen attempt after a link loss; doubles per failure
+  double reconnect_backoff_s = 0.1;  ///< first reopen attempt after a link loss; doubles per failure
   double reconnect_backoff_max_s = 2.0;
-  int link_loss_timeouts = 10;        ///< missing replies in a row that count as a lost link
+  int link_loss_timeouts = 10;  ///< missing replies in a row that count as a lost link
 };
 
 /// Counters since start() (the raw material of faults()).
 struct SvhDriverStats {
-  std::uint64_t cycles = 0;             ///< exchanges answered
+  std::uint64_t cycles = 0;  ///< exchanges answered
   std::uint64_t frames_sent = 0;
   std::uint64_t reply_timeouts = 0;
   std::uint64_t checksum_errors = 0;
   std::uint64_t length_errors = 0;
   std::uint64_t garbage_bytes = 0;
-  std::uint64_t stale_replies = 0;      ///< well-formed frames that answered nothing pending
+  std::uint64_t stale_replies = 0;  ///< well-formed frames that answered nothing pending
   std::uint64_t link_losses = 0;
   std::uint64_t reconnects = 0;
   std::uint64_t refused_wrong_size = 0;
   std::uint64_t refused_unhomed = 0;
-  std::uint64_t over_current = 0;       ///< samples, all channels
+  std::uint64_t over_current = 0;  ///< samples, all channels
   bool link_up = false;
   bool homed = false;
 };
@@ -182,7 +182,7 @@ class SvhDriver final : public HandDriver {
 
   // ---- shared (mutex_) ----
   mutable PiMutex mutex_;
-  std::condition_variable_any wake_;   // stop() interrupts the pacing sleep and the backoff
+  std::condition_variable_any wake_;  // stop() interrupts the pacing sleep and the backoff
   std::condition_variable_any homing_cv_;
   Eigen::VectorXd command_rad_;
   bool has_command_ = false;
@@ -202,8 +202,8 @@ class SvhDriver final : public HandDriver {
   std::thread thread_;
   std::atomic<bool> running_{false}, stop_requested_{false}, homed_{false}, link_up_{false};
   std::atomic<double> measured_rate_hz_{0.0};
-  std::atomic<std::uint64_t> cycles_{0}, frames_sent_{0}, reply_timeouts_{0}, checksum_errors_{0}, length_errors_{0},
-      garbage_bytes_{0}, stale_replies_{0}, link_losses_{0}, reconnects_{0}, refused_wrong_size_{0}, refused_unhomed_{0};
+  std::atomic<std::uint64_t> cycles_{0}, frames_sent_{0}, reply_timeouts_{0}, checksum_errors_{0}, length_errors_{0}, garbage_bytes_{0},
+      stale_replies_{0}, link_losses_{0}, reconnects_{0}, refused_wrong_size_{0}, refused_unhomed_{0};
   std::atomic<std::uint8_t> timeout_command_{0};
   std::array<std::atomic<std::uint64_t>, kSvhChannels> over_current_{};
   std::array<std::atomic<int>, kSvhChannels> over_current_ma_{};

@@ -30,10 +30,10 @@ namespace telegrasp {
 inline constexpr int kSvhChannels = 9;
 inline constexpr std::uint8_t kSvhHeader1 = 0x4C;
 inline constexpr std::uint8_t kSvhHeader2 = 0xAA;
-inline constexpr std::size_t kSvhFrameOverhead = 8;  ///< 2 header + index + address + 2 length + 2 checksums
+inline constexpr std::size_t kSvhFrameOverhead = 8;   ///< 2 header + index + address + 2 length + 2 checksums
 inline constexpr std::size_t kSvhHostDataBytes = 64;  ///< the host pads every frame's data to this
 inline constexpr std::size_t kSvhHostFrameBytes = kSvhHostDataBytes + kSvhFrameOverhead;  ///< 72
-inline constexpr std::size_t kSvhMaxDataBytes = 1024;  ///< the parser rejects longer frames (resyncs)
+inline constexpr std::size_t kSvhMaxDataBytes = 1024;                                     ///< the parser rejects longer frames (resyncs)
 
 /// Command codes (address low nibble).
 enum class SvhCommand : std::uint8_t {
@@ -46,10 +46,10 @@ enum class SvhCommand : std::uint8_t {
   kGetCurrentSettings = 0x06,     ///< per channel
   kSetCurrentSettings = 0x07,     ///< per channel; SvhCurrentSettings; echoed
   kGetControllerState = 0x08,
-  kSetControllerState = 0x09,     ///< SvhControllerState; echoed
+  kSetControllerState = 0x09,  ///< SvhControllerState; echoed
   kGetEncoderValues = 0x0A,
   kSetEncoderValues = 0x0B,
-  kGetFirmwareInfo = 0x0C,        ///< reply SvhFirmwareInfo
+  kGetFirmwareInfo = 0x0C,  ///< reply SvhFirmwareInfo
 };
 
 /// "SET_CONTROL_COMMAND_ALL" etc., for messages.
@@ -165,7 +165,7 @@ struct SvhCurrentSettings {
 inline constexpr std::size_t kSvhSettingsBytes = 40;
 
 struct SvhFirmwareInfo {
-  std::array<char, 4> id{};     ///< "svh" + NUL on the real hand
+  std::array<char, 4> id{};  ///< "svh" + NUL on the real hand
   std::uint16_t version_major = 0;
   std::uint16_t version_minor = 0;
   std::array<char, 48> text{};  ///< NUL-padded
@@ -239,7 +239,9 @@ struct SvhChannelCalibration {
   double to_rad(std::int32_t ticks) const noexcept { return static_cast<double>(ticks - ref_ticks) * rad_per_tick; }
   /// Nearest tick (saturated to int32); no clamping to the limits.
   std::int32_t to_ticks(double rad) const noexcept;
-  std::int32_t clamp(std::int32_t ticks) const noexcept { return ticks < pos_min_ticks ? pos_min_ticks : (ticks > pos_max_ticks ? pos_max_ticks : ticks); }
+  std::int32_t clamp(std::int32_t ticks) const noexcept {
+    return ticks < pos_min_ticks ? pos_min_ticks : (ticks > pos_max_ticks ? pos_max_ticks : ticks);
+  }
 };
 
 /// The scale alone (no stop needed): range_rad / (max_off − min_off) · (−direction).

@@ -25,8 +25,8 @@
 namespace telegrasp {
 
 struct GloveFeedbackOptions {
-  double scale = 0.05;       ///< operator torque per robot torque (a 60 N robot finger ↔ 3 N at the operator)
-  double damping_m = 0.01;   ///< λ of the damped pseudo-inverse (m)
+  double scale = 0.05;                                  ///< operator torque per robot torque (a 60 N robot finger ↔ 3 N at the operator)
+  double damping_m = 0.01;                              ///< λ of the damped pseudo-inverse (m)
   std::vector<double> levels_n = {0.1, 0.5, 1.0, 2.0};  ///< vibration thresholds (N, ascending)
   double max_rate_n_per_s = 100.0;
 };
@@ -61,8 +61,8 @@ class GloveFeedback {
   HandModelPtr human_;
   GloveFeedbackOptions options_;
   KinematicsData data_;
-  std::vector<int> robot_tip_, human_tip_;                 // per operator finger
-  std::vector<std::vector<std::pair<int, int>>> pairs_;    // per finger: (robot q, human q)
+  std::vector<int> robot_tip_, human_tip_;               // per operator finger
+  std::vector<std::vector<std::pair<int, int>>> pairs_;  // per finger: (robot q, human q)
   Eigen::VectorXd tau_h_;
   std::vector<Eigen::Vector3d> forces_;
   std::vector<int> levels_;

@@ -22,7 +22,8 @@ class GraspForceLimiter {
   /// Throws ModelError for a non-positive limit, a margin outside [0, 1) or a back-off outside [0, 0.1].
   GraspForceLimiter(HandModelPtr model, double max_force_n, double margin = 0.1, double backoff_fraction = 0.002);
   /// Shares a copy of model.
-  GraspForceLimiter(const HandModel& model, double max_force_n, double margin = 0.1, double backoff_fraction = 0.002) : GraspForceLimiter(share(model), max_force_n, margin, backoff_fraction) {}
+  GraspForceLimiter(const HandModel& model, double max_force_n, double margin = 0.1, double backoff_fraction = 0.002)
+      : GraspForceLimiter(share(model), max_force_n, margin, backoff_fraction) {}
   void set_max_force(double max_force_n);  ///< non-positive or non-finite values are ignored
   double max_force() const { return max_force_; }
 
@@ -35,8 +36,8 @@ class GraspForceLimiter {
  private:
   HandModelPtr model_;
   double max_force_, margin_, backoff_fraction_;
-  std::vector<double> closing_sign_;               // per actuator
-  std::vector<std::vector<int>> tip_actuators_;    // per fingertip: actuators that move its chain
+  std::vector<double> closing_sign_;             // per actuator
+  std::vector<std::vector<int>> tip_actuators_;  // per fingertip: actuators that move its chain
 };
 
 }  // namespace telegrasp

@@ -28,8 +28,8 @@ enum class ContactGrasp { kNone, kPower, kPrecision };
 const char* to_string(ContactGrasp g);
 
 struct GraspTypeOptions {
-  double press_cos = -0.5;    ///< power when the force-weighted pad direction · n_P ≤ this (in (−1, 1))
-  double min_force_n = 0.2;   ///< pad contacts below this do not count (N)
+  double press_cos = -0.5;   ///< power when the force-weighted pad direction · n_P ≤ this (in (−1, 1))
+  double min_force_n = 0.2;  ///< pad contacts below this do not count (N)
 };
 
 class GraspTypeClassifier {

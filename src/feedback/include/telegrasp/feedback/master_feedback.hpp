@@ -32,7 +32,7 @@ void contact_generalized_forces(const HandModel& model, const KinematicsData& da
                                 std::vector<Eigen::Vector3d>& F_e_B, std::vector<Eigen::Vector3d>& p_B, Eigen::VectorXd& F_q);
 
 struct MasterFeedbackOptions {
-  double scale = -1.0;                 ///< < 0: master max_force_n / robot max_force_n per finger
+  double scale = -1.0;  ///< < 0: master max_force_n / robot max_force_n per finger
   Eigen::Matrix3d R_MB = Eigen::Matrix3d::Identity();
   double max_rate_n_per_s = 100.0;
   /// Gravity in the robot's base frame (m/s²) and the robot's link masses for the gravity term G(q)
@@ -76,8 +76,8 @@ class MasterFeedback {
   MasterFeedbackOptions options_;
   KinematicsData data_;
   Eigen::VectorXd a_;
-  std::vector<int> master_of_;     // per robot fingertip
-  std::vector<double> scale_;      // per robot fingertip
+  std::vector<int> master_of_;  // per robot fingertip
+  std::vector<double> scale_;   // per robot fingertip
   std::vector<Eigen::Vector3d> forces_M_, F_e_, p_B_;
   Eigen::VectorXd F_q_, G_, tau_;
 };

@@ -60,9 +60,9 @@ struct FingertipContact {
   bool contact = false;
   Eigen::Vector2d u_m = Eigen::Vector2d::Zero();  ///< location on the pad in (t1, t2), m
   Eigen::Vector3d p_L = Eigen::Vector3d::Zero();  ///< the same in the fingertip link's frame, m
-  double normal_force_n = 0.0;      ///< rate-limited output (N, pushing into the object along the pad normal)
-  double estimate_n = 0.0;          ///< this frame's raw estimate (N)
-  double tangential_bound_n = 0.0;  ///< μ · normal force: what the cells cannot observe, bounded
+  double normal_force_n = 0.0;                    ///< rate-limited output (N, pushing into the object along the pad normal)
+  double estimate_n = 0.0;                        ///< this frame's raw estimate (N)
+  double tangential_bound_n = 0.0;                ///< μ · normal force: what the cells cannot observe, bounded
   unsigned flags = kTactileOk;
 };
 
@@ -93,8 +93,8 @@ class TactileEstimator {
   std::vector<Eigen::Vector3d> t1_, t2_;
   std::vector<std::array<double, 4>> zero_;
   std::vector<std::array<int, 4>> last_raw_;
-  std::vector<std::array<int, 4>> same_count_;   // consecutive frames a cell read exactly the same
-  std::vector<std::array<double, 4>> motion_;    // the other cells' total variation meanwhile (counts)
+  std::vector<std::array<int, 4>> same_count_;  // consecutive frames a cell read exactly the same
+  std::vector<std::array<double, 4>> motion_;   // the other cells' total variation meanwhile (counts)
   std::vector<FingertipContact> out_;
   bool zeroed_ = false;
   double last_t_ = 0.0, last_frame_t_ = 0.0;

@@ -13,10 +13,8 @@ namespace telegrasp {
 
 struct Sphere {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< m, in the points' frame
-  double radius = -1.0;                               ///< m; −1 for the empty set
-  bool contains(const Eigen::Vector3d& p, double slack = 1e-12) const {
-    return (p - center).norm() <= radius + slack * (1.0 + radius);
-  }
+  double radius = -1.0;                              ///< m; −1 for the empty set
+  bool contains(const Eigen::Vector3d& p, double slack = 1e-12) const { return (p - center).norm() <= radius + slack * (1.0 + radius); }
 };
 
 inline constexpr int kMinSphereMaxPoints = 8;

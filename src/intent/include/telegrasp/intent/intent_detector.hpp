@@ -33,16 +33,16 @@
 #include <array>
 #include <optional>
 
+#include "telegrasp/intent/line_fit_differentiator.hpp"
+#include "telegrasp/model/grasp_taxonomy.hpp"
 #include "telegrasp/operator/calibration.hpp"
 #include "telegrasp/operator/grasp_metrics.hpp"
-#include "telegrasp/model/grasp_taxonomy.hpp"
-#include "telegrasp/intent/line_fit_differentiator.hpp"
 #include "telegrasp/operator/operator_sample.hpp"
 
 namespace telegrasp {
 
 struct IntentOptions {
-  double window_s = 0.1;           ///< differentiator window (s), seed 001: 100 ms
+  double window_s = 0.1;  ///< differentiator window (s), seed 001: 100 ms
   // Â is the normalised-distance triangle area in units of the operator's open-hand area.
   double start_threshold = 0.4;    ///< −dÂ/dt (1/s) that confirms a start (seed 001: 0.4)
   double end_threshold = 0.4;      ///< +dÂ/dt (1/s) that confirms an end
@@ -74,11 +74,11 @@ struct IntentOptions {
 
 /// What the operator's fingers did between the zero crossing and the decision.
 struct GestureFeatures {
-  std::array<double, kNumGraspDistances> fall{};  ///< normalised fall of d0..d3 (positive = closing)
-  std::array<double, kNumGraspDistances> rate{};  ///< −dd̂_k/dt at the decision (1/s)
+  std::array<double, kNumGraspDistances> fall{};      ///< normalised fall of d0..d3 (positive = closing)
+  std::array<double, kNumGraspDistances> rate{};      ///< −dd̂_k/dt at the decision (1/s)
   std::array<double, kNumGraspDistances> relative{};  ///< fall of d_k as a fraction of its value at the crossing
-  double area_fall = 0.0;                         ///< normalised fall of A
-  double elapsed_s = 0.0;                         ///< decision time − crossing time
+  double area_fall = 0.0;                             ///< normalised fall of A
+  double elapsed_s = 0.0;                             ///< decision time − crossing time
 };
 
 /// The mode rules of seed 001 §3.2 on the falls of the distances:
@@ -88,32 +88,31 @@ ControlMode classify_gesture(const GestureFeatures& f, const IntentOptions& opti
 struct IntentEvent {
   enum class Kind { kNone, kGraspStart, kGraspEnd };
   Kind kind = Kind::kNone;
-  double t = 0.0;          ///< the zero crossing of dA/dt that began the start or end (s)
-  double t_decided = 0.0;  ///< the sample at which it was confirmed (s)
+  double t = 0.0;                         ///< the zero crossing of dA/dt that began the start or end (s)
+  double t_decided = 0.0;                 ///< the sample at which it was confirmed (s)
   ControlMode mode = ControlMode::kHalt;  ///< the grasp's mode
 };
 
 struct IntentState {
   double t = 0.0;
   bool grasping = false;
-  ControlMode mode = ControlMode::kHalt;        ///< kHalt between grasps
-  ControlMode grasp_mode = ControlMode::kBasic; ///< mode of the current or last grasp (mapping follows it)
-  GraspMetrics metrics{};                       ///< raw, m / m²
-  GraspMetrics smoothed{};                      ///< d: the differentiator's line at the newest sample; area: raw
+  ControlMode mode = ControlMode::kHalt;           ///< kHalt between grasps
+  ControlMode grasp_mode = ControlMode::kBasic;    ///< mode of the current or last grasp (mapping follows it)
+  GraspMetrics metrics{};                          ///< raw, m / m²
+  GraspMetrics smoothed{};                         ///< d: the differentiator's line at the newest sample; area: raw
   std::array<double, kNumGraspDistances> d_hat{};  ///< smoothed and normalised (eq. 2), clamped to [0, 1]
-  double area_hat = 0.0;    ///< Â: Heron on d̂1..d̂3, in units of the open-hand area
-  double area_rate = 0.0;   ///< dÂ/dt (1/s)
-  double closure = 0.0;     ///< 1 − d̂ of grasp_mode's closing distance, clamped to [0, 1]
-  bool ready = false;       ///< the differentiator window has filled
-  IntentEvent event{};      ///< set on the sample that confirms a start or end
-  SampleFault fault = SampleFault::kNone;  ///< why this sample was rejected (state held)
-  GestureFeatures features{};              ///< of the last grasp start
+  double area_hat = 0.0;                           ///< Â: Heron on d̂1..d̂3, in units of the open-hand area
+  double area_rate = 0.0;                          ///< dÂ/dt (1/s)
+  double closure = 0.0;                            ///< 1 − d̂ of grasp_mode's closing distance, clamped to [0, 1]
+  bool ready = false;                              ///< the differentiator window has filled
+  IntentEvent event{};                             ///< set on the sample that confirms a start or end
+  SampleFault fault = SampleFault::kNone;          ///< why this sample was rejected (state held)
+  GestureFeatures features{};                      ///< of the last grasp start
 };
 
 class IntentDetector {
  public:
-  explicit IntentDetector(const IntentOptions& options = {},
-                          const std::optional<OperatorCalibration>& calibration = std::nullopt);
+  explicit IntentDetector(const IntentOptions& options = {}, const std::optional<OperatorCalibration>& calibration = std::nullopt);
 
   const IntentState& update(const OperatorSample& sample);
   const IntentState& state() const { return state_; }
@@ -137,15 +136,15 @@ class IntentDetector {
   IntentState state_{};
   bool have_run_ = false;
   bool have_base_ = false;
-  bool armed_ = true;        // Halt watches for a start (false while the hand is still opening)
+  bool armed_ = true;  // Halt watches for a start (false while the hand is still opening)
   double settle_since_ = 0.0;
-  double base_area_ = 0.0;   // hysteresis baseline (see update())
-  bool deciding_ = false;    // start confirmed, mode not yet chosen
+  double base_area_ = 0.0;  // hysteresis baseline (see update())
+  bool deciding_ = false;   // start confirmed, mode not yet chosen
   double confirm_t_ = 0.0;
-  double run_t_ = 0.0;       // the last zero crossing (see update())
-  double run_area_ = 0.0;    // normalised area there
+  double run_t_ = 0.0;                                       // the last zero crossing (see update())
+  double run_area_ = 0.0;                                    // normalised area there
   double grasp_open_signal_ = 0.0, grasp_min_signal_ = 0.0;  // the mode's closing distance (m)
-  double ref_area_ = 0.15;   // normalised area of the operator's open hand (the unit of Â)
+  double ref_area_ = 0.15;                                   // normalised area of the operator's open hand (the unit of Â)
   double initial_ref_area_ = 0.15;
   GraspMetrics run_smoothed_{};
   // Smoothed extremes seen (for adaptation).

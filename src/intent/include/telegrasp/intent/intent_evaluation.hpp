@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "telegrasp/intent/intent_detector.hpp"
-#include "telegrasp/util/histogram.hpp"  // quantile
 #include "telegrasp/operator/simulated_operator.hpp"
+#include "telegrasp/util/histogram.hpp"  // quantile
 
 namespace telegrasp {
 
@@ -24,12 +24,12 @@ namespace telegrasp {
 /// start whose decision time t_decided lies in [closing start − 50 ms, opening start]. Labels whose
 /// closing ends after t_end (a run stopped early) are not scored; the others unmatched are missed.
 struct GraspScore {
-  int scripted = 0;     ///< labels scored (closed by t_end)
-  int detected = 0;     ///< grasp starts given
-  int matched = 0;      ///< labels with a start in their window (any mode)
-  int correct = 0;      ///< of those, in the labelled mode
-  int missed = 0;       ///< scripted − matched
-  int spurious = 0;     ///< starts matching no label
+  int scripted = 0;                 ///< labels scored (closed by t_end)
+  int detected = 0;                 ///< grasp starts given
+  int matched = 0;                  ///< labels with a start in their window (any mode)
+  int correct = 0;                  ///< of those, in the labelled mode
+  int missed = 0;                   ///< scripted − matched
+  int spurious = 0;                 ///< starts matching no label
   std::vector<int> start_of_label;  ///< per label: the index of its start, −1 none (or not scored)
   int wrong_mode() const { return matched - correct; }
 };
@@ -47,9 +47,9 @@ struct IntentEvaluationOptions {
 
 struct IntentEvaluation {
   std::array<std::array<int, kNumGraspModes>, kNumGraspModes> confusion{};  ///< [true − 1][predicted − 1]
-  int real = 0;      ///< labelled gestures
-  int missed = 0;    ///< labelled, never detected
-  int spurious = 0;  ///< detected, not labelled
+  int real = 0;                                                             ///< labelled gestures
+  int missed = 0;                                                           ///< labelled, never detected
+  int spurious = 0;                                                         ///< detected, not labelled
   int ends_matched = 0;
   std::vector<double> decision_after_start_s;  ///< t_decided − detected start (the zero crossing)
   std::vector<double> decision_after_onset_s;  ///< t_decided − kinematic onset (5 % of peak speed)
@@ -57,8 +57,8 @@ struct IntentEvaluation {
   std::vector<double> end_error_s;             ///< detected end − opening start
 
   int detected() const { return real - missed; }
-  double accuracy() const;                     ///< correct modes / detected
-  double accuracy_of_all() const;              ///< correct modes / labelled (a missed grasp counts as an error)
+  double accuracy() const;                       ///< correct modes / detected
+  double accuracy_of_all() const;                ///< correct modes / labelled (a missed grasp counts as an error)
   double mode_accuracy(ControlMode mode) const;  ///< row of the confusion matrix
 };
 

@@ -24,7 +24,10 @@ class LineFitDifferentiator {
 
   explicit LineFitDifferentiator(double window_s = 0.1) : window_(window_s) {}
 
-  void reset() { size_ = 0; head_ = 0; }
+  void reset() {
+    size_ = 0;
+    head_ = 0;
+  }
 
   /// Adds a sample (t strictly greater than the previous one) and refits.
   void push(double t, const std::array<double, kChannels>& x) {

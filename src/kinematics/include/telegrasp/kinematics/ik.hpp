@@ -53,12 +53,12 @@ class FingerIk {
   /// joint it drives must lie below every other movable joint of the chain).
   FingerIk(HandModelPtr model, int fingertip, int actuator, int table_samples = 129);
   /// Shares a copy of model.
-  FingerIk(const HandModel& model, int fingertip, int actuator, int table_samples = 129) : FingerIk(share(model), fingertip, actuator, table_samples) {}
+  FingerIk(const HandModel& model, int fingertip, int actuator, int table_samples = 129)
+      : FingerIk(share(model), fingertip, actuator, table_samples) {}
 
   /// Solves for actuator `actuator()`; the other entries of `a` stay as given and fix the rest of the
   /// chain (e.g. the scissor). On success or unreachable, a[actuator()] holds the best value in range.
-  IkResult solve(const Eigen::Vector3d& p_BF_target, Eigen::Ref<Eigen::VectorXd> a,
-                 const IkOptions& options = {}) const;
+  IkResult solve(const Eigen::Vector3d& p_BF_target, Eigen::Ref<Eigen::VectorXd> a, const IkOptions& options = {}) const;
 
   int fingertip() const { return fingertip_; }
   int actuator() const { return actuator_; }
@@ -67,15 +67,14 @@ class FingerIk {
   // Tip position in the sub-chain base frame S and its derivative along the actuator.
   void tip_in_base(double a, Eigen::Vector3d& p_SF, Eigen::Vector3d* dp_da) const;
   // Safeguarded Gauss–Newton on |p_SF(x) − t|² within [lo, hi] (the bracket may grow by table steps).
-  double refine(const Eigen::Vector3d& t, double& x, double lo, double hi, double tol2, int max_iterations,
-                int& iterations) const;
+  double refine(const Eigen::Vector3d& t, double& x, double lo, double hi, double tol2, int max_iterations, int& iterations) const;
 
   HandModelPtr model_;
   int fingertip_;
   int actuator_;
-  int base_link_;                 // S: parent link of the first joint this actuator drives
-  std::vector<int> base_chain_;   // all joints root → S
-  std::vector<int> sub_chain_;    // all joints S → tip link
+  int base_link_;                // S: parent link of the first joint this actuator drives
+  std::vector<int> base_chain_;  // all joints root → S
+  std::vector<int> sub_chain_;   // all joints S → tip link
   double a_min_, a_max_, step_;
   std::vector<double> tx_, ty_, tz_;  // table of p_SF at a_min + k·step
 };
@@ -99,9 +98,9 @@ class HandIk {
   HandModelPtr model_;
   KinematicsData data_;
   Eigen::VectorXd lo_, hi_, a_try_, a_best_, x_, start_, step_, g_;
-  Eigen::VectorXd r_;   // 3·nt residual
-  Eigen::MatrixXd J_;   // 3·nt × na
-  Eigen::MatrixXd H_;   // na × na
+  Eigen::VectorXd r_;  // 3·nt residual
+  Eigen::MatrixXd J_;  // 3·nt × na
+  Eigen::MatrixXd H_;  // na × na
   Eigen::LDLT<Eigen::MatrixXd> ldlt_;
   std::vector<char> active_;  // actuators the current problem may move
 };
@@ -109,7 +108,7 @@ class HandIk {
 /// Chooses the solver: when every target fingertip has exactly one free actuator moving it and no two
 /// targets share one, per-finger FingerIk (built on the fly: set-up cost, for tools and the CLI);
 /// otherwise HandIk over the free actuators.
-IkResult solve_ik(const HandModel& model, std::span<const IkTarget> targets, Eigen::Ref<Eigen::VectorXd> a,
-                  std::span<const bool> free, const IkOptions& options = {});
+IkResult solve_ik(const HandModel& model, std::span<const IkTarget> targets, Eigen::Ref<Eigen::VectorXd> a, std::span<const bool> free,
+                  const IkOptions& options = {});
 
 }  // namespace telegrasp

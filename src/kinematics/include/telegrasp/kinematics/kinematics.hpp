@@ -14,12 +14,12 @@ namespace telegrasp {
 struct KinematicsData {
   explicit KinematicsData(const HandModel& model);
 
-  Eigen::VectorXd q;      ///< joint positions (rad / m), dim model.num_q()
-  Eigen::VectorXd dq_da;  ///< ∂q_i/∂a_{actuator(i)} of each joint's coupling (0 for held/clamped), dim num_q()
-  std::vector<Pose> X_BL; ///< pose of every link in the base frame B, dim links.size()
+  Eigen::VectorXd q;                  ///< joint positions (rad / m), dim model.num_q()
+  Eigen::VectorXd dq_da;              ///< ∂q_i/∂a_{actuator(i)} of each joint's coupling (0 for held/clamped), dim num_q()
+  std::vector<Pose> X_BL;             ///< pose of every link in the base frame B, dim links.size()
   std::vector<Eigen::Vector3d> p_BF;  ///< fingertip positions in B (m), dim num_fingertips()
-  Eigen::MatrixXd J_q;    ///< 3·nf × nq: rows 3f..3f+2 are ∂p_BF[f]/∂q
-  Eigen::MatrixXd J_a;    ///< 3·nf × na: rows 3f..3f+2 are ∂p_BF[f]/∂a = J_q · ∂q/∂a
+  Eigen::MatrixXd J_q;                ///< 3·nf × nq: rows 3f..3f+2 are ∂p_BF[f]/∂q
+  Eigen::MatrixXd J_a;                ///< 3·nf × na: rows 3f..3f+2 are ∂p_BF[f]/∂a = J_q · ∂q/∂a
 };
 
 /// Value and slope of one coupling at actuator value a (see Coupling); clamps to the joint's limits.
@@ -42,8 +42,7 @@ void forward_kinematics(const HandModel& model, KinematicsData& data);
 void fingertip_jacobians(const HandModel& model, KinematicsData& data);
 
 /// All of the above from actuator values: coupling, FK, Jacobians.
-inline void update_kinematics(const HandModel& model, const Eigen::Ref<const Eigen::VectorXd>& a,
-                              KinematicsData& data) {
+inline void update_kinematics(const HandModel& model, const Eigen::Ref<const Eigen::VectorXd>& a, KinematicsData& data) {
   actuators_to_joints(model, a, data);
   forward_kinematics(model, data);
   fingertip_jacobians(model, data);

@@ -33,11 +33,11 @@
 #include <string_view>
 #include <vector>
 
-#include "telegrasp/operator/calibration.hpp"
 #include "telegrasp/intent/intent_detector.hpp"
-#include "telegrasp/operator/operator_sample.hpp"
 #include "telegrasp/kinematics/ik.hpp"
 #include "telegrasp/model/hand_model.hpp"
+#include "telegrasp/operator/calibration.hpp"
+#include "telegrasp/operator/operator_sample.hpp"
 
 namespace telegrasp {
 
@@ -51,13 +51,13 @@ struct MapperOptions {
 };
 
 struct MapResult {
-  bool held = false;                        ///< the previous command was kept
-  SampleFault fault = SampleFault::kNone;   ///< why, when held because of the input
-  bool no_glove = false;                    ///< joint mapper: the sample had no glove angles
-  bool unreachable = false;                 ///< IK returned the nearest reachable configuration
-  double residual_m = 0.0;                  ///< largest fingertip target error (m)
-  bool clamped = false;                     ///< some actuator value was clamped to its limits
-  bool wrong_size = false;                  ///< the command vector does not have one entry per actuator
+  bool held = false;                       ///< the previous command was kept
+  SampleFault fault = SampleFault::kNone;  ///< why, when held because of the input
+  bool no_glove = false;                   ///< joint mapper: the sample had no glove angles
+  bool unreachable = false;                ///< IK returned the nearest reachable configuration
+  double residual_m = 0.0;                 ///< largest fingertip target error (m)
+  bool clamped = false;                    ///< some actuator value was clamped to its limits
+  bool wrong_size = false;                 ///< the command vector does not have one entry per actuator
 };
 
 class Mapper {
@@ -75,8 +75,7 @@ class Mapper {
 
  protected:
   Mapper(HandModelPtr hand, const MapperOptions& options);
-  virtual MapResult compute(const OperatorSample& s, ControlMode mode, double closure,
-                            Eigen::Ref<Eigen::VectorXd> a) = 0;
+  virtual MapResult compute(const OperatorSample& s, ControlMode mode, double closure, Eigen::Ref<Eigen::VectorXd> a) = 0;
   /// Distance from ready along the mode's closing direction to the first actuator limit.
   double travel(int hand_mode) const;
 

@@ -31,13 +31,13 @@ int closing_metric(ControlMode mode);
 enum class GraspType { kPower, kPrecision };
 
 struct GraspDefinition {
-  std::string_view name;           ///< snake_case, e.g. "medium_wrap"
-  std::string_view title;          ///< as printed, e.g. "Medium Wrap"
+  std::string_view name;   ///< snake_case, e.g. "medium_wrap"
+  std::string_view title;  ///< as printed, e.g. "Medium Wrap"
   GraspType type;
   ControlMode mode;
-  int feix_id;                     ///< Feix et al. 2016 GRASP taxonomy number
-  int cutkosky_id;                 ///< Cutkosky 1989 number, 0 when Cutkosky has no such grasp
-  int table1_row;                  ///< row of seed 001 Table 1 (12 for the chosen Ring grasp)
+  int feix_id;      ///< Feix et al. 2016 GRASP taxonomy number
+  int cutkosky_id;  ///< Cutkosky 1989 number, 0 when Cutkosky has no such grasp
+  int table1_row;   ///< row of seed 001 Table 1 (12 for the chosen Ring grasp)
 };
 
 /// The 12 equivalent grasps in Table 1 order.

@@ -38,13 +38,13 @@ struct Joint {
   int child_link = -1;
   Pose X_PJ;
   Eigen::Vector3d axis_J = Eigen::Vector3d::UnitZ();  ///< unit vector in J (and in C)
-  int axis_index = -1;     ///< 0/1/2 when axis_J is ±x/±y/±z (fast path), otherwise -1
-  double axis_sign = 1.0;  ///< sign of that unit axis
-  double lower = 0.0;      ///< rad or m; -inf for continuous joints
-  double upper = 0.0;      ///< rad or m; +inf for continuous joints
-  double max_velocity = 0.0;  ///< rad/s or m/s, as the URDF says (0 when absent)
-  double max_effort = 0.0;    ///< N·m or N, as the URDF says (0 when absent)
-  int q_index = -1;           ///< index into the joint vector q, -1 for fixed joints
+  int axis_index = -1;                                ///< 0/1/2 when axis_J is ±x/±y/±z (fast path), otherwise -1
+  double axis_sign = 1.0;                             ///< sign of that unit axis
+  double lower = 0.0;                                 ///< rad or m; -inf for continuous joints
+  double upper = 0.0;                                 ///< rad or m; +inf for continuous joints
+  double max_velocity = 0.0;                          ///< rad/s or m/s, as the URDF says (0 when absent)
+  double max_effort = 0.0;                            ///< N·m or N, as the URDF says (0 when absent)
+  int q_index = -1;                                   ///< index into the joint vector q, -1 for fixed joints
   bool movable() const { return type != JointType::kFixed; }
 };
 
@@ -52,14 +52,14 @@ struct CollisionShape {
   enum class Kind { kBox, kSphere, kCylinder, kCapsule, kMesh };
   Kind kind = Kind::kBox;
   int link = -1;
-  Pose X_LS;                                   ///< shape frame S in link L (URDF <collision><origin>)
+  Pose X_LS;                                           ///< shape frame S in link L (URDF <collision><origin>)
   Eigen::Vector3d box_size = Eigen::Vector3d::Zero();  ///< full edge lengths (box)
-  double radius = 0.0;                         ///< sphere, cylinder, capsule
-  double length = 0.0;                         ///< cylinder/capsule: length of the straight part along S's z
-  std::string mesh_uri;                        ///< as written in the URDF
-  std::filesystem::path mesh_path;             ///< resolved file
-  std::vector<Eigen::Vector3d> vertices_S;     ///< mesh vertices in S, scale applied (m)
-  std::vector<std::array<int, 3>> triangles;   ///< mesh triangles (indices into vertices_S)
+  double radius = 0.0;                                 ///< sphere, cylinder, capsule
+  double length = 0.0;                                 ///< cylinder/capsule: length of the straight part along S's z
+  std::string mesh_uri;                                ///< as written in the URDF
+  std::filesystem::path mesh_path;                     ///< resolved file
+  std::vector<Eigen::Vector3d> vertices_S;             ///< mesh vertices in S, scale applied (m)
+  std::vector<std::array<int, 3>> triangles;           ///< mesh triangles (indices into vertices_S)
 };
 
 /// Mass and centre of mass of one link (the gravity term G(q), seed eqs. 12–13).
@@ -72,12 +72,12 @@ struct Link {
   std::string name;
   int parent_joint = -1;  ///< index into HandModel::joints, -1 for the base link
   int parent_link = -1;
-  LinkInertia inertia;    ///< the URDF's <inertial> (mass 0 when the link has none)
+  LinkInertia inertia;  ///< the URDF's <inertial> (mass 0 when the link has none)
 };
 
 struct Actuator {
   std::string name;
-  std::string unit;        ///< e.g. "counts", "rad"
+  std::string unit;  ///< e.g. "counts", "rad"
   double min = 0.0;
   double max = 0.0;
   double max_speed = 0.0;  ///< actuator units per second
@@ -103,9 +103,9 @@ struct Fingertip {
   int link = -1;
   Eigen::Vector3d p_LF = Eigen::Vector3d::Zero();  ///< pad centre in the link frame (m)
   Eigen::Vector3d n_L = Eigen::Vector3d::UnitX();  ///< outward pad normal in the link frame (unit)
-  double max_force = 0.0;  ///< N, largest Cartesian force the device renders/exerts at this tip (0: unknown)
+  double max_force = 0.0;                          ///< N, largest Cartesian force the device renders/exerts at this tip (0: unknown)
   std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> workspace_B;  ///< AABB (min, max) in B, m
-  std::vector<int> chain_joints;  ///< movable joints from the base to this tip's link, root first
+  std::vector<int> chain_joints;                                           ///< movable joints from the base to this tip's link, root first
 };
 
 /// Volume of a collision shape (m³): exact for primitives; half the bounding box for a mesh (used
@@ -139,10 +139,10 @@ struct JointMapEntry {
 /// operator closes. Actuator values in the actuation file's units; unnamed actuators take the mode's
 /// ready value (open) or the open value (closed).
 struct GraspPose {
-  std::string grasp;        ///< snake_case grasp name (seed 001 Table 1)
-  Eigen::VectorXd open;     ///< na
-  Eigen::VectorXd closed;   ///< na
-  std::string where;        ///< "file:line" of the entry, for error messages
+  std::string grasp;       ///< snake_case grasp name (seed 001 Table 1)
+  Eigen::VectorXd open;    ///< na
+  Eigen::VectorXd closed;  ///< na
+  std::string where;       ///< "file:line" of the entry, for error messages
 };
 
 /// The palm, for placing objects (hold validation, grasp planning): a point on the palm's centre line
@@ -164,9 +164,9 @@ class HandModel {
   std::optional<double> nominal_hand_length;  ///< m; human hands scale with the operator's hand length
   double length_scale = 1.0;                  ///< applied to every length at load
 
-  std::vector<Link> links;      ///< topological order; links[0] is the base link B
-  std::vector<Joint> joints;    ///< joints[i] is the parent joint of links[i + 1]
-  std::vector<int> q_joint;     ///< q index → joint index
+  std::vector<Link> links;    ///< topological order; links[0] is the base link B
+  std::vector<Joint> joints;  ///< joints[i] is the parent joint of links[i + 1]
+  std::vector<int> q_joint;   ///< q index → joint index
   std::vector<Actuator> actuators;
   std::vector<Coupling> couplings;  ///< one per q index
   std::vector<Fingertip> fingertips;

@@ -37,8 +37,7 @@ std::vector<std::string> bundled_robot_names();
 /// Resolves what a user passes as --robot: a bundled name ("robotiq_3f"), a path to an actuation
 /// file (*.yaml), or a path to a URDF whose actuation file is `actuation_file` if given, else
 /// `<stem>.actuation.yaml` or `actuation.yaml` beside it.
-HandModel load_robot(const std::string& robot, const std::optional<std::filesystem::path>& actuation_file,
-                     LoadOptions options = {});
+HandModel load_robot(const std::string& robot, const std::optional<std::filesystem::path>& actuation_file, LoadOptions options = {});
 
 /// One mesh of a file (an OBJ `o` group, an STL solid, a COLLADA geometry), in the file's frame.
 struct MeshPart {
@@ -52,7 +51,7 @@ std::vector<MeshPart> load_mesh_parts(const std::filesystem::path& path, const E
 
 /// Loads the triangles of a mesh file (assimp), in the file's own units times `scale`.
 /// Throws ModelError when the file cannot be read or holds no triangles.
-void load_mesh_file(const std::filesystem::path& path, const Eigen::Vector3d& scale,
-                    std::vector<Eigen::Vector3d>& vertices, std::vector<std::array<int, 3>>& triangles);
+void load_mesh_file(const std::filesystem::path& path, const Eigen::Vector3d& scale, std::vector<Eigen::Vector3d>& vertices,
+                    std::vector<std::array<int, 3>>& triangles);
 
 }  // namespace telegrasp

@@ -35,9 +35,9 @@ struct MetricRange {
 
 struct OperatorCalibration {
   std::string operator_name = "typical";
-  std::array<MetricRange, kNumGraspDistances> d{};  ///< m
+  std::array<MetricRange, kNumGraspDistances> d{};     ///< m
   std::array<double, kNumOperatorFingers> rho_open{};  ///< m
-  bool measured = false;  ///< false: typical hand dimensions (the detector then adapts online)
+  bool measured = false;                               ///< false: typical hand dimensions (the detector then adapts online)
 
   /// Throws CalibrationError naming `where` and the field when a range is not finite, not positive or
   /// has hi ≤ lo.

@@ -6,9 +6,9 @@
 #include <array>
 #include <memory>
 
-#include "telegrasp/operator/operator_sample.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
 #include "telegrasp/model/hand_model.hpp"
+#include "telegrasp/operator/operator_sample.hpp"
 
 namespace telegrasp {
 

@@ -28,8 +28,8 @@ struct CsvError : std::runtime_error {
 
 struct OperatorRecording {
   std::vector<OperatorSample> samples;
-  bool has_positions = false;  ///< thumb, index and middle columns present
-  bool has_glove = false;      ///< every glove joint column present
+  bool has_positions = false;              ///< thumb, index and middle columns present
+  bool has_glove = false;                  ///< every glove joint column present
   std::vector<std::string> glove_columns;  ///< the glove joints present (possibly a subset)
 };
 

@@ -24,11 +24,11 @@
 #include <filesystem>
 #include <mutex>
 
-#include "telegrasp/util/pi_mutex.hpp"
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "telegrasp/util/pi_mutex.hpp"
 
 #include "telegrasp/model/grasp_taxonomy.hpp"
 #include "telegrasp/operator/operator_csv.hpp"
@@ -55,10 +55,10 @@ struct OperatorFeedback {
   OperatorFeedback() {
     for (auto& f : force_N) f.setZero();
   }
-  double t_s = 0.0;               ///< service time of the tick the feedback was computed at (s)
-  std::uint8_t fingers = 0;       ///< bit f (OperatorFinger order): finger f has feedback
-  std::uint8_t kinds = 0;         ///< FeedbackKindBits
-  std::array<Eigen::Vector3d, kNumOperatorFingers> force_N;  ///< N, master base frame M
+  double t_s = 0.0;                                                 ///< service time of the tick the feedback was computed at (s)
+  std::uint8_t fingers = 0;                                         ///< bit f (OperatorFinger order): finger f has feedback
+  std::uint8_t kinds = 0;                                           ///< FeedbackKindBits
+  std::array<Eigen::Vector3d, kNumOperatorFingers> force_N;         ///< N, master base frame M
   std::array<std::uint8_t, kNumOperatorFingers> vibration_level{};  ///< 0 (off) .. kMaxVibrationLevel
 
   bool has(int finger) const { return (fingers >> finger) & 1U; }
@@ -69,8 +69,9 @@ struct OperatorFeedback {
   }
   /// level is clamped to 0..kMaxVibrationLevel.
   void set_vibration(int finger, int level) {
-    vibration_level[static_cast<size_t>(finger)] =
-        static_cast<std::uint8_t>(level < 0 ? 0 : level > kMaxVibrationLevel ? kMaxVibrationLevel : level);
+    vibration_level[static_cast<size_t>(finger)] = static_cast<std::uint8_t>(level < 0                    ? 0
+                                                                             : level > kMaxVibrationLevel ? kMaxVibrationLevel
+                                                                                                          : level);
     fingers = static_cast<std::uint8_t>(fingers | (1U << finger));
     kinds = static_cast<std::uint8_t>(kinds | kFeedbackVibration);
   }
@@ -214,10 +215,10 @@ class SimulatedOperatorDevice final : public OperatorDevice {
 
 /// One row of the feedback issue's tactile CSV: the robot's measured actuators and the TakkTile cells.
 struct TactileCsvFrame {
-  double t_s = 0.0;                          ///< s, strictly increasing
-  int line = 0;                              ///< the CSV line it came from (1-based)
-  std::vector<double> actuators;             ///< in actuator_names() order, the actuation file's unit
-  std::vector<std::array<int, 4>> raw;       ///< per fingertip (fingertip_names() order): c0..c3, 0..1023
+  double t_s = 0.0;                     ///< s, strictly increasing
+  int line = 0;                         ///< the CSV line it came from (1-based)
+  std::vector<double> actuators;        ///< in actuator_names() order, the actuation file's unit
+  std::vector<std::array<int, 4>> raw;  ///< per fingertip (fingertip_names() order): c0..c3, 0..1023
 };
 
 /// Reads a tactile recording: header `t`, actuator columns, and `<fingertip>_c0` … `<fingertip>_c3`

@@ -22,11 +22,11 @@ struct OperatorSample {
   OperatorSample() {
     for (auto& p : p_D) p.setZero();
   }
-  double t = 0.0;                                       ///< s, strictly increasing along a stream
+  double t = 0.0;                                        ///< s, strictly increasing along a stream
   std::array<Eigen::Vector3d, kNumOperatorFingers> p_D;  ///< fingertip positions in D (m)
-  std::uint8_t fingers = 0;                             ///< bit f set: p_D[f] is present
-  bool has_glove = false;                               ///< glove_q holds joint angles
-  std::array<double, kNumGloveJoints> glove_q{};        ///< rad, human_hand actuator order
+  std::uint8_t fingers = 0;                              ///< bit f set: p_D[f] is present
+  bool has_glove = false;                                ///< glove_q holds joint angles
+  std::array<double, kNumGloveJoints> glove_q{};         ///< rad, human_hand actuator order
 
   bool has(int finger) const { return (fingers >> finger) & 1U; }
   void set(int finger, const Eigen::Vector3d& p) {
@@ -38,12 +38,12 @@ struct OperatorSample {
 /// Why a sample was not used (the last valid one is held instead).
 enum class SampleFault : int {
   kNone = 0,
-  kNonFinite,        ///< NaN or infinity in a used field
-  kTimeNotIncreasing,///< t ≤ the previous accepted t
-  kMissingFinger,    ///< thumb, index or middle absent
-  kOutOfRange,       ///< a fingertip farther than max_position_m from D's origin (glove joints far
-                     ///< outside the human-hand range are refused earlier, by GloveFk)
-  kJump,             ///< a fingertip moved faster than max_speed_m_s since the last accepted sample
+  kNonFinite,          ///< NaN or infinity in a used field
+  kTimeNotIncreasing,  ///< t ≤ the previous accepted t
+  kMissingFinger,      ///< thumb, index or middle absent
+  kOutOfRange,         ///< a fingertip farther than max_position_m from D's origin (glove joints far
+                       ///< outside the human-hand range are refused earlier, by GloveFk)
+  kJump,               ///< a fingertip moved faster than max_speed_m_s since the last accepted sample
 };
 const char* to_string(SampleFault fault);
 
@@ -63,13 +63,16 @@ class SampleGuard {
 
   /// kNone when s may be used; otherwise the reason it must not.
   SampleFault check(const OperatorSample& s);
-  void reset() { have_last_ = false; pending_ = false; }
+  void reset() {
+    have_last_ = false;
+    pending_ = false;
+  }
 
  private:
   Options options_{};
   bool have_last_ = false;
   OperatorSample last_{};
-  bool pending_ = false;      // a jump seen; waiting to see whether it stays
+  bool pending_ = false;  // a jump seen; waiting to see whether it stays
   double pending_since_ = 0.0;
   OperatorSample pending_sample_{};
 };

@@ -20,10 +20,10 @@
 #include <span>
 #include <vector>
 
-#include "telegrasp/model/grasp_taxonomy.hpp"
-#include "telegrasp/operator/operator_sample.hpp"
 #include "telegrasp/kinematics/kinematics.hpp"
+#include "telegrasp/model/grasp_taxonomy.hpp"
 #include "telegrasp/model/hand_model.hpp"
+#include "telegrasp/operator/operator_sample.hpp"
 
 namespace telegrasp {
 
@@ -48,22 +48,22 @@ class Rng {
 /// stress_ranges() widens how inconsistently a person performs the gestures beyond both.
 struct OperatorRanges {
   double hand_length_m[2] = {0.150, 0.230};
-  double close_s[2] = {0.35, 1.00};        ///< closing duration
-  double open_s[2] = {0.35, 1.00};         ///< opening duration
+  double close_s[2] = {0.35, 1.00};  ///< closing duration
+  double open_s[2] = {0.35, 1.00};   ///< opening duration
   double hold_s[2] = {0.40, 1.60};
-  double pause_s[2] = {0.30, 1.20};        ///< open hand between grasps
-  double amplitude[2] = {0.75, 1.00};      ///< fraction of the full closure reached
-  double posture_sd_rad[2] = {0.03, 0.08}; ///< per-person posture offsets (sd)
-  double timing_sd_s[2] = {0.00, 0.025};   ///< per-trial start offsets of thumb / index / middle (sd)
-  double co_motion[2] = {0.00, 0.25};      ///< involuntary motion of fingers that should stay
-  double ring_coupling[2] = {0.15, 0.45};  ///< how far the index follows the middle in Ring (seed 001 §4)
-  double wiggle[2] = {0.005, 0.030};       ///< hold-still closure wobble (fraction of closure)
-  double tremor_m[2] = {0.00002, 0.00025}; ///< physiological tremor amplitude at the fingertip (m)
-  double noise_m[2] = {0.00005, 0.0005};   ///< sensor noise sd per coordinate (m)
+  double pause_s[2] = {0.30, 1.20};         ///< open hand between grasps
+  double amplitude[2] = {0.75, 1.00};       ///< fraction of the full closure reached
+  double posture_sd_rad[2] = {0.03, 0.08};  ///< per-person posture offsets (sd)
+  double timing_sd_s[2] = {0.00, 0.025};    ///< per-trial start offsets of thumb / index / middle (sd)
+  double co_motion[2] = {0.00, 0.25};       ///< involuntary motion of fingers that should stay
+  double ring_coupling[2] = {0.15, 0.45};   ///< how far the index follows the middle in Ring (seed 001 §4)
+  double wiggle[2] = {0.005, 0.030};        ///< hold-still closure wobble (fraction of closure)
+  double tremor_m[2] = {0.00002, 0.00025};  ///< physiological tremor amplitude at the fingertip (m)
+  double noise_m[2] = {0.00005, 0.0005};    ///< sensor noise sd per coordinate (m)
   double rate_hz[2] = {100.0, 1000.0};
-  double jitter[2] = {0.0, 0.30};          ///< sample period jitter (fraction of the period)
-  double drop[2] = {0.0, 0.05};            ///< probability a sample is lost
-  double burst_per_s[2] = {0.0, 0.5};      ///< dropped bursts of 10–30 ms, per second
+  double jitter[2] = {0.0, 0.30};      ///< sample period jitter (fraction of the period)
+  double drop[2] = {0.0, 0.05};        ///< probability a sample is lost
+  double burst_per_s[2] = {0.0, 0.5};  ///< dropped bursts of 10–30 ms, per second
 };
 OperatorRanges evaluation_ranges();
 OperatorRanges training_ranges();
@@ -91,11 +91,11 @@ struct OperatorProfile {
 /// One labelled gesture of the script.
 struct GestureLabel {
   ControlMode mode = ControlMode::kBasic;
-  double t_close = 0.0;     ///< the fingers start closing (s)
-  double t_onset = 0.0;     ///< closing speed passes 5 % of its peak (the usual kinematic motion onset)
-  double t_closed = 0.0;    ///< closing ends, the hold begins
-  double t_open = 0.0;      ///< the fingers start opening
-  double t_opened = 0.0;    ///< opening ends
+  double t_close = 0.0;   ///< the fingers start closing (s)
+  double t_onset = 0.0;   ///< closing speed passes 5 % of its peak (the usual kinematic motion onset)
+  double t_closed = 0.0;  ///< closing ends, the hold begins
+  double t_open = 0.0;    ///< the fingers start opening
+  double t_opened = 0.0;  ///< opening ends
 };
 
 class SimulatedOperator {

@@ -32,13 +32,13 @@
 #include <filesystem>
 #include <mutex>
 
-#include "telegrasp/util/pi_mutex.hpp"
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <thread>
 #include <vector>
+#include "telegrasp/util/pi_mutex.hpp"
 
 #include "telegrasp/operator/operator_device.hpp"
 
@@ -87,22 +87,22 @@ enum class LinkKind : std::uint8_t {
   kServiceHeartbeat = 4,
 };
 inline constexpr std::size_t kLinkHeaderBytes = 18;
-inline constexpr std::size_t kSamplePayloadBytes = 8 + 1 + 1 + 8 * 3 * kNumOperatorFingers + 8 * kNumGloveJoints;  // 290
+inline constexpr std::size_t kSamplePayloadBytes = 8 + 1 + 1 + 8 * 3 * kNumOperatorFingers + 8 * kNumGloveJoints;    // 290
 inline constexpr std::size_t kFeedbackPayloadBytes = 8 + 1 + 1 + 8 * 3 * kNumOperatorFingers + kNumOperatorFingers;  // 135
-inline constexpr std::size_t kSampleDatagramBytes = kLinkHeaderBytes + kSamplePayloadBytes + kLinkTagBytes;      // 340
-inline constexpr std::size_t kFeedbackDatagramBytes = kLinkHeaderBytes + kFeedbackPayloadBytes + kLinkTagBytes;  // 185
-inline constexpr std::size_t kHeartbeatDatagramBytes = kLinkHeaderBytes + kLinkTagBytes;                         // 50
+inline constexpr std::size_t kSampleDatagramBytes = kLinkHeaderBytes + kSamplePayloadBytes + kLinkTagBytes;          // 340
+inline constexpr std::size_t kFeedbackDatagramBytes = kLinkHeaderBytes + kFeedbackPayloadBytes + kLinkTagBytes;      // 185
+inline constexpr std::size_t kHeartbeatDatagramBytes = kLinkHeaderBytes + kLinkTagBytes;                             // 50
 inline constexpr std::size_t kMaxDatagramBytes = kSampleDatagramBytes;
 using LinkBuffer = std::array<std::uint8_t, kMaxDatagramBytes>;
 
 enum class DecodeStatus : int {
   kOk = 0,
-  kTooShort,     ///< shorter than header + tag, or longer than any datagram (malformed)
-  kAuthFailed,   ///< tag does not verify (wrong key, corrupted, forged)
-  kBadVersion,   ///< authenticated but another protocol version (malformed)
-  kBadKind,      ///< authenticated, unknown kind (malformed)
-  kBadSize,      ///< authenticated, the size does not match the kind (malformed)
-  kBadPayload,   ///< authenticated, a payload field out of range: reserved bits, vibration > 4 (malformed)
+  kTooShort,    ///< shorter than header + tag, or longer than any datagram (malformed)
+  kAuthFailed,  ///< tag does not verify (wrong key, corrupted, forged)
+  kBadVersion,  ///< authenticated but another protocol version (malformed)
+  kBadKind,     ///< authenticated, unknown kind (malformed)
+  kBadSize,     ///< authenticated, the size does not match the kind (malformed)
+  kBadPayload,  ///< authenticated, a payload field out of range: reserved bits, vibration > 4 (malformed)
 };
 const char* to_string(DecodeStatus s);
 
@@ -124,8 +124,7 @@ class LinkCodec {
 
   /// Each returns the datagram size written into buf.
   std::size_t encode_sample(std::uint64_t seq, std::uint64_t sender_time_ns, const OperatorSample& s, LinkBuffer& buf) const noexcept;
-  std::size_t encode_feedback(std::uint64_t seq, std::uint64_t sender_time_ns, const OperatorFeedback& fb,
-                              LinkBuffer& buf) const noexcept;
+  std::size_t encode_feedback(std::uint64_t seq, std::uint64_t sender_time_ns, const OperatorFeedback& fb, LinkBuffer& buf) const noexcept;
   std::size_t encode_heartbeat(LinkKind kind, std::uint64_t seq, std::uint64_t sender_time_ns, LinkBuffer& buf) const noexcept;
 
   /// Verifies and parses a datagram. On kOk, header is set and, for a sample / feedback, *sample /
@@ -140,16 +139,16 @@ class LinkCodec {
 
 /// Receive counters (both ends).
 struct LinkCounters {
-  std::uint64_t received = 0;        ///< datagrams read from the socket
-  std::uint64_t accepted = 0;        ///< authenticated, well-formed, in sequence (samples/feedback/heartbeats)
-  std::uint64_t heartbeats = 0;      ///< of the accepted, heartbeats
-  std::uint64_t auth_failed = 0;     ///< tag did not verify
-  std::uint64_t replayed = 0;        ///< sequence ≤ the last accepted (replay or reordering)
-  std::uint64_t malformed = 0;       ///< wrong size / version / kind / payload field
-  std::uint64_t wrong_direction = 0; ///< authenticated, but a kind this end sends itself (reflected)
-  std::uint64_t rejected_content = 0;///< link only: sample without glove joints when require_glove
-  std::uint64_t sent = 0;            ///< datagrams sent
-  std::uint64_t send_failed = 0;     ///< sendto failed (buffer full, no route, no peer yet)
+  std::uint64_t received = 0;          ///< datagrams read from the socket
+  std::uint64_t accepted = 0;          ///< authenticated, well-formed, in sequence (samples/feedback/heartbeats)
+  std::uint64_t heartbeats = 0;        ///< of the accepted, heartbeats
+  std::uint64_t auth_failed = 0;       ///< tag did not verify
+  std::uint64_t replayed = 0;          ///< sequence ≤ the last accepted (replay or reordering)
+  std::uint64_t malformed = 0;         ///< wrong size / version / kind / payload field
+  std::uint64_t wrong_direction = 0;   ///< authenticated, but a kind this end sends itself (reflected)
+  std::uint64_t rejected_content = 0;  ///< link only: sample without glove joints when require_glove
+  std::uint64_t sent = 0;              ///< datagrams sent
+  std::uint64_t send_failed = 0;       ///< sendto failed (buffer full, no route, no peer yet)
 };
 /// Named, counted reasons for the non-zero fault counters (empty when there are none).
 std::vector<std::string> link_faults(const LinkCounters& c);
@@ -238,9 +237,9 @@ UdpLinkOptions glove_stream_options(UdpLinkOptions options);
 
 struct StationClientOptions {
   std::string bind_address = "127.0.0.1";
-  std::uint16_t bind_port = 0;               ///< 0: ephemeral
+  std::uint16_t bind_port = 0;  ///< 0: ephemeral
   std::string service_address = "127.0.0.1";
-  std::uint16_t service_port = 0;            ///< required
+  std::uint16_t service_port = 0;  ///< required
   bool allow_remote = false;
   LinkKey key;
   /// The first sequence number sent; 0: the CLOCK_REALTIME in ns, so that a restarted station keeps

@@ -43,12 +43,12 @@ class MasterFeedback;
 
 /// The pipeline's state at a tick. The first three are the supervisor's; the others the safety states.
 enum class PipelineState : int {
-  kTracking = 0,     ///< following the operator
-  kTransition,       ///< executing a planned mode change
-  kBlending,         ///< handing control back to the operator after a transition
-  kFrozen,           ///< operator input stale: the last safe command is held
-  kHalted,           ///< input stale for long, an e-stop, or the hand not ready: nothing is commanded
-  kWaitingForPlan,   ///< a mode change is being planned on the planning thread: the command is held
+  kTracking = 0,    ///< following the operator
+  kTransition,      ///< executing a planned mode change
+  kBlending,        ///< handing control back to the operator after a transition
+  kFrozen,          ///< operator input stale: the last safe command is held
+  kHalted,          ///< input stale for long, an e-stop, or the hand not ready: nothing is commanded
+  kWaitingForPlan,  ///< a mode change is being planned on the planning thread: the command is held
 };
 /// "tracking", "transition", "blending", "frozen", "halted", "waiting_for_plan".
 const char* to_string(PipelineState state);
@@ -58,7 +58,7 @@ struct PipelineOptions {
   MapperOptions mapping{};
   IntentOptions intent{};
   std::optional<OperatorCalibration> calibration;  ///< the detector's initial ranges (none: typical)
-  SupervisorOptions supervisor{};          ///< its margin_m is also the planner's
+  SupervisorOptions supervisor{};                  ///< its margin_m is also the planner's
   /// false: the command is the mapped target itself, unchecked (offline mapping: `telegrasp map`).
   bool supervise = true;
   /// Force feedback to a master: needs the master's model (null: no feedback, no tactile processing).
@@ -69,9 +69,9 @@ struct PipelineOptions {
   /// hand_stale_s. Off for sessions without a hand (regress).
   bool watch_hand = true;
   double hand_stale_s = 0.1;
-  double tick_period_s = 0.001;     ///< the caller's step period (the feedback filters' time step)
-  double feedback_period_s = 0.01;  ///< feedback to the operator every this long (100 Hz)
-  double hold_contact_n = 1.0;      ///< a pad pressing this hard during a grasp on an object: held
+  double tick_period_s = 0.001;                 ///< the caller's step period (the feedback filters' time step)
+  double feedback_period_s = 0.01;              ///< feedback to the operator every this long (100 Hz)
+  double hold_contact_n = 1.0;                  ///< a pad pressing this hard during a grasp on an object: held
   std::vector<double> vibration_levels_n = {};  ///< empty: GloveFeedbackOptions' default thresholds
 };
 
@@ -98,9 +98,9 @@ struct PipelineStep {
   PipelineState state = PipelineState::kTracking;
   /// Send command() to the hand this tick (false while frozen or halted: the hand keeps the last one).
   bool commanding = false;
-  int hand_mode = -1;            ///< the hand mode being executed (the supervisor's)
-  int requested_mode = -1;       ///< the hand mode the operator's intent asks for
-  bool mode_switched = false;    ///< hand_mode changed this tick
+  int hand_mode = -1;          ///< the hand mode being executed (the supervisor's)
+  int requested_mode = -1;     ///< the hand mode the operator's intent asks for
+  bool mode_switched = false;  ///< hand_mode changed this tick
   /// The supervisor's flags this tick: a transition planned; planned inline but failed; the planning
   /// thread's plan arrived refused.
   bool planned = false, plan_failed = false, plan_refused = false;

@@ -23,7 +23,8 @@ class AsyncTransitionPlanner {
  public:
   /// Called on the planning thread with every finished plan (for the session log): request id, from,
   /// goal and the result. May allocate; must not block long.
-  using ResultHook = std::function<void(std::uint64_t id, int tag, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, const PlanResult& result)>;
+  using ResultHook =
+      std::function<void(std::uint64_t id, int tag, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, const PlanResult& result)>;
 
   /// Builds the thread's planner and roadmap (≈ 0.1 s per hand) and starts the thread.
   AsyncTransitionPlanner(HandModelPtr model, const AllowedCollisions& allowed, const PlanOptions& plan = {},

@@ -38,8 +38,8 @@ class ModeRoadmap {
  public:
   struct Node {
     Eigen::VectorXd a;
-    int mode = -1;        ///< hand mode index, −1 for corridor waypoints
-    double closure = 0.0; ///< fraction of the mode's safe closing travel
+    int mode = -1;         ///< hand mode index, −1 for corridor waypoints
+    double closure = 0.0;  ///< fraction of the mode's safe closing travel
   };
 
   ModeRoadmap(TransitionPlanner& planner, const RoadmapOptions& options = {});

@@ -25,10 +25,10 @@
 namespace telegrasp {
 
 struct SupervisorOptions {
-  double margin_m = 0.001;  ///< clearance every command and step keeps
-  double blend_s = 0.2;     ///< after a transition, time to hand control back to the operator
-  int slide_bisections = 5; ///< refinements of the safe fraction of a blocked step
-  int step_advances = 24;   ///< conservative-advancement budget per tick step
+  double margin_m = 0.001;   ///< clearance every command and step keeps
+  double blend_s = 0.2;      ///< after a transition, time to hand control back to the operator
+  int slide_bisections = 5;  ///< refinements of the safe fraction of a blocked step
+  int step_advances = 24;    ///< conservative-advancement budget per tick step
 };
 
 enum class SupervisorState { kTracking, kTransition, kBlending };
@@ -36,18 +36,18 @@ const char* to_string(SupervisorState s);
 
 struct SupervisorOutput {
   SupervisorState state = SupervisorState::kTracking;
-  int mode = -1;             ///< hand mode being executed
-  bool limited = false;      ///< the step was shortened (speed limit or a blocked step)
-  bool held = false;         ///< the last command was kept
-  bool planned = false;      ///< a transition was planned this tick
-  bool plan_failed = false;  ///< the new mode could not be reached (holding in the old one)
-  bool refused_holding = false;  ///< a mode change was refused because an object is held
-  bool awaiting_plan = false;    ///< holding while the planning thread plans the mode change
-  bool plan_refused = false;     ///< the planning thread's plan for a mode change arrived refused (this tick)
-  const char* reason = "";   ///< why limited/held/failed ("" when tracking freely); static text, no allocation
+  int mode = -1;                         ///< hand mode being executed
+  bool limited = false;                  ///< the step was shortened (speed limit or a blocked step)
+  bool held = false;                     ///< the last command was kept
+  bool planned = false;                  ///< a transition was planned this tick
+  bool plan_failed = false;              ///< the new mode could not be reached (holding in the old one)
+  bool refused_holding = false;          ///< a mode change was refused because an object is held
+  bool awaiting_plan = false;            ///< holding while the planning thread plans the mode change
+  bool plan_refused = false;             ///< the planning thread's plan for a mode change arrived refused (this tick)
+  const char* reason = "";               ///< why limited/held/failed ("" when tracking freely); static text, no allocation
   int blocking_a = -1, blocking_b = -1;  ///< the pair that blocked a step (CollisionChecker::body_name)
-  std::string plan_detail;   ///< planner's reason when a transition was refused (set only when planning)
-  double clearance_m = 0.0;  ///< lower bound on the clearance at the command
+  std::string plan_detail;               ///< planner's reason when a transition was refused (set only when planning)
+  double clearance_m = 0.0;              ///< lower bound on the clearance at the command
 };
 
 class TransitionSupervisor {
@@ -76,7 +76,9 @@ class TransitionSupervisor {
   void set_holding(bool holding) { holding_ = holding || held_id_ >= 0; }
   /// Advances the supervisor's clock without moving (the service while frozen or halted), so the next
   /// tick's speed limit is for one period, not for the whole pause.
-  void hold_time(double t) { if (std::isfinite(t)) t_last_ = t; }
+  void hold_time(double t) {
+    if (std::isfinite(t)) t_last_ = t;
+  }
   /// Plan mode changes on this planner's thread instead of inline (null: inline). Set before start.
   void use_async_planner(class AsyncTransitionPlanner* planner) { async_ = planner; }
   bool holding() const { return holding_; }
@@ -101,9 +103,9 @@ class TransitionSupervisor {
   double t_last_ = 0.0;
   int mode_ = -1;
   bool holding_ = false;
-  int held_id_ = -1;            // object id of the held object in the checker
-  int failed_mode_ = -1;        // last mode whose transition was refused …
-  double failed_t_ = -1e9;      // … and when (re-planned only after kRetryAfter_s)
+  int held_id_ = -1;        // object id of the held object in the checker
+  int failed_mode_ = -1;    // last mode whose transition was refused …
+  double failed_t_ = -1e9;  // … and when (re-planned only after kRetryAfter_s)
   static constexpr double kRetryAfter_s = 0.25;
   // The last fully blocked step (re-proven at most every kBlockedRetry_s while its goal stays put).
   bool blocked_ = false;

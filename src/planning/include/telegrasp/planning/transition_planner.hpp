@@ -24,10 +24,10 @@
 namespace telegrasp {
 
 struct PlanOptions {
-  double margin_m = 0.001;        ///< clearance every state and segment keeps (m)
-  double time_limit_s = 1.0;      ///< OMPL solve budget
-  double resolution = 0.005;      ///< OMPL state validity resolution (fraction of the normalised space)
-  std::uint64_t seed = 1;         ///< OMPL RNG seed (plans are reproducible)
+  double margin_m = 0.001;    ///< clearance every state and segment keeps (m)
+  double time_limit_s = 1.0;  ///< OMPL solve budget
+  double resolution = 0.005;  ///< OMPL state validity resolution (fraction of the normalised space)
+  std::uint64_t seed = 1;     ///< OMPL RNG seed (plans are reproducible)
   bool simplify = true;
 };
 
@@ -41,10 +41,10 @@ struct Trajectory {
 struct PlanResult {
   enum class Status { kSolved, kInfeasible };
   Status status = Status::kInfeasible;
-  std::string reason;          ///< why infeasible (empty when solved)
+  std::string reason;  ///< why infeasible (empty when solved)
   Trajectory trajectory;
   double planning_time_s = 0.0;
-  int segment_checks = 0;      ///< conservative-advancement checks run on the final path
+  int segment_checks = 0;  ///< conservative-advancement checks run on the final path
 };
 const char* to_string(PlanResult::Status s);
 
@@ -55,7 +55,8 @@ class TransitionPlanner {
  public:
   TransitionPlanner(HandModelPtr model, const AllowedCollisions& allowed, const PlanOptions& options = {});
   /// Shares a copy of model.
-  TransitionPlanner(const HandModel& model, const AllowedCollisions& allowed, const PlanOptions& options = {}) : TransitionPlanner(share(model), allowed, options) {}
+  TransitionPlanner(const HandModel& model, const AllowedCollisions& allowed, const PlanOptions& options = {})
+      : TransitionPlanner(share(model), allowed, options) {}
   ~TransitionPlanner();
   /// The hand planned for (shared with everything built on this planner).
   const HandModelPtr& model_ptr() const { return model_; }

@@ -48,14 +48,14 @@ struct RegressInputError : std::invalid_argument {
 
 /// The command line of `telegrasp regress` (docs/regress.md).
 struct RegressArgs {
-  std::optional<std::string> golden;   ///< --golden FILE (default: default_golden_path())
-  bool update_golden = false;          ///< --update-golden: run the whole corpus and rewrite the golden file
-  std::optional<std::string> output;   ///< --output FILE: every case's metrics and verdict (the input of --merge)
-  std::optional<std::string> junit;    ///< --junit FILE: JUnit XML
-  std::optional<std::string> shard;    ///< --shard I/N (0-based); else the Slurm / Kubernetes variables
-  std::vector<std::string> merge;      ///< --merge A.json B.json ...: combine shard results instead of running
-  std::vector<std::string> robots;     ///< --robot R (repeatable): extra hands besides the bundled two
-  int seeds = 3;                       ///< --seeds K: simulated-operator sessions per hand (0: none)
+  std::optional<std::string> golden;  ///< --golden FILE (default: default_golden_path())
+  bool update_golden = false;         ///< --update-golden: run the whole corpus and rewrite the golden file
+  std::optional<std::string> output;  ///< --output FILE: every case's metrics and verdict (the input of --merge)
+  std::optional<std::string> junit;   ///< --junit FILE: JUnit XML
+  std::optional<std::string> shard;   ///< --shard I/N (0-based); else the Slurm / Kubernetes variables
+  std::vector<std::string> merge;     ///< --merge A.json B.json ...: combine shard results instead of running
+  std::vector<std::string> robots;    ///< --robot R (repeatable): extra hands besides the bundled two
+  int seeds = 3;                      ///< --seeds K: simulated-operator sessions per hand (0: none)
 };
 
 /// Which part of the corpus this process runs: the cases whose index % count == index.
@@ -84,11 +84,11 @@ struct RegressOptions {
   std::vector<std::string> robots{"robotiq_3f", "schunk_svh"};
   /// Directory of the bundled hands (and of human_hand for the sessions); default bundled_robots_dir().
   std::optional<std::filesystem::path> robots_dir;
-  int session_seeds = 3;        ///< seeds 1..K per hand
-  int session_gestures = 8;     ///< gestures per session (balanced over the four grasp modes)
-  double margin_m = 0.001;      ///< planning and supervisor margin
-  int dense_samples = 100;      ///< re-check samples per path segment (≥ 100)
-  bool pairs = true;            ///< run the mode-pair part
+  int session_seeds = 3;     ///< seeds 1..K per hand
+  int session_gestures = 8;  ///< gestures per session (balanced over the four grasp modes)
+  double margin_m = 0.001;   ///< planning and supervisor margin
+  int dense_samples = 100;   ///< re-check samples per path segment (≥ 100)
+  bool pairs = true;         ///< run the mode-pair part
 };
 
 struct RegressCase {
@@ -107,18 +107,18 @@ struct CaseResult {
   std::string id, hand, part;
   int index = 0;
   nlohmann::json metrics = nlohmann::json::object();  ///< name → number (or string: status)
-  std::string detail;                  ///< e.g. the planner's reason for a refusal
-  std::string error;                   ///< the case could not run (an exception), else ""
-  std::vector<std::string> failures;   ///< metric out of tolerance / invariant broken; empty = pass
+  std::string detail;                                 ///< e.g. the planner's reason for a refusal
+  std::string error;                                  ///< the case could not run (an exception), else ""
+  std::vector<std::string> failures;                  ///< metric out of tolerance / invariant broken; empty = pass
   double time_s = 0.0;
   bool passed() const { return error.empty() && failures.empty(); }
   std::string suite() const { return part + "." + hand; }
 };
 
 struct RegressReport {
-  std::vector<CaseResult> cases;          ///< corpus order
+  std::vector<CaseResult> cases;  ///< corpus order
   ShardSpec shard;
-  int corpus_size = 0;                    ///< cases in the whole (unsharded) corpus
+  int corpus_size = 0;                         ///< cases in the whole (unsharded) corpus
   std::map<std::string, double> setup_time_s;  ///< per hand: loading, allowed collisions, roadmap
   double wall_time_s = 0.0;
   nlohmann::json options = nlohmann::json::object();  ///< what the metrics depend on (checked against the golden file)

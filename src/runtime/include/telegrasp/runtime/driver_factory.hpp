@@ -23,8 +23,8 @@ struct GripperUriError : std::invalid_argument {
 struct GripperUri {
   enum class Kind { kSim, kRobotiqTcp, kRobotiqRtu, kSvh };
   Kind kind = Kind::kSim;
-  std::string uri;   ///< as given
-  std::string hand;  ///< the bundled hand the device is: robotiq_3f or schunk_svh
+  std::string uri;               ///< as given
+  std::string hand;              ///< the bundled hand the device is: robotiq_3f or schunk_svh
   RobotiqDriverOptions robotiq;  ///< Robotiq: the transport, host and port or serial device
   std::string device;            ///< SVH: the serial device
 };

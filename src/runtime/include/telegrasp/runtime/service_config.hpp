@@ -17,32 +17,32 @@ struct ConfigError : std::runtime_error {
 };
 
 struct ServiceConfig {
-  std::string hand = "robotiq_3f";     ///< bundled hand name, or an actuation .yaml path
-  std::string gripper = "sim";         ///< driver URI: sim | robotiq_3f_tcp://HOST[:PORT] | robotiq_3f_rtu:///dev/X | schunk_svh:///dev/X
+  std::string hand = "robotiq_3f";  ///< bundled hand name, or an actuation .yaml path
+  std::string gripper = "sim";      ///< driver URI: sim | robotiq_3f_tcp://HOST[:PORT] | robotiq_3f_rtu:///dev/X | schunk_svh:///dev/X
   // Operator device.
   std::string operator_device = "simulated";  ///< simulated | csv | udp
-  std::string operator_csv;            ///< csv: the recording (intent CSV format)
-  std::uint64_t operator_seed = 1;     ///< simulated: the operator profile
-  int gestures = 8;                    ///< simulated: gestures of the scripted task (cycled over the modes)
+  std::string operator_csv;                   ///< csv: the recording (intent CSV format)
+  std::uint64_t operator_seed = 1;            ///< simulated: the operator profile
+  int gestures = 8;                           ///< simulated: gestures of the scripted task (cycled over the modes)
   std::string udp_bind = "127.0.0.1";
   int udp_port = 7400;
-  std::string udp_peer;                ///< empty: reply to the station's source address
+  std::string udp_peer;  ///< empty: reply to the station's source address
   int udp_peer_port = 0;
-  std::string udp_key_file;            ///< 32-byte pre-shared key (raw or 64 hex digits), mode 600
+  std::string udp_key_file;  ///< 32-byte pre-shared key (raw or 64 hex digits), mode 600
   bool udp_allow_remote = false;
   // Loop.
-  double rate_hz = 1000.0;             ///< control tick rate, 100 … 4000 Hz
-  double duration_s = 60.0;            ///< the run stops after this (0: until the operator stream ends or a signal)
-  double margin_m = 0.001;             ///< clearance every command keeps
-  double stale_input_s = 0.05;         ///< no operator sample for this long: the hand freezes …
-  double halt_after_s = 0.5;           ///< … and after this much longer the service halts (until input returns)
-  std::string mapper = "contact_sphere";  ///< contact_sphere | joint | pose
-  int ik_iterations = 15;              ///< mapper IK iterations per sample (warm-started from the last command), 1 … 50
-  bool feedback = true;                ///< tactile → forces to the operator's device
-  bool hold_validation = true;         ///< validate each grasp's hold in a separate Bullet world
-  bool task_objects = true;            ///< sim: place the scripted task's objects in the simulated hand
-  double sim_real_time_factor = 1.0;   ///< sim gripper pacing (1 = real time)
-  bool realtime_priority = true;       ///< try SCHED_FIFO for the tick thread (needs the capability)
+  double rate_hz = 1000.0;                   ///< control tick rate, 100 … 4000 Hz
+  double duration_s = 60.0;                  ///< the run stops after this (0: until the operator stream ends or a signal)
+  double margin_m = 0.001;                   ///< clearance every command keeps
+  double stale_input_s = 0.05;               ///< no operator sample for this long: the hand freezes …
+  double halt_after_s = 0.5;                 ///< … and after this much longer the service halts (until input returns)
+  std::string mapper = "contact_sphere";     ///< contact_sphere | joint | pose
+  int ik_iterations = 15;                    ///< mapper IK iterations per sample (warm-started from the last command), 1 … 50
+  bool feedback = true;                      ///< tactile → forces to the operator's device
+  bool hold_validation = true;               ///< validate each grasp's hold in a separate Bullet world
+  bool task_objects = true;                  ///< sim: place the scripted task's objects in the simulated hand
+  double sim_real_time_factor = 1.0;         ///< sim gripper pacing (1 = real time)
+  bool realtime_priority = true;             ///< try SCHED_FIFO for the tick thread (needs the capability)
   std::string where = "(embedded default)";  ///< where the configuration came from, for messages
 
   /// Throws ConfigError naming the field when a value is out of range.

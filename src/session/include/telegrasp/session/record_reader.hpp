@@ -34,7 +34,7 @@ struct SessionRecords {
   std::vector<Located<HoldCheckRecord>> hold_checks;
   std::vector<Located<EventRecord>> events;
   std::optional<Located<SummaryRecord>> summary;  ///< the last summary record, when there is one
-  std::size_t unknown = 0;                         ///< records of kinds this version does not know (skipped)
+  std::size_t unknown = 0;                        ///< records of kinds this version does not know (skipped)
 
   /// "SOURCE:LINE" of the record at `index`.
   std::string where(std::size_t index) const;

@@ -63,7 +63,7 @@ extern const char* const kRadius;
 extern const char* const kLength;
 extern const char* const kSize;
 extern const char* const kMass;
-extern const char* const kPoseBO;  ///< "X_BO"
+extern const char* const kPoseBO;    ///< "X_BO"
 extern const char* const kPosition;  ///< "p"
 extern const char* const kRotation;  ///< "R"
 // tick
@@ -112,13 +112,13 @@ extern const char* const kDetail;
 
 /// Enumerated field values.
 namespace record_value {
-extern const char* const kNoMode;            ///< tick.mode, plan.from_mode/to_mode: no mode ("none")
-extern const char* const kStateTransition;   ///< tick.state while a plan streams (the pipeline's name for it)
-extern const char* const kPlanSolved;        ///< plan.status
+extern const char* const kNoMode;           ///< tick.mode, plan.from_mode/to_mode: no mode ("none")
+extern const char* const kStateTransition;  ///< tick.state while a plan streams (the pipeline's name for it)
+extern const char* const kPlanSolved;       ///< plan.status
 extern const char* const kPlanRefused;
-extern const char* const kGraspStart;        ///< intent.event
+extern const char* const kGraspStart;  ///< intent.event
 extern const char* const kGraspEnd;
-extern const char* const kShapeCylinder;     ///< header.objects[i].shape
+extern const char* const kShapeCylinder;  ///< header.objects[i].shape
 extern const char* const kShapeSphere;
 extern const char* const kShapeBox;
 extern const char* const kShapeMesh;
@@ -140,53 +140,53 @@ class SessionRecordError : public SessionLogError {
 
 /// A pose {"p": [3], "R": [9, row-major]}.
 struct RecordPose {
-  std::array<double, 3> p{};                          ///< req
+  std::array<double, 3> p{};                           ///< req
   std::array<double, 9> R{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< req
 };
 
 /// One of the header's task objects.
 struct SessionObject {
-  std::string name;                          ///< req
-  std::optional<std::string> shape;          ///< opt: cylinder | sphere | box | mesh; absent for a compound object
-  std::optional<double> radius, length;      ///< opt: cylinder (radius, length), sphere (radius)
+  std::string name;                           ///< req
+  std::optional<std::string> shape;           ///< opt: cylinder | sphere | box | mesh; absent for a compound object
+  std::optional<double> radius, length;       ///< opt: cylinder (radius, length), sphere (radius)
   std::optional<std::array<double, 3>> size;  ///< opt: box
-  double mass = 0.0;                         ///< req, kg
-  RecordPose X_BO;                           ///< req: the object in the hand's base frame
+  double mass = 0.0;                          ///< req, kg
+  RecordPose X_BO;                            ///< req: the object in the hand's base frame
 };
 
 struct HeaderRecord {
-  std::string format = kSessionFormat;     ///< req; must be kSessionFormat
-  std::optional<std::string> hand;         ///< a bundled hand name …
-  std::optional<std::string> actuation;    ///< … or the path of its actuation file (one of the two is required)
-  double rate_hz = 0.0;                    ///< req
-  double margin_m = 0.0;                   ///< req
-  std::string operator_device;             ///< req ("operator")
-  std::optional<std::string> gripper;      ///< opt
-  std::vector<SessionObject> objects;      ///< req (may be empty)
-  std::string started_utc;                 ///< req
-  std::optional<std::string> config;       ///< opt: where the configuration came from
+  std::string format = kSessionFormat;   ///< req; must be kSessionFormat
+  std::optional<std::string> hand;       ///< a bundled hand name …
+  std::optional<std::string> actuation;  ///< … or the path of its actuation file (one of the two is required)
+  double rate_hz = 0.0;                  ///< req
+  double margin_m = 0.0;                 ///< req
+  std::string operator_device;           ///< req ("operator")
+  std::optional<std::string> gripper;    ///< opt
+  std::vector<SessionObject> objects;    ///< req (may be empty)
+  std::string started_utc;               ///< req
+  std::optional<std::string> config;     ///< opt: where the configuration came from
 };
 
 struct TickRecord {
-  double t = 0.0;                  ///< req
-  std::vector<double> a;           ///< req, nullable entries: the command
-  std::vector<double> target;      ///< req, nullable entries: the mapper's target
-  std::vector<double> measured;    ///< req, nullable entries ([] when the hand reported nothing)
-  std::string mode;                ///< req: the hand's mode name or record_value::kNoMode
-  std::string state;               ///< req: the supervisor's state (tracking, transition, blending, frozen, halted)
-  double clearance_m = 0.0;        ///< req, nullable: exact clearance of the command
-  bool grasping = false;           ///< req
-  double area_hat = 0.0;           ///< req, nullable
-  double area_rate = 0.0;          ///< req, nullable
-  std::array<double, 4> d_hat{};   ///< req, nullable entries
-  double work_us = 0.0;            ///< req, nullable: the previous tick's work
+  double t = 0.0;                 ///< req
+  std::vector<double> a;          ///< req, nullable entries: the command
+  std::vector<double> target;     ///< req, nullable entries: the mapper's target
+  std::vector<double> measured;   ///< req, nullable entries ([] when the hand reported nothing)
+  std::string mode;               ///< req: the hand's mode name or record_value::kNoMode
+  std::string state;              ///< req: the supervisor's state (tracking, transition, blending, frozen, halted)
+  double clearance_m = 0.0;       ///< req, nullable: exact clearance of the command
+  bool grasping = false;          ///< req
+  double area_hat = 0.0;          ///< req, nullable
+  double area_rate = 0.0;         ///< req, nullable
+  std::array<double, 4> d_hat{};  ///< req, nullable entries
+  double work_us = 0.0;           ///< req, nullable: the previous tick's work
 };
 
 struct SampleRecord {
-  double t = 0.0;                                       ///< req
-  std::uint64_t seq = 0;                                ///< req
+  double t = 0.0;                                          ///< req
+  std::uint64_t seq = 0;                                   ///< req
   std::vector<std::optional<std::array<double, 3>>> tips;  ///< req: per operator finger, null when missing
-  std::vector<double> glove;                            ///< req, nullable entries ([] without a glove)
+  std::vector<double> glove;                               ///< req, nullable entries ([] without a glove)
 };
 
 struct IntentRecord {
@@ -196,30 +196,30 @@ struct IntentRecord {
 };
 
 struct PlanRecord {
-  double t = 0.0;                                ///< req
-  std::string from_mode, to_mode;                ///< req
-  std::vector<double> from, goal;                ///< opt, nullable entries
-  std::string status;                            ///< req: record_value::kPlanSolved or kPlanRefused
-  std::string reason;                            ///< req
-  std::vector<std::vector<double>> waypoints;    ///< req when solved, nullable entries
-  std::vector<double> times_s;                   ///< req when solved, nullable entries: from t; the last is the duration
-  double min_clearance_m = 0.0;                  ///< req when solved, nullable (NaN when absent)
-  double planning_s = 0.0;                       ///< req when solved, nullable (NaN when absent)
+  double t = 0.0;                              ///< req
+  std::string from_mode, to_mode;              ///< req
+  std::vector<double> from, goal;              ///< opt, nullable entries
+  std::string status;                          ///< req: record_value::kPlanSolved or kPlanRefused
+  std::string reason;                          ///< req
+  std::vector<std::vector<double>> waypoints;  ///< req when solved, nullable entries
+  std::vector<double> times_s;                 ///< req when solved, nullable entries: from t; the last is the duration
+  double min_clearance_m = 0.0;                ///< req when solved, nullable (NaN when absent)
+  double planning_s = 0.0;                     ///< req when solved, nullable (NaN when absent)
   bool solved() const;
 };
 
 struct FeedbackRecord {
-  double t = 0.0;                               ///< req
-  std::vector<std::array<double, 3>> forces;    ///< req, nullable entries: per operator finger, N
-  std::vector<int> vibration;                   ///< req: per operator finger
+  double t = 0.0;                             ///< req
+  std::vector<std::array<double, 3>> forces;  ///< req, nullable entries: per operator finger, N
+  std::vector<int> vibration;                 ///< req: per operator finger
 };
 
 struct HoldRecord {
-  double t = 0.0;           ///< req
-  std::string object;       ///< req: a header object's name
-  std::string grasp;        ///< req
-  bool active = false;      ///< req: true starts a hold at t, false ends it
-  std::vector<double> a;    ///< req, nullable entries: the command at the start ([] at the end)
+  double t = 0.0;         ///< req
+  std::string object;     ///< req: a header object's name
+  std::string grasp;      ///< req
+  bool active = false;    ///< req: true starts a hold at t, false ends it
+  std::vector<double> a;  ///< req, nullable entries: the command at the start ([] at the end)
 };
 
 struct HoldCheckRecord {

@@ -37,8 +37,8 @@ std::string format_session_line(const nlohmann::json& record);
 
 struct FlushPolicy {
   std::size_t max_buffered_bytes = 256 * 1024;  ///< flush when the buffer holds this much
-  double max_interval_s = 0.1;                   ///< … or when this long has passed since the last flush
-  bool sync_on_close = true;                     ///< fdatasync at close()
+  double max_interval_s = 0.1;                  ///< … or when this long has passed since the last flush
+  bool sync_on_close = true;                    ///< fdatasync at close()
 };
 
 class SessionLogWriter {

@@ -31,7 +31,7 @@
 namespace telegrasp {
 
 struct BulletDistanceResult {
-  double distance_m = 0.0;   ///< signed; +infinity when nothing is tested
+  double distance_m = 0.0;       ///< signed; +infinity when nothing is tested
   int link_a = -1, link_b = -1;  ///< the closest pair, link_a < link_b (−1 when nothing is tested)
 };
 

@@ -41,7 +41,7 @@ const char* to_string(ShapeClass c);
 struct ObjectShape {
   ShapeClass shape_class = ShapeClass::kBox;
   Eigen::Vector3d extents_m = Eigen::Vector3d::Zero();  ///< (a, b, c) = longest, middle, shortest: along P's z, y, x
-  Pose X_OP;  ///< principal frame P in O: origin at the extents' centre, z along the longest axis
+  Pose X_OP;                                            ///< principal frame P in O: origin at the extents' centre, z along the longest axis
 };
 
 /// The object's principal extents and class (see above). Throws ModelError for an empty object.
@@ -61,17 +61,17 @@ struct GraspPlanOptions {
 
 struct GraspCandidate {
   std::string grasp;
-  HoldCase hold;          ///< object (re-framed in P) placed in the hand frame
-  Pose X_OH;              ///< the hand base in the object's own frame O
+  HoldCase hold;  ///< object (re-framed in P) placed in the hand frame
+  Pose X_OH;      ///< the hand base in the object's own frame O
   double epsilon = 0.0;
   int contacts = 0;
-  int touching_groups = 0;  ///< fingers and palm touching after the kinematic closing
+  int touching_groups = 0;    ///< fingers and palm touching after the kinematic closing
   Eigen::VectorXd a_contact;  ///< actuators where the kinematic closing stopped
   bool unperturbed = false;   ///< the grasp's own hold-case placement (no offset, shift or turn)
 };
 
 struct GraspPlan {
-  bool found = false;      ///< a validated candidate held
+  bool found = false;  ///< a validated candidate held
   std::string reason;
   ObjectShape shape;
   GraspCandidate best;

@@ -20,8 +20,8 @@
 namespace telegrasp {
 
 struct TestObject {
-  std::string name;      ///< Cutkosky's: "disk", "ball", ...
-  std::string source;    ///< "YCB 056 tennis ball (…/model.urdf)" or "primitive: …"
+  std::string name;    ///< Cutkosky's: "disk", "ball", ...
+  std::string source;  ///< "YCB 056 tennis ball (…/model.urdf)" or "primitive: …"
   SimObject object;
   std::string power_grasp, precision_grasp;
 };

@@ -77,7 +77,7 @@ struct HoldPhase {
 struct HoldReport {
   bool grasped = false;
   bool held = false;
-  std::string reason;  ///< why not held (empty when held)
+  std::string reason;                       ///< why not held (empty when held)
   double slip_m = 0.0, rotation_rad = 0.0;  ///< worst phase
   double max_payload_kg = 0.0;
   bool payload_at_cap = false;  ///< the load reached load_max_n without a slip
@@ -85,7 +85,7 @@ struct HoldReport {
   std::vector<std::string> finger_names;  ///< the hand's fingertips, then "palm"
   std::vector<int> contacts_per_finger;   ///< hand links of each finger touching the object after closing
   std::vector<HoldPhase> phases;
-  Eigen::VectorXd q_settled;              ///< joint positions after closing (HandModel q order)
+  Eigen::VectorXd q_settled;  ///< joint positions after closing (HandModel q order)
   double sim_time_s = 0.0, wall_time_s = 0.0;
 };
 
@@ -113,13 +113,11 @@ Eigen::VectorXd closing_command(const HandModel& model, const Eigen::VectorXd& a
 /// A hold case for one of the hand's grasp poses (grasp_poses by snake_case name) and an object: the
 /// object's symmetry axis (its O z) along approach × closing axis; for power grasps on the approach
 /// axis through the palm point, its back against the palm; for precision grasps half-way between the
-/// two opposing groups of the closed pose's moving fingertips (split along the closing axis); then moved out along the approach (and shifted along its axis by up
-/// to ±3 cm) until 2 mm clear of the open hand.
-/// A grasp the hand has no pose for uses its mode (seed 001 Table 1): open at the mode's ready
-/// configuration, closed half-way along the mode's closing direction to the actuator limits.
-/// A pose named in the actuation file but not in the taxonomy is placed as a power grasp. Throws
-/// ModelError naming the grasp when it is neither, when the hand lacks the grasp's mode, or when no
-/// placement within 20 cm of the palm clears the open hand.
+/// two opposing groups of the closed pose's moving fingertips (split along the closing axis); then moved out along the approach (and
+/// shifted along its axis by up to ±3 cm) until 2 mm clear of the open hand. A grasp the hand has no pose for uses its mode (seed 001 Table
+/// 1): open at the mode's ready configuration, closed half-way along the mode's closing direction to the actuator limits. A pose named in
+/// the actuation file but not in the taxonomy is placed as a power grasp. Throws ModelError naming the grasp when it is neither, when the
+/// hand lacks the grasp's mode, or when no placement within 20 cm of the palm clears the open hand.
 HoldCase make_hold_case(const HandModel& model, const std::string& grasp, const SimObject& object);
 
 /// The support of an object along a unit direction d of its frame O: max over its pieces of p·d (m).

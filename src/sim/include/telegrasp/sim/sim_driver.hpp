@@ -14,8 +14,8 @@
 #include <memory>
 #include <mutex>
 
-#include "telegrasp/util/pi_mutex.hpp"
 #include <thread>
+#include "telegrasp/util/pi_mutex.hpp"
 
 #include "telegrasp/driver/hand_driver.hpp"
 #include "telegrasp/sim/sim_world.hpp"
@@ -24,8 +24,8 @@
 namespace telegrasp {
 
 struct SimDriverOptions {
-  double rate_hz = 100.0;          ///< state publication rate (the Robotiq over Modbus TCP: 100 Hz)
-  double real_time_factor = 1.0;   ///< simulated s per wall s, 0.01 … 1000; 0: as fast as the machine steps
+  double rate_hz = 100.0;         ///< state publication rate (the Robotiq over Modbus TCP: 100 Hz)
+  double real_time_factor = 1.0;  ///< simulated s per wall s, 0.01 … 1000; 0: as fast as the machine steps
   TactileOptions tactile;
 };
 
@@ -34,7 +34,8 @@ class SimHandDriver final : public HandDriver {
   /// Throws ModelError for a rate outside (0, 10 kHz] or a real-time factor other than 0 or 0.01 … 1000.
   SimHandDriver(HandModelPtr model, const SimOptions& sim = {}, const SimDriverOptions& options = {});
   /// Shares a copy of model.
-  SimHandDriver(const HandModel& model, const SimOptions& sim = {}, const SimDriverOptions& options = {}) : SimHandDriver(share(model), sim, options) {}
+  SimHandDriver(const HandModel& model, const SimOptions& sim = {}, const SimDriverOptions& options = {})
+      : SimHandDriver(share(model), sim, options) {}
   ~SimHandDriver() override;
 
   /// The world, for set-up before start() (objects, table, gravity). Throws DriverError once started.
@@ -61,7 +62,7 @@ class SimHandDriver final : public HandDriver {
   TactileSim tactile_;
   std::thread thread_;
   std::atomic<bool> running_{false};
-  mutable PiMutex mutex_;  // guards command_, has_command_, published_, refused_*
+  mutable PiMutex mutex_;             // guards command_, has_command_, published_, refused_*
   std::condition_variable_any wake_;  // stop() interrupts the pacing sleep
   Eigen::VectorXd command_;
   bool has_command_ = false;
@@ -71,7 +72,7 @@ class SimHandDriver final : public HandDriver {
   long refused_size_ = 0;
   Eigen::VectorXd q_scratch_, qd_scratch_;
   std::vector<std::function<void(SimWorld&)>> tasks_;  // guarded by mutex_
-  std::string task_error_;                              // guarded by mutex_
+  std::string task_error_;                             // guarded by mutex_
 };
 
 }  // namespace telegrasp

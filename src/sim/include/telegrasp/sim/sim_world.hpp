@@ -30,19 +30,19 @@ namespace telegrasp {
 // through the fingers; it still slides once the friction cone is exceeded), no rolling or spinning
 // friction, split impulse for penetration recovery, 0.5 mm collision margins.
 struct SimOptions {
-  double time_step_s = 1.0 / 250.0;   ///< fixed physics step
+  double time_step_s = 1.0 / 250.0;  ///< fixed physics step
   int solver_iterations = 15;
   bool friction_anchors = true;
-  Pose X_WB;                          ///< hand base in the world
+  Pose X_WB;  ///< hand base in the world
   Eigen::Vector3d gravity_W = Eigen::Vector3d(0.0, 0.0, -9.81);
-  double friction = 1.0;              ///< Coulomb coefficient, fingers and objects (rubber pads on plastic)
+  double friction = 1.0;  ///< Coulomb coefficient, fingers and objects (rubber pads on plastic)
   double restitution = 0.0;
-  double link_density = 1500.0;       ///< kg/m³ for hand links (URDF inertias are placeholders)
-  double motor_gain = 0.3;            ///< position gain of the joint motors (Bullet's velocity-level kp)
+  double link_density = 1500.0;  ///< kg/m³ for hand links (URDF inertias are placeholders)
+  double motor_gain = 0.3;       ///< position gain of the joint motors (Bullet's velocity-level kp)
   /// Joint torque limit = a fingertip's max_force_n × its lever arm from the joint (N·m), times this
   /// factor; the URDF effort limits are placeholders on the bundled hands.
   double torque_scale = 1.0;
-  double block_error_rad = 0.03;      ///< under-actuation: a joint this far behind its target is blocked
+  double block_error_rad = 0.03;  ///< under-actuation: a joint this far behind its target is blocked
   /// Under-actuated drives are not back-drivable (the Robotiq's worm gear): a stalled joint holds its
   /// position. 0: rigidly (a joint stop); > 0: against up to this factor times its torque limit, then
   /// it gives way. The gear's holding torque is not in the data sheets; the finite setting makes held
@@ -64,11 +64,11 @@ SimObject make_box(const std::string& name, const Eigen::Vector3d& size_m, doubl
 SimObject make_cylinder(const std::string& name, double radius_m, double length_m, double mass_kg);
 
 struct SimContact {
-  int link = -1;     ///< hand link index (HandModel::links), −1 when neither body is a hand link
-  int object = -1;   ///< object id, −1 for the hand itself
+  int link = -1;                                  ///< hand link index (HandModel::links), −1 when neither body is a hand link
+  int object = -1;                                ///< object id, −1 for the hand itself
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  ///< contact point on the object (or the other body)
   Eigen::Vector3d n_W = Eigen::Vector3d::Zero();  ///< unit normal, pointing from the hand link into the object
-  double normal_force_n = 0.0;                     ///< last step's normal impulse / time step
+  double normal_force_n = 0.0;                    ///< last step's normal impulse / time step
 };
 
 class SimWorld {
@@ -87,8 +87,8 @@ class SimWorld {
   int add_table(double z_top_m);
   void remove_object(int id);
   Pose object_pose(int id) const;
-  Eigen::Vector3d object_velocity(int id) const;  ///< linear velocity of the centre of mass (m/s)
-  Eigen::Vector3d object_com(int id) const;       ///< centre of mass in W (m)
+  Eigen::Vector3d object_velocity(int id) const;   ///< linear velocity of the centre of mass (m/s)
+  Eigen::Vector3d object_com(int id) const;        ///< centre of mass in W (m)
   void set_object_pose(int id, const Pose& X_WO);  ///< also zeroes its velocity
   /// A force on the object's centre of mass for the next steps (until changed), in W (N).
   void set_object_force(int id, const Eigen::Vector3d& f_W);

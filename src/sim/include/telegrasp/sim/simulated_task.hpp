@@ -36,7 +36,7 @@ struct TaskObject {
   std::string name;   ///< "<object> #<gesture index>"
   std::string grasp;  ///< the taxonomy grasp (telegrasp/model/grasp_taxonomy.hpp)
   SimObject object;
-  Pose X_HO;          ///< where it is placed in the hand's base frame
+  Pose X_HO;  ///< where it is placed in the hand's base frame
   HoldCase hold;
 };
 
@@ -54,7 +54,8 @@ class SimulatedTask final : public TaskScenario {
   /// the hand. Throws ModelError when no hold case can be made.
   SimulatedTask(HandModelPtr hand, std::vector<GestureLabel> labels, const SimulatedTaskOptions& options = {});
   /// Shares a copy of hand.
-  SimulatedTask(const HandModel& hand, std::vector<GestureLabel> labels, const SimulatedTaskOptions& options = {}) : SimulatedTask(share(hand), std::move(labels), options) {}
+  SimulatedTask(const HandModel& hand, std::vector<GestureLabel> labels, const SimulatedTaskOptions& options = {})
+      : SimulatedTask(share(hand), std::move(labels), options) {}
   ~SimulatedTask() override;
   SimulatedTask(const SimulatedTask&) = delete;
   SimulatedTask& operator=(const SimulatedTask&) = delete;

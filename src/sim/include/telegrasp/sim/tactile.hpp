@@ -38,8 +38,8 @@ struct TactileOptions {
   double pitch_m = 0.006;
   double baseline_counts = 807.0;
   double baseline_spread_counts = 20.0;
-  double noise_counts = 1.0;               ///< Gaussian, per sample
-  double drift_counts_per_s = 0.05;        ///< common thermal ramp
+  double noise_counts = 1.0;         ///< Gaussian, per sample
+  double drift_counts_per_s = 0.05;  ///< common thermal ramp
   double drift_walk_counts_per_sqrt_s = 0.3;
   double max_tilt_rad = 60.0 * 3.14159265358979323846 / 180.0;
   unsigned seed = 1;
@@ -49,8 +49,8 @@ inline constexpr int kTactileCells = 4;
 
 /// One sample of every fingertip's cells.
 struct TactileFrame {
-  double t = 0.0;            ///< simulation time of the sample (s)
-  std::uint64_t seq = 0;     ///< sample number, from 1
+  double t = 0.0;                                   ///< simulation time of the sample (s)
+  std::uint64_t seq = 0;                            ///< sample number, from 1
   std::vector<std::array<int, kTactileCells>> raw;  ///< per fingertip (HandModel order), ADC counts 0…1023
 };
 
