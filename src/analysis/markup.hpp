@@ -5,23 +5,12 @@
 #include <cstdio>
 #include <string>
 
+#include "telegrasp/util/xml_escape.hpp"
+
 namespace telegrasp::analysis_detail {
 
-/// s with & < > " escaped for element text and attribute values.
-inline std::string escape_markup(const std::string& s) {
-  std::string o;
-  o.reserve(s.size());
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
+/// s escaped for element text and attribute values (the one XML escaper, telegrasp/util).
+inline std::string escape_markup(const std::string& s) { return xml_escape(s); }
 
 /// A figure for people: %.*g; "–" for NaN, "∞" / "−∞" for infinities.
 inline std::string markup_number(double v, int digits = 4) {

@@ -21,6 +21,7 @@
 
 #include "telegrasp/model/hand_model.hpp"
 #include "telegrasp/regress/regress.hpp"
+#include "telegrasp/util/xml_escape.hpp"
 
 namespace telegrasp::regress_detail {
 
@@ -94,26 +95,6 @@ inline double normalised_distance(const HandModel& m, const Eigen::VectorXd& a, 
     s += d * d;
   }
   return std::sqrt(s);
-}
-
-inline std::string xml_escape(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char ch : s) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      case '\n': out += "&#10;"; break;
-      case '\t': out += "&#9;"; break;
-      default:
-        if (static_cast<unsigned char>(ch) < 0x20) out += ' ';  // not allowed in XML 1.0
-        else out += ch;
-    }
-  }
-  return out;
 }
 
 inline std::string join(const std::vector<std::string>& v, const std::string& sep, size_t max_items = 0) {
