@@ -61,13 +61,18 @@ IndependentResult IndependentCollisionCheck::check(const Eigen::Ref<const Eigen:
 
 bool IndependentCollisionCheck::collides(const Eigen::Ref<const Eigen::VectorXd>& a) { return run(a, true).collision; }
 
+// Shapes i and j belong to links a and b (in either order).
+bool IndependentCollisionCheck::joins(int i, int j, int link_a, int link_b) const {
+  const int la = model_->collision[static_cast<std::size_t>(i)].link;
+  const int lb = model_->collision[static_cast<std::size_t>(j)].link;
+  return (la == link_a && lb == link_b) || (la == link_b && lb == link_a);
+}
+
 bool IndependentCollisionCheck::pair_collides(const Eigen::Ref<const Eigen::VectorXd>& a, int link_a, int link_b) {
   pose(a);
   Impl& I = *impl_;
   for (const auto& [i, j] : pairs_) {
-    const int la = model_->collision[static_cast<std::size_t>(i)].link;
-    const int lb = model_->collision[static_cast<std::size_t>(j)].link;
-    if (!((la == link_a && lb == link_b) || (la == link_b && lb == link_a))) continue;
+    if (!joins(i, j, link_a, link_b)) continue;
     const auto& oi = *I.objects[static_cast<std::size_t>(i)];
     const auto& oj = *I.objects[static_cast<std::size_t>(j)];
     if (!oi.getAABB().overlap(oj.getAABB())) continue;
@@ -83,9 +88,7 @@ double IndependentCollisionCheck::pair_distance(const Eigen::Ref<const Eigen::Ve
   Impl& I = *impl_;
   double best = std::numeric_limits<double>::infinity();
   for (const auto& [i, j] : pairs_) {
-    const int la = model_->collision[static_cast<std::size_t>(i)].link;
-    const int lb = model_->collision[static_cast<std::size_t>(j)].link;
-    if (!((la == link_a && lb == link_b) || (la == link_b && lb == link_a))) continue;
+    if (!joins(i, j, link_a, link_b)) continue;
     const auto& oi = *I.objects[static_cast<std::size_t>(i)];
     const auto& oj = *I.objects[static_cast<std::size_t>(j)];
     fcl::CollisionRequestd creq;

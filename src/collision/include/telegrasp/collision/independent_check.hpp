@@ -67,6 +67,7 @@ class IndependentCollisionCheck {
  private:
   IndependentResult run(const Eigen::Ref<const Eigen::VectorXd>& a, bool early_exit);
   void pose(const Eigen::Ref<const Eigen::VectorXd>& a);
+  bool joins(int i, int j, int link_a, int link_b) const;
   struct Impl;
   HandModelPtr model_;
   double margin_;
