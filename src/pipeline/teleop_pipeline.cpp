@@ -61,7 +61,7 @@ bool TeleopPipeline::reset(const Eigen::VectorXd& a, double t) {
   requested_mode_ = last_mode_ = mapper_->hand_mode(ControlMode::kBasic);
   if (supervisor_ && !supervisor_->reset(start, requested_mode_, t)) return false;
   target_ = start;
-  have_sample_ = frozen_ = halted_ = estopped_ = hand_bad_ = false;
+  frozen_ = halted_ = estopped_ = hand_bad_ = false;
   last_sample_t_ = last_hand_t_ = t;
   last_feedback_t_ = -1e300;
   last_hand_seq_ = tactile_seq_ = 0;
@@ -92,7 +92,6 @@ void TeleopPipeline::ingest_sample(const OperatorSample& sample, const PipelineI
   if (st.fault != SampleFault::kNone) return;
   // Only accepted samples keep the stale-input watchdog quiet.
   ++step_.samples_accepted;
-  have_sample_ = true;
   last_sample_t_ = in.t;
   if (st.event.kind != IntentEvent::Kind::kNone) {
     if (step_.num_intent_events < PipelineStep::kMaxIntentEvents)

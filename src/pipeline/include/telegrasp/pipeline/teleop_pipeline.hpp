@@ -183,7 +183,7 @@ class TeleopPipeline {
   MapResult last_map_{};
   Eigen::VectorXd target_, measured_;
   int requested_mode_ = -1, last_mode_ = -1;
-  bool have_sample_ = false, frozen_ = false, halted_ = false, estopped_ = false, hand_bad_ = false;
+  bool frozen_ = false, halted_ = false, estopped_ = false, hand_bad_ = false;
   double input_age_s_ = 0.0;
   double last_sample_t_ = 0.0, last_hand_t_ = 0.0, last_feedback_t_ = -1e300;
   std::uint64_t last_hand_seq_ = 0, tactile_seq_ = 0;
