@@ -126,9 +126,9 @@ telegrasp_module(regress
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE telegrasp::pipeline telegrasp::planning telegrasp::mapping)
 
-# ---- telegrasp: the command line ----
-add_executable(telegrasp
-  cli/main.cpp
+# ---- telegrasp: the command line (a library of the commands, so the tests can call them in-process) ----
+add_library(telegrasp_cli STATIC
+  cli/cli_app.cpp
   cli/cli_support.cpp
   cli/commands.cpp
   cli/teleop_commands.cpp
@@ -140,7 +140,10 @@ add_executable(telegrasp
   cli/regress_commands.cpp
   cli/run_commands.cpp
 )
-target_link_libraries(telegrasp PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback
+target_include_directories(telegrasp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(telegrasp_cli PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback
                       telegrasp::driver telegrasp::operator telegrasp::session telegrasp::analysis telegrasp::regress
                       telegrasp::runtime telegrasp::pipeline CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
+add_executable(telegrasp cli/main.cpp)
+target_link_libraries(telegrasp PRIVATE telegrasp_cli telegrasp::warnings)
 install(TARGETS telegrasp EXPORT telegraspTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,6 +8,10 @@
 
 namespace telegrasp::cli {
 
+/// The whole command line: parses argv, runs the command, returns its exit status (what main returns).
+/// Callable in-process (the tests do).
+int run_cli(int argc, char** argv);
+
 struct RobotArgs {
   std::string robot;  ///< bundled name, .urdf or actuation .yaml
   std::optional<std::string> actuation;
