@@ -9,6 +9,7 @@
 
 #include "support/test_paths.hpp"
 #include "telegrasp/model/random_actuators.hpp"
+#include "telegrasp/util/excerpt.hpp"
 #include "telegrasp/util/histogram.hpp"
 #include "telegrasp/util/pose.hpp"
 #include "telegrasp/util/spsc_ring.hpp"
@@ -103,3 +104,30 @@ TEST(Pose, CompositionAndInverse) {
 
 }  // namespace
 }  // namespace telegrasp
+
+TEST(Excerpt, ShortPrintableValuesAreQuotedWhole) {
+  EXPECT_EQ(telegrasp::excerpt("finger_a"), "finger_a");
+  EXPECT_EQ(telegrasp::quoted("1e-310x"), "'1e-310x'");
+  const std::string exactly(telegrasp::kMaxExcerpt, 'a');
+  EXPECT_EQ(telegrasp::excerpt(exactly), exactly);  // fits exactly: nothing cut
+}
+
+TEST(Excerpt, LongValuesAreCutToTheLimitWithAMark) {
+  const std::string two_mb(2u << 20, '7');
+  const std::string e = telegrasp::excerpt(two_mb);
+  EXPECT_EQ(e.size(), telegrasp::kMaxExcerpt);
+  EXPECT_EQ(e.substr(e.size() - 3), "...");
+  EXPECT_EQ(e.substr(0, e.size() - 3), std::string(telegrasp::kMaxExcerpt - 3, '7'));
+  EXPECT_EQ(telegrasp::excerpt(std::string(81, 'b')).size(), 80u);
+}
+
+TEST(Excerpt, BinaryBytesAreEscapedAndNeverSplit) {
+  const std::string bin = std::string("a\0b\n\xff", 5);
+  EXPECT_EQ(telegrasp::excerpt(bin), "a\\x00b\\x0a\\xff");
+  // 30 bytes of 0xfe escape to 120 characters: cut at whole escapes.
+  const std::string e = telegrasp::excerpt(std::string(30, '\xfe'));
+  EXPECT_LE(e.size(), telegrasp::kMaxExcerpt);
+  EXPECT_EQ(e.substr(e.size() - 3), "...");
+  EXPECT_EQ((e.size() - 3) % 4, 0u);
+  for (char c : e) EXPECT_TRUE(c >= 0x20 && c < 0x7f);
+}
