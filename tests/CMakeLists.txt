@@ -144,3 +144,13 @@ add_test(NAME install_consumer
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/install_consumer)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
+
+# The mutation suite (issue 22): every input format mutated, each case in a forked child through run_cli
+# (and a few hundred through the binary). `ctest -L full` runs it at 10x the cases.
+telegrasp_test(mutation_test mutation/mutation_test.cpp mutation/mutators.cpp mutation/case_runner.cpp)
+target_link_libraries(mutation_test PRIVATE telegrasp_cli tinyxml2::tinyxml2 yaml-cpp ZLIB::ZLIB nlohmann_json::nlohmann_json)
+add_dependencies(mutation_test telegrasp)
+# GCC 12 reports string concatenation as overlapping memcpy (a false positive, GCC PR 105329).
+target_compile_options(mutation_test PRIVATE -Wno-restrict)
+add_test(NAME mutation_full COMMAND mutation_test)
+set_tests_properties(mutation_full PROPERTIES LABELS full ENVIRONMENT TELEGRASP_MUTATION_SCALE=10 TIMEOUT 3600)
