@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "telegrasp/geometry/min_sphere.hpp"
+#include "telegrasp/util/excerpt.hpp"
 
 namespace telegrasp {
 namespace {
@@ -102,6 +103,31 @@ OperatorCalibration calibration_from_samples(std::span<const OperatorSample> sam
   return c;
 }
 
+namespace {
+
+// The keys of a mapping: each a scalar, each once, each one of `known`. yaml-cpp keeps a repeated key
+// and a key that is a sequence or a mapping without a word; which value a reader then sees is an
+// accident, so both are refused, naming the line.
+void check_keys(const YAML::Node& map, const std::string& where, const std::string& field, const std::vector<std::string>& known) {
+  std::vector<std::string> seen;
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const std::string at = where + ":" + std::to_string(it->first.Mark().line + 1) + ": " + field;
+    if (!it->first.IsScalar())
+      throw CalibrationError(at + (field.empty() ? "(top level)" : "") + ": a key must be a name, got a " +
+                             (it->first.IsMap() ? "mapping" : "sequence"));
+    const std::string key = it->first.Scalar();
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) throw CalibrationError(at + excerpt(key) + ": given twice");
+    if (std::find(known.begin(), known.end(), key) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw CalibrationError(at + excerpt(key) + ": unknown field (expected " + list + ")");
+    }
+    seen.push_back(key);
+  }
+}
+
+}  // namespace
+
 OperatorCalibration load_calibration(const std::filesystem::path& path) {
   const std::string where = path.string();
   YAML::Node root;
@@ -116,22 +142,29 @@ OperatorCalibration load_calibration(const std::filesystem::path& path) {
     throw CalibrationError(where + ": cannot read: " + e.what());
   }
   if (!root.IsMap()) throw CalibrationError(where + ": expected a mapping with format: " + std::string(kFormat));
+  {
+    std::vector<std::string> known{"format", "operator", "rho_open"};
+    for (int k = 0; k < kNumGraspDistances; ++k) known.emplace_back(kDistanceNames[k]);
+    check_keys(root, where, "", known);
+  }
   if (!root["format"] || root["format"].as<std::string>("") != kFormat)
     throw CalibrationError(where + ": format: expected '" + std::string(kFormat) + "'");
   OperatorCalibration c;
   c.measured = true;
   c.operator_name = path.stem().string();
   if (const YAML::Node op = root["operator"]) {
-    if (!op.IsScalar()) throw CalibrationError(where + ": operator: expected a name (text)");
+    if (!op.IsScalar()) throw CalibrationError(where + ":" + std::to_string(op.Mark().line + 1) + ": operator: expected a name (text)");
     c.operator_name = op.Scalar();
   }
+  auto line = [&](const YAML::Node& n) { return where + ":" + std::to_string(n.Mark().line + 1); };
   auto range = [&](const char* field) {
     const YAML::Node n = root[field];
-    if (!n || !n.IsSequence() || n.size() != 2) throw CalibrationError(where + ": " + field + ": expected [closed, open] (two numbers)");
+    if (!n) throw CalibrationError(where + ": " + field + ": missing (expected [closed, open], two numbers in m)");
+    if (!n.IsSequence() || n.size() != 2) throw CalibrationError(line(n) + ": " + field + ": expected [closed, open] (two numbers in m)");
     try {
       return MetricRange{n[0].as<double>(), n[1].as<double>()};
     } catch (const YAML::Exception&) {
-      throw CalibrationError(where + ": " + field + ": expected two numbers");
+      throw CalibrationError(line(n) + ": " + field + ": expected two numbers (m)");
     }
   };
   for (int k = 0; k < kNumGraspDistances; ++k) c.d[static_cast<size_t>(k)] = range(kDistanceNames[k]);
@@ -139,6 +172,9 @@ OperatorCalibration load_calibration(const std::filesystem::path& path) {
   c.rho_open = typ.rho_open;
   if (const YAML::Node r = root["rho_open"]) {
     if (!r.IsMap()) throw CalibrationError(where + ": rho_open: expected a mapping finger: m");
+    std::vector<std::string> fingers;
+    for (int k = 0; k < kNumOperatorFingers; ++k) fingers.emplace_back(operator_finger_name(k));
+    check_keys(r, where, "rho_open.", fingers);
     for (auto it = r.begin(); it != r.end(); ++it) {
       const std::string key = it->first.as<std::string>("");
       int f = -1;
@@ -148,7 +184,7 @@ OperatorCalibration load_calibration(const std::filesystem::path& path) {
       try {
         c.rho_open[static_cast<size_t>(f)] = it->second.as<double>();
       } catch (const YAML::Exception&) {
-        throw CalibrationError(where + ": rho_open." + key + ": expected a number (m)");
+        throw CalibrationError(where + ":" + std::to_string(it->second.Mark().line + 1) + ": rho_open." + key + ": expected a number (m)");
       }
     }
   }
