@@ -144,3 +144,9 @@ add_test(NAME install_consumer
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/install_consumer)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
+
+
+# Issue 22, `telegrasp run`: bad configuration, gripper URIs and recordings (exit 2 naming file:line:
+# field), signals at any moment of a run, the operator-side inputs run reads.
+telegrasp_test(operator_input_test operator/operator_input_test.cpp)
+target_link_libraries(operator_input_test PRIVATE telegrasp::operator)

@@ -8,6 +8,8 @@
 #include <map>
 #include <sstream>
 
+#include "telegrasp/util/excerpt.hpp"
+
 namespace telegrasp {
 namespace {
 
@@ -76,9 +78,9 @@ OperatorRecording read_operator_csv(const std::filesystem::path& path) {
       for (int j = 0; j < kNumGloveJoints && kind < 0; ++j)
         if (name == kGlove[static_cast<size_t>(j)]) kind = 100 + j;
       if (kind < 0)
-        throw CsvError(file + ":" + std::to_string(line_no) + ": unknown column '" + name +
-                       "' (expected t, {thumb,index,middle,ring,pinky}_{x,y,z}, or human_hand joint names)");
-      if (seen.count(name)) throw CsvError(file + ":" + std::to_string(line_no) + ": column '" + name + "' appears twice");
+        throw CsvError(file + ":" + std::to_string(line_no) + ": unknown column " + telegrasp::quoted(name) +
+                       " (expected t, {thumb,index,middle,ring,pinky}_{x,y,z}, or human_hand joint names)");
+      if (seen.count(name)) throw CsvError(file + ":" + std::to_string(line_no) + ": column " + telegrasp::quoted(name) + " appears twice");
       seen[name] = kind;
       kinds.push_back(kind);
     }
@@ -147,7 +149,7 @@ OperatorRecording read_operator_csv(const std::filesystem::path& path) {
         std::string name;
         for (const auto& [n, k] : seen)
           if (k == kinds[c]) name = n;
-        throw CsvError(file + ":" + std::to_string(line_no) + ": column '" + name + "': '" + text + "' is not a number");
+        throw CsvError(file + ":" + std::to_string(line_no) + ": column '" + name + "': " + telegrasp::quoted(text) + " is not a number");
       }
       const int kind = kinds[c];
       if (kind == kTime) {
@@ -159,17 +161,19 @@ OperatorRecording read_operator_csv(const std::filesystem::path& path) {
         s.p_D[static_cast<size_t>(f)][axis] = v;
       }
     }
-    if (!std::isfinite(s.t)) throw CsvError(file + ":" + std::to_string(line_no) + ": time '" + std::to_string(s.t) + "' is not finite");
+    if (!std::isfinite(s.t))
+      throw CsvError(file + ":" + std::to_string(line_no) + ": time is not a finite number (column 't': expected s, increasing)");
     if (!(s.t > last_t)) {
       std::ostringstream m;
       m << file << ":" << line_no << ": time " << s.t << " s is not after " << last_t << " s (line " << last_line
-        << "): times must increase";
+        << "): column 't' must increase";
       throw CsvError(m.str());
     }
     last_t = s.t;
     last_line = line_no;
     s.fingers = fingers;
     rec.samples.push_back(s);
+    rec.lines.push_back(line_no);
   }
   if (rec.samples.empty()) throw CsvError(file + ": no data rows after the header");
   return rec;

@@ -7,6 +7,8 @@
 #include <map>
 #include <sstream>
 
+#include "telegrasp/util/excerpt.hpp"
+
 namespace telegrasp {
 namespace {
 
@@ -43,7 +45,7 @@ class CsvLines {
     if (!text.empty() && *first == '+') ++first;
     const auto [end, ec] = std::from_chars(first, last, v, std::chars_format::general);
     if (text.empty() || ec != std::errc() || end != last || !std::isfinite(v))
-      fail("column '" + column + "': '" + text + "' is not a finite number");
+      fail("column " + telegrasp::quoted(column) + ": " + telegrasp::quoted(text) + " is not a finite number");
     return v;
   }
 
@@ -155,8 +157,25 @@ bool SampleTimeline::poll(OperatorSample& out) noexcept {
 
 // ================================ devices ================================
 
+namespace {
+// A recording read for replay: its gaps bounded (read_operator_csv has checked the times' order).
+OperatorRecording replayable(const std::filesystem::path& csv) {
+  OperatorRecording r = read_operator_csv(csv);
+  for (size_t i = 1; i < r.samples.size(); ++i) {
+    const double gap = r.samples[i].t - r.samples[i - 1].t;
+    if (!(gap <= CsvReplayDevice::kMaxSampleGapS)) {
+      std::ostringstream m;
+      m << csv.string() << ":" << (i < r.lines.size() ? r.lines[i] : 0) << ": column 't': " << r.samples[i].t << " s is " << gap
+        << " s after the previous sample (expected at most " << CsvReplayDevice::kMaxSampleGapS << " s between samples)";
+      throw CsvError(m.str());
+    }
+  }
+  return r;
+}
+}  // namespace
+
 CsvReplayDevice::CsvReplayDevice(const std::filesystem::path& csv, const ReplayOptions& options)
-    : CsvReplayDevice(read_operator_csv(csv), "csv:" + csv.string(), options) {}
+    : CsvReplayDevice(replayable(csv), "csv:" + csv.string(), options) {}
 
 CsvReplayDevice::CsvReplayDevice(OperatorRecording recording, std::string name, const ReplayOptions& options)
     : name_(std::move(name)), recording_(std::move(recording)), timeline_(recording_.samples, options, name_) {}
@@ -180,19 +199,33 @@ SimulatedOperatorDevice::SimulatedOperatorDevice(SimulatedOperator op, const Rep
 
 TactileCsvSource::TactileCsvSource(const std::filesystem::path& csv, std::span<const std::string> fingertips,
                                    std::span<const std::string> actuators) {
+  read(csv, fingertips, actuators, {});
+}
+
+TactileCsvSource::TactileCsvSource(const std::filesystem::path& csv, const HandModel& robot) {
+  std::vector<std::string> tips, acts;
+  std::vector<Limits> limits;
+  for (const Fingertip& f : robot.fingertips) tips.push_back(f.name);
+  for (const Actuator& a : robot.actuators) acts.push_back(a.name), limits.push_back({a.min, a.max, a.unit});
+  read(csv, tips, acts, limits);
+}
+
+void TactileCsvSource::read(const std::filesystem::path& csv, std::span<const std::string> fingertips,
+                            std::span<const std::string> actuators, const std::vector<Limits>& limits) {
   CsvLines in(csv);
   std::vector<std::string> header;
   if (!in.next(header)) throw CsvError(in.file() + ": empty file (expected a header line: t, actuators, <fingertip>_c0..c3)");
   std::map<std::string, size_t> col;
   for (size_t i = 0; i < header.size(); ++i) {
     if (header[i].empty()) in.fail("column " + std::to_string(i + 1) + " has an empty name");
-    if (col.count(header[i])) in.fail("column '" + header[i] + "' appears twice");
+    if (col.count(header[i])) in.fail("column " + telegrasp::quoted(header[i]) + " appears twice");
     col[header[i]] = i;
   }
   const int header_line = in.line();
   auto need = [&](const std::string& name, const std::string& why) {
     const auto it = col.find(name);
-    if (it == col.end()) throw CsvError(in.file() + ":" + std::to_string(header_line) + ": missing column '" + name + "' (" + why + ")");
+    if (it == col.end())
+      throw CsvError(in.file() + ":" + std::to_string(header_line) + ": missing column " + telegrasp::quoted(name) + " (" + why + ")");
     return it->second;
   };
   const size_t ct = need("t", "time in s");
@@ -221,14 +254,14 @@ TactileCsvSource::TactileCsvSource(const std::filesystem::path& csv, std::span<c
     }
     for (size_t i = 0; i < header.size(); ++i)
       if (!used[i])
-        throw CsvError(in.file() + ":" + std::to_string(header_line) + ": unknown column '" + header[i] +
-                       "' (expected t, the hand's actuators and <fingertip>_c0..c3)");
+        throw CsvError(in.file() + ":" + std::to_string(header_line) + ": unknown column " + telegrasp::quoted(header[i]) +
+                       " (expected t, the hand's actuators and <fingertip>_c0..c3)");
   } else {
     for (size_t i = 0; i < header.size(); ++i)
       if (!used[i]) {
         if (ends_with(header[i], "_c1") || ends_with(header[i], "_c2") || ends_with(header[i], "_c3"))
-          throw CsvError(in.file() + ":" + std::to_string(header_line) + ": column '" + header[i] +
-                         "' without its fingertip's _c0 column (expected all of _c0.._c3)");
+          throw CsvError(in.file() + ":" + std::to_string(header_line) + ": column " + telegrasp::quoted(header[i]) +
+                         " without its fingertip's _c0 column (expected all of _c0.._c3)");
         actuators_.push_back(header[i]);
         ca.push_back(i);
       }
@@ -251,14 +284,25 @@ TactileCsvSource::TactileCsvSource(const std::filesystem::path& csv, std::span<c
     }
     last_t = fr.t_s;
     fr.actuators.reserve(ca.size());
-    for (size_t c : ca) fr.actuators.push_back(in.number(fields[c], header[c]));
+    for (size_t i = 0; i < ca.size(); ++i) {
+      const size_t c = ca[i];
+      const double v = in.number(fields[c], header[c]);
+      if (i < limits.size() && !(v >= limits[i].min && v <= limits[i].max)) {
+        std::ostringstream m;
+        m << "column " << telegrasp::quoted(header[c]) << ": " << telegrasp::quoted(fields[c])
+          << " is outside the actuator's limits (expected " << limits[i].min << " .. " << limits[i].max << " " << limits[i].unit << ")";
+        in.fail(m.str());
+      }
+      fr.actuators.push_back(v);
+    }
     fr.raw.resize(fingertips_.size());
     for (size_t f = 0; f < fingertips_.size(); ++f)
       for (size_t k = 0; k < 4; ++k) {
         const size_t c = cc[4 * f + k];
         const double v = in.number(fields[c], header[c]);
         if (v != std::floor(v) || v < 0 || v > 1023)
-          in.fail("column '" + header[c] + "': '" + fields[c] + "' is not a raw count (expected an integer 0..1023)");
+          in.fail("column " + telegrasp::quoted(header[c]) + ": " + telegrasp::quoted(fields[c]) +
+                  " is not a raw count (expected an integer 0..1023)");
         fr.raw[f][k] = static_cast<int>(v);
       }
     frames_.push_back(std::move(fr));

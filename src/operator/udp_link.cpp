@@ -19,6 +19,8 @@
 #include <limits>
 #include <sstream>
 
+#include "telegrasp/util/excerpt.hpp"
+
 static_assert(telegrasp::kLinkKeyBytes == crypto_auth_KEYBYTES, "crypto_auth key size");
 static_assert(telegrasp::kLinkTagBytes == crypto_auth_BYTES, "crypto_auth tag size");
 static_assert(sizeof(sockaddr_in) == 16, "sockaddr_in storage");
@@ -62,21 +64,24 @@ std::uint64_t realtime_ns() noexcept {
 std::string os_error(int err) { return std::string(std::strerror(err)) + " (errno " + std::to_string(err) + ")"; }
 
 // ---- addresses ----
-sockaddr_in parse_ipv4(const std::string& address, std::uint16_t port, const std::string& field) {
-  sockaddr_in sa{};
+// The problem with an address (empty: none); sa is filled in when it parses.
+std::string address_problem(const std::string& address, std::uint16_t port, bool allow_remote, sockaddr_in& sa) {
+  sa = sockaddr_in{};
   sa.sin_family = AF_INET;
   sa.sin_port = htons(port);
   const std::string a = address == "localhost" ? "127.0.0.1" : address;
   if (inet_pton(AF_INET, a.c_str(), &sa.sin_addr) != 1)
-    throw LinkError(field + ": '" + address + "' is not a dotted IPv4 address (expected e.g. 127.0.0.1; IPv6 is not supported)");
-  return sa;
+    return telegrasp::quoted(address) + " is not a dotted IPv4 address (expected e.g. 127.0.0.1 or localhost; IPv6 is not supported)";
+  if ((ntohl(sa.sin_addr.s_addr) >> 24) != 127 && !allow_remote)
+    return telegrasp::quoted(address) +
+           " is not a loopback address; binding or sending beyond this machine needs allow_remote = true "
+           "(the link authenticates but does not encrypt)";
+  return {};
 }
-bool is_loopback(const sockaddr_in& sa) { return (ntohl(sa.sin_addr.s_addr) >> 24) == 127; }
-void check_remote(const sockaddr_in& sa, const std::string& address, const std::string& field, bool allow_remote) {
-  if (!is_loopback(sa) && !allow_remote)
-    throw LinkError(field + ": '" + address +
-                    "' is not a loopback address; binding or sending beyond this machine needs allow_remote = true "
-                    "(the link authenticates but does not encrypt)");
+sockaddr_in parse_checked(const std::string& address, std::uint16_t port, const std::string& field, bool allow_remote) {
+  sockaddr_in sa{};
+  if (const std::string e = address_problem(address, port, allow_remote, sa); !e.empty()) throw LinkError(field + ": " + e);
+  return sa;
 }
 std::string describe(const sockaddr_in& sa) {
   char buf[INET_ADDRSTRLEN] = {};
@@ -129,6 +134,11 @@ int hex_value(char c) {
 }
 
 }  // namespace
+
+std::string link_address_problem(const std::string& address, bool allow_remote) {
+  sockaddr_in sa{};
+  return address_problem(address, 0, allow_remote, sa);
+}
 
 // ================================ keys ================================
 
@@ -369,13 +379,12 @@ std::vector<std::string> link_faults(const LinkCounters& c) {
 // ================================ service link ================================
 
 UdpOperatorLink::UdpOperatorLink(const UdpLinkOptions& options) : options_(options), codec_(options.key) {
-  const sockaddr_in b = parse_ipv4(options.bind_address, options.bind_port, "bind_address");
-  check_remote(b, options.bind_address, "bind_address", options.allow_remote);
+  const sockaddr_in b = parse_checked(options.bind_address, options.bind_port, "bind_address", options.allow_remote);
   bind_sa_ = store(b);
   if (!options.peer_address.empty()) {
-    if (options.peer_port == 0) throw LinkError("peer_port: 0 with peer_address '" + options.peer_address + "' (expected 1..65535)");
-    const sockaddr_in p = parse_ipv4(options.peer_address, options.peer_port, "peer_address");
-    check_remote(p, options.peer_address, "peer_address", options.allow_remote);
+    if (options.peer_port == 0)
+      throw LinkError("peer_port: 0 with peer_address " + telegrasp::quoted(options.peer_address) + " (expected 1..65535)");
+    const sockaddr_in p = parse_checked(options.peer_address, options.peer_port, "peer_address", options.allow_remote);
     peer_sa_ = store(p);
     has_peer_ = true;
   } else if (options.peer_port != 0) {
@@ -571,11 +580,9 @@ UdpLinkOptions glove_stream_options(UdpLinkOptions options) {
 // ================================ station client ================================
 
 OperatorStationClient::OperatorStationClient(const StationClientOptions& options) : codec_(options.key) {
-  const sockaddr_in b = parse_ipv4(options.bind_address, options.bind_port, "bind_address");
-  check_remote(b, options.bind_address, "bind_address", options.allow_remote);
+  const sockaddr_in b = parse_checked(options.bind_address, options.bind_port, "bind_address", options.allow_remote);
   if (options.service_port == 0) throw LinkError("service_port: 0 (expected the service link's port, 1..65535)");
-  const sockaddr_in s = parse_ipv4(options.service_address, options.service_port, "service_address");
-  check_remote(s, options.service_address, "service_address", options.allow_remote);
+  const sockaddr_in s = parse_checked(options.service_address, options.service_port, "service_address", options.allow_remote);
   service_sa_ = store(s);
   seq_ = options.first_sequence ? options.first_sequence : realtime_ns();
   fd_ = open_bound_socket(b, local_port_);

@@ -31,6 +31,7 @@ struct OperatorRecording {
   bool has_positions = false;              ///< thumb, index and middle columns present
   bool has_glove = false;                  ///< every glove joint column present
   std::vector<std::string> glove_columns;  ///< the glove joints present (possibly a subset)
+  std::vector<int> lines;                  ///< the file's line (1-based) each sample came from
 };
 
 /// The 20 glove joint names in human_hand actuator order.

@@ -31,6 +31,7 @@
 #include "telegrasp/util/pi_mutex.hpp"
 
 #include "telegrasp/model/grasp_taxonomy.hpp"
+#include "telegrasp/model/hand_model.hpp"
 #include "telegrasp/operator/operator_csv.hpp"
 #include "telegrasp/operator/operator_sample.hpp"
 #include "telegrasp/operator/simulated_operator.hpp"
@@ -161,7 +162,11 @@ class SampleTimeline {
 /// runs them through GloveFk as for the CLI. Feedback is recorded (last_feedback()).
 class CsvReplayDevice final : public OperatorDevice {
  public:
-  /// Throws CsvError (file and line) for a bad recording, OperatorDeviceError for bad options.
+  /// The longest gap between two consecutive samples of a recording read from a file (s): a longer one
+  /// would stall the replay (a recording with times 1e6 s apart would wait that long) and is refused.
+  static constexpr double kMaxSampleGapS = 60.0;
+  /// Throws CsvError (file, line and column) for a bad recording — unreadable, empty, times not finite
+  /// or not increasing, or two samples more than kMaxSampleGapS apart — and OperatorDeviceError for bad options.
   explicit CsvReplayDevice(const std::filesystem::path& csv, const ReplayOptions& options = {});
   CsvReplayDevice(OperatorRecording recording, std::string name, const ReplayOptions& options = {});
 
@@ -225,12 +230,17 @@ struct TactileCsvFrame {
 /// raw counts (integers 0..1023) per fingertip, in any column order. With `fingertips` / `actuators`
 /// given (the robot's HandModel names) those columns are required and any other column is an error;
 /// with them empty, fingertips are every prefix with all four _c0.._c3 columns and the remaining
-/// columns are actuators. Blank lines and lines starting with '#' are skipped. Every error is a
-/// CsvError naming the file, the line and the column.
+/// columns are actuators. Blank lines and lines starting with '#' are skipped, a UTF-8 byte order mark
+/// and CRLF line ends are accepted (as by the operator CSV). Every error is a CsvError naming the file,
+/// the line and the column.
 class TactileCsvSource {
  public:
   explicit TactileCsvSource(const std::filesystem::path& csv, std::span<const std::string> fingertips = {},
                             std::span<const std::string> actuators = {});
+  /// The robot's recording: its fingertips' and actuators' columns are required, no other column is
+  /// allowed, and every actuator value must lie within that actuator's limits (the actuation file's
+  /// min … max): one outside them is a CsvError naming the file, line and column.
+  TactileCsvSource(const std::filesystem::path& csv, const HandModel& robot);
 
   const std::vector<std::string>& fingertip_names() const { return fingertips_; }
   const std::vector<std::string>& actuator_names() const { return actuators_; }
@@ -239,6 +249,13 @@ class TactileCsvSource {
   long frame_at(double t_s) const noexcept;
 
  private:
+  struct Limits {
+    double min, max;
+    std::string unit;
+  };
+  void read(const std::filesystem::path& csv, std::span<const std::string> fingertips, std::span<const std::string> actuators,
+            const std::vector<Limits>& limits);
+
   std::vector<std::string> fingertips_, actuators_;
   std::vector<TactileCsvFrame> frames_;
 };

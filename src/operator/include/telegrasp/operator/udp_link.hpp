@@ -153,6 +153,11 @@ struct LinkCounters {
 /// Named, counted reasons for the non-zero fault counters (empty when there are none).
 std::vector<std::string> link_faults(const LinkCounters& c);
 
+/// What is wrong with `address` as a link address (bind or peer): empty when it is a dotted IPv4
+/// address or "localhost", and loopback unless allow_remote. The link's own check, for configuration
+/// validation.
+std::string link_address_problem(const std::string& address, bool allow_remote);
+
 struct UdpLinkOptions {
   std::string bind_address = "127.0.0.1";  ///< dotted IPv4 or "localhost"
   std::uint16_t bind_port = 0;             ///< 0: an ephemeral port (local_port() after start())
