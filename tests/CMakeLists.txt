@@ -150,3 +150,5 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
 # field), signals at any moment of a run, the operator-side inputs run reads.
 telegrasp_test(operator_input_test operator/operator_input_test.cpp)
 target_link_libraries(operator_input_test PRIVATE telegrasp::operator)
+telegrasp_test(robotiq_host_test driver/robotiq_host_test.cpp support/robotiq_peer.cpp)
+target_link_libraries(robotiq_host_test PRIVATE telegrasp::driver PkgConfig::MODBUS)

@@ -1,12 +1,17 @@
 #include "telegrasp/driver/robotiq_driver.hpp"
 
+#include <arpa/inet.h>
 #include <modbus.h>
+#include <netdb.h>
+#include <sys/socket.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+
+#include "telegrasp/util/excerpt.hpp"
 
 namespace telegrasp {
 namespace {
@@ -22,6 +27,7 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 struct RobotiqDriver::Link {
   modbus_t* ctx = nullptr;
+  std::string address;  // TCP: the host's IPv4 address (resolved by start())
   ~Link() { close(); }
   void close() {
     if (ctx) {
@@ -42,22 +48,45 @@ RobotiqDriverOptions parse_robotiq_uri(const std::string& uri) {
     if (colon != std::string::npos) {
       const std::string port = rest.substr(colon + 1);
       char* end = nullptr;
-      const long p = std::strtol(port.c_str(), &end, 10);
-      if (port.empty() || *end != '\0' || p < 1 || p > 65535) throw DriverError(uri + ": port: expected 1..65535, got '" + port + "'");
+      const long p = port.empty() || port.size() > 5 || port.find_first_not_of("0123456789") != std::string::npos
+                         ? 0
+                         : std::strtol(port.c_str(), &end, 10);
+      if (p < 1 || p > 65535) throw DriverError(telegrasp::quoted(uri) + ": port: expected 1 .. 65535, got " + telegrasp::quoted(port));
       o.port = static_cast<int>(p);
       rest = rest.substr(0, colon);
     }
-    if (rest.empty()) throw DriverError(uri + ": expected robotiq_3f_tcp://HOST[:PORT]");
+    if (rest.empty()) throw DriverError(telegrasp::quoted(uri) + ": host: empty (expected robotiq_3f_tcp://HOST[:PORT])");
+    // A host name (letters, digits, '-', '.') or a dotted IPv4 address: nothing else reaches the resolver.
+    if (rest.size() > 253 ||
+        rest.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-.") != std::string::npos ||
+        rest.front() == '.' || rest.front() == '-')
+      throw DriverError(telegrasp::quoted(uri) + ": host: " + telegrasp::quoted(rest) +
+                        " is not a host name or an IPv4 address (expected robotiq_3f_tcp://HOST[:PORT])");
     o.host = rest;
     return o;
   }
   if (uri.rfind(rtu, 0) == 0) {
     o.transport = RobotiqDriverOptions::Transport::kRtu;
     o.device = uri.substr(rtu.size());
-    if (o.device.empty() || o.device[0] != '/') throw DriverError(uri + ": expected robotiq_3f_rtu:///dev/DEVICE");
+    if (o.device.empty() || o.device[0] != '/') throw DriverError(telegrasp::quoted(uri) + ": expected robotiq_3f_rtu:///dev/DEVICE");
     return o;
   }
-  throw DriverError(uri + ": expected robotiq_3f_tcp://HOST[:PORT] or robotiq_3f_rtu:///dev/DEVICE");
+  throw DriverError(telegrasp::quoted(uri) + ": expected robotiq_3f_tcp://HOST[:PORT] or robotiq_3f_rtu:///dev/DEVICE");
+}
+
+std::string resolve_robotiq_host(const std::string& host) {
+  addrinfo hints{};
+  hints.ai_family = AF_INET;  // libmodbus's TCP context takes an IPv4 address
+  hints.ai_socktype = SOCK_STREAM;
+  addrinfo* res = nullptr;
+  const int rc = ::getaddrinfo(host.c_str(), nullptr, &hints, &res);
+  if (rc != 0 || !res)
+    throw DriverError("robotiq_3f_tcp://" + excerpt(host) + ": cannot resolve the host " + telegrasp::quoted(host) + ": " +
+                      (rc == EAI_SYSTEM ? std::strerror(errno) : ::gai_strerror(rc)) + " (expected a resolvable name or an IPv4 address)");
+  char buf[INET_ADDRSTRLEN] = {};
+  ::inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(res->ai_addr)->sin_addr, buf, sizeof buf);
+  ::freeaddrinfo(res);
+  return buf;
 }
 
 RobotiqDriver::RobotiqDriver(HandModelPtr model_ptr, const RobotiqDriverOptions& options)
@@ -101,8 +130,9 @@ std::string RobotiqDriver::name() const {
 namespace {
 
 // Opens a context and connects; returns null and the reason on failure.
-modbus_t* open_link(const RobotiqDriverOptions& o, std::string& error) {
-  modbus_t* ctx = o.transport == RobotiqDriverOptions::Transport::kTcp ? modbus_new_tcp(o.host.c_str(), o.port)
+// address: TCP, the host's resolved IPv4 address.
+modbus_t* open_link(const RobotiqDriverOptions& o, const std::string& address, std::string& error) {
+  modbus_t* ctx = o.transport == RobotiqDriverOptions::Transport::kTcp ? modbus_new_tcp(address.c_str(), o.port)
                                                                        : modbus_new_rtu(o.device.c_str(), o.baud, 'N', 8, 1);
   if (!ctx) {
     error = std::string("cannot create the Modbus context: ") + modbus_strerror(errno);
@@ -135,7 +165,8 @@ bool RobotiqDriver::exchange(const Registers& cmd, Registers& st) {
 void RobotiqDriver::start() {
   if (running_) return;
   std::string error;
-  link_->ctx = open_link(options_, error);
+  if (options_.transport == RobotiqDriverOptions::Transport::kTcp) link_->address = resolve_robotiq_host(options_.host);
+  link_->ctx = open_link(options_, link_->address, error);
   if (!link_->ctx) throw DriverError(name() + ": cannot connect: " + error);
   Registers st{};
   const int n = options_.transport == RobotiqDriverOptions::Transport::kTcp
@@ -233,7 +264,7 @@ void RobotiqDriver::run() {
     if (!link_->ctx) {
       // Reconnect with exponential backoff; nothing is commanded meanwhile.
       std::string error;
-      link_->ctx = open_link(options_, error);
+      link_->ctx = open_link(options_, link_->address, error);
       if (!link_->ctx) {
         std::unique_lock<PiMutex> lock(mutex_);
         wake_.wait_for(lock, std::chrono::duration<double>(backoff), [this] { return !running_.load(); });

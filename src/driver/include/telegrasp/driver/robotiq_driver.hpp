@@ -46,7 +46,7 @@ namespace telegrasp {
 struct RobotiqDriverOptions {
   enum class Transport { kTcp, kRtu };
   Transport transport = Transport::kTcp;
-  std::string host = "192.168.1.11";  ///< TCP: the gripper's factory address
+  std::string host = "192.168.1.11";  ///< TCP: the gripper's address or host name (the factory address by default)
   int port = robotiq::kTcpPort;
   int unit = robotiq::kTcpUnit;         ///< TCP unit id (the manual: 2)
   std::string device = "/dev/ttyUSB0";  ///< RTU serial device
@@ -60,8 +60,13 @@ struct RobotiqDriverOptions {
   double reconnect_initial_s = 0.05, reconnect_max_s = 2.0;
 };
 
-/// `robotiq_3f_tcp://HOST[:PORT]` or `robotiq_3f_rtu:///dev/…`; throws DriverError naming the URI.
+/// `robotiq_3f_tcp://HOST[:PORT]` (HOST a name or a dotted IPv4 address, PORT 1 … 65535) or
+/// `robotiq_3f_rtu:///dev/…`; throws DriverError naming the URI and the part that is wrong.
 RobotiqDriverOptions parse_robotiq_uri(const std::string& uri);
+/// The IPv4 address of a TCP host (a dotted address as it is; a name such as `localhost` resolved, its
+/// first IPv4 address): libmodbus's TCP context takes an address only. Throws DriverError naming the host.
+/// start() resolves the host once, before it connects.
+std::string resolve_robotiq_host(const std::string& host);
 
 class RobotiqDriver final : public HandDriver {
  public:
