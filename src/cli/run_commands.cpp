@@ -9,6 +9,7 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/driver/hand_driver.hpp"
+#include "telegrasp/operator/operator_csv.hpp"
 #include "telegrasp/operator/operator_device.hpp"
 #include "telegrasp/operator/udp_link.hpp"
 #include "telegrasp/runtime/service.hpp"
@@ -45,9 +46,9 @@ int cmd_run(const RunArgs& a, bool json_out) {
   try {
     ServiceConfig config;
     if (a.config) config = load_service_config(*a.config);
-    if (a.duration_s) config.duration_s = *a.duration_s;
-    if (a.gripper) config.gripper = *a.gripper;
-    if (a.hand) config.hand = *a.hand;
+    if (a.duration_s) config.duration_s = *a.duration_s, config.set_by_option("duration_s", "--duration");
+    if (a.gripper) config.gripper = *a.gripper, config.set_by_option("gripper", "--gripper");
+    if (a.hand) config.hand = *a.hand, config.set_by_option("hand", "--robot");
     config.validate();
     const std::string session = a.session.value_or(default_session_name());
     g_control.stop = false;
@@ -98,6 +99,9 @@ int cmd_run(const RunArgs& a, bool json_out) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const ModelError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const CsvError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const OperatorDeviceError& e) {

@@ -2,6 +2,7 @@
 
 #include "telegrasp/driver/svh_driver.hpp"
 #include "telegrasp/sim/sim_driver.hpp"
+#include "telegrasp/util/excerpt.hpp"
 
 namespace telegrasp {
 
@@ -17,7 +18,8 @@ GripperUri parse_gripper_uri(const std::string& uri) {
     g.kind = GripperUri::Kind::kSim;
     g.hand = uri == "sim" ? "robotiq_3f" : uri.substr(6);
     if (g.hand != "robotiq_3f" && g.hand != "schunk_svh")
-      throw GripperUriError("'" + uri + "': expected sim, sim://robotiq_3f or sim://schunk_svh");
+      throw GripperUriError(telegrasp::quoted(uri) + ": unknown simulated hand " + telegrasp::quoted(g.hand) +
+                            " (expected sim, sim://robotiq_3f or sim://schunk_svh)");
     return g;
   }
   if (starts("robotiq_3f_tcp://") || starts("robotiq_3f_rtu://")) {
@@ -34,10 +36,10 @@ GripperUri parse_gripper_uri(const std::string& uri) {
     g.kind = GripperUri::Kind::kSvh;
     g.hand = "schunk_svh";
     g.device = uri.substr(std::string("schunk_svh://").size());
-    if (g.device.empty() || g.device[0] != '/') throw GripperUriError(uri + ": expected schunk_svh:///dev/DEVICE");
+    if (g.device.empty() || g.device[0] != '/') throw GripperUriError(telegrasp::quoted(uri) + ": expected schunk_svh:///dev/DEVICE");
     return g;
   }
-  throw GripperUriError("'" + uri + "': expected " + gripper_uri_forms());
+  throw GripperUriError(telegrasp::quoted(uri) + ": expected " + gripper_uri_forms());
 }
 
 std::unique_ptr<HandDriver> make_hand_driver(const GripperUri& g, HandModelPtr model, const DriverFactoryOptions& options) {
@@ -50,16 +52,20 @@ std::unique_ptr<HandDriver> make_hand_driver(const GripperUri& g, HandModelPtr m
     }
     case GripperUri::Kind::kRobotiqTcp:
     case GripperUri::Kind::kRobotiqRtu:
-      if (m.num_actuators() != 4) throw GripperUriError("gripper '" + g.uri + "' is a Robotiq 3F: set hand: robotiq_3f");
+      if (m.num_actuators() != 4)
+        throw GripperUriError(telegrasp::quoted(g.uri) + " is a Robotiq 3F, but the hand '" + m.name + "' has " +
+                              std::to_string(m.num_actuators()) + " actuators (expected hand: robotiq_3f)");
       return std::make_unique<RobotiqDriver>(model, g.robotiq);
     case GripperUri::Kind::kSvh: {
-      if (m.num_actuators() != 9) throw GripperUriError("gripper '" + g.uri + "' is a Schunk SVH: set hand: schunk_svh");
+      if (m.num_actuators() != 9)
+        throw GripperUriError(telegrasp::quoted(g.uri) + " is a Schunk SVH, but the hand '" + m.name + "' has " +
+                              std::to_string(m.num_actuators()) + " actuators (expected hand: schunk_svh)");
       SvhDriverOptions o;
       o.device = g.device;
       return std::make_unique<SvhDriver>(model, o);
     }
   }
-  throw GripperUriError("'" + g.uri + "': expected " + gripper_uri_forms());
+  throw GripperUriError(telegrasp::quoted(g.uri) + ": expected " + gripper_uri_forms());
 }
 
 }  // namespace telegrasp

@@ -145,14 +145,16 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   try {
     uri = parse_gripper_uri(config.gripper);
   } catch (const GripperUriError& e) {
-    throw ConfigError(config.where + ": gripper: " + e.what());
+    throw ConfigError(config.place("gripper") + ": " + e.what());
   }
   Impl& I = *impl_;
   I.config = config;
   I.robot = std::make_shared<const HandModel>(load_robot(config.hand, std::nullopt));
   const HandModel human = load_hand(bundled_robots_dir() / "human_hand" / "actuation.yaml");
   const HandModel& m = *I.robot;
-  if (m.num_actuators() > kMaxActuators) throw ConfigError(config.where + ": hand: at most 16 actuators are supported");
+  if (m.num_actuators() > kMaxActuators)
+    throw ConfigError(config.place("hand") + ": '" + m.name + "' has " + std::to_string(m.num_actuators()) +
+                      " actuators (expected at most 16)");
 
   // The gripper's driver.
   DriverFactoryOptions dfo;
@@ -160,7 +162,7 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   try {
     I.driver = make_hand_driver(uri, I.robot, dfo);
   } catch (const GripperUriError& e) {
-    throw ConfigError(config.where + ": " + e.what());
+    throw ConfigError(config.place("gripper") + ": " + e.what());
   }
   // The pipeline (the tick's checker, planner and roadmap) and the planning thread's own.
   I.acm = compute_allowed_collisions(m);
@@ -203,8 +205,13 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
       });
   I.pipeline->use_async_planner(I.async.get());
 
-  // The operator's device.
-  I.device = make_operator_device(config, human, I.labels, I.timeline);
+  // The operator's device (a recording's or a key file's errors name their file, line and field).
+  try {
+    I.device = make_operator_device(config, human, I.labels, I.timeline);
+  } catch (const LinkError& e) {
+    // The link's options were validated with the configuration: what is left is the key file.
+    throw ConfigError(config.place("operator.udp.key_file") + ": " + e.what());
+  }
 
   // The simulated task: the simulated operator's scripted objects in the simulated gripper.
   I.task_hand = dynamic_cast<SimHandDriver*>(I.driver.get());

@@ -175,7 +175,7 @@ TEST(RunCli, BadConfigurationsNameTheFileLineAndField) {
       {"operator:\n  device: telepathy\n", "operator.device"},
       {"operator:\n  device: csv\n", "operator.csv"},
       {"operator:\n  bogus: 1\n", ":2: unknown field 'operator.bogus'"},
-      {"margin_m: [1, 2]\n", "margin_m: wrong type"},
+      {"margin_m: [1, 2]\n", "margin_m: expected a finite number, got a sequence"},
       {"gripper: ftp://x\n", "gripper"},
       {"hand: no_such_hand\n", "no_such_hand"},
       {"rate_hz: [\n", "cfg.yaml:"},

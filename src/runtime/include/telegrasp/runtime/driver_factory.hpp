@@ -1,5 +1,7 @@
 // Hand drivers from a gripper URI — the one place a URI is parsed:
-//   sim | sim://robotiq_3f | sim://schunk_svh   the Bullet-simulated hand (telegrasp/sim/sim_driver.hpp)
+//   sim | sim://robotiq_3f | sim://schunk_svh   the Bullet-simulated hand (telegrasp/sim/sim_driver.hpp): `sim`
+//                                                simulates the hand it is given; `sim://<hand>` names that hand
+//                                                (`telegrasp run` refuses one that is not its configured hand)
 //   robotiq_3f_tcp://HOST[:PORT]                 Robotiq 3F over Modbus TCP (port 502 by default)
 //   robotiq_3f_rtu:///dev/DEVICE                 Robotiq 3F over Modbus RTU (115200 8N1, slave 9)
 //   schunk_svh:///dev/DEVICE                     Schunk SVH over its serial protocol (921600 8N1)

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -18,7 +19,9 @@ struct ConfigError : std::runtime_error {
 
 struct ServiceConfig {
   std::string hand = "robotiq_3f";  ///< bundled hand name, or an actuation .yaml path
-  std::string gripper = "sim";      ///< driver URI: sim | robotiq_3f_tcp://HOST[:PORT] | robotiq_3f_rtu:///dev/X | schunk_svh:///dev/X
+  /// driver URI: sim | sim://<hand> | robotiq_3f_tcp://HOST[:PORT] | robotiq_3f_rtu:///dev/X | schunk_svh:///dev/X;
+  /// `sim` simulates the configured hand, `sim://<hand>` too and must name it (robotiq_3f or schunk_svh).
+  std::string gripper = "sim";
   // Operator device.
   std::string operator_device = "simulated";  ///< simulated | csv | udp
   std::string operator_csv;                   ///< csv: the recording (intent CSV format)
@@ -44,8 +47,19 @@ struct ServiceConfig {
   double sim_real_time_factor = 1.0;         ///< sim gripper pacing (1 = real time)
   bool realtime_priority = true;             ///< try SCHED_FIFO for the tick thread (needs the capability)
   std::string where = "(embedded default)";  ///< where the configuration came from, for messages
+  /// Where a field was set: "FILE:LINE" for a field of the configuration file, or the command-line
+  /// option that overrode it ("--gripper"). Fields not listed have their default (from `where`).
+  std::map<std::string, std::string> origin;
 
-  /// Throws ConfigError naming the field when a value is out of range.
+  /// Marks `field` as set by the command-line option `option` (its errors then name the option).
+  void set_by_option(const std::string& field, const std::string& option) { origin[field] = option; }
+  /// The place an error about `field` names: "FILE:LINE: field", "--option" or "<where>: field".
+  std::string place(const std::string& field) const;
+
+  /// Throws ConfigError naming the place (file:line: field, or the option) when a value has the wrong
+  /// range, is not finite, or names something that does not exist or does not fit: an unknown hand, a
+  /// malformed gripper URI (parsed by the driver factory's parser, as `telegrasp driver` does), a
+  /// simulated gripper for another hand than the configured one, a bad UDP address, a missing recording.
   void validate() const;
 };
 
