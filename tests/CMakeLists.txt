@@ -155,3 +155,6 @@ target_link_libraries(robotiq_host_test PRIVATE telegrasp::driver PkgConfig::MOD
 telegrasp_test(run_bad_input_test service/run_bad_input_test.cpp)
 add_dependencies(run_bad_input_test telegrasp)
 target_link_libraries(run_bad_input_test PRIVATE telegrasp::runtime)
+telegrasp_test(run_signals_test service/run_signals_test.cpp)
+add_dependencies(run_signals_test telegrasp)
+target_link_libraries(run_signals_test PRIVATE telegrasp::session nlohmann_json::nlohmann_json)

@@ -1,5 +1,7 @@
 // `telegrasp run`: the teleoperation service. With no arguments, the embedded default: the simulated
 // operator performs a scripted task with the Bullet-simulated Robotiq 3F for about a minute.
+#include <signal.h>
+
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -23,6 +25,43 @@ RunControl g_control;
 extern "C" void on_stop_signal(int) { g_control.stop.store(true); }
 extern "C" void on_estop_signal(int) { g_control.estop.store(true); }
 
+// The run's signal handlers, installed for its whole length (start-up included) and the caller's
+// restored when it ends, however it ends. The signals are unblocked too: one that arrived while they were
+// blocked (before the handlers existed) is delivered, as a stop or an e-stop, the moment they are installed.
+class RunSignals {
+ public:
+  RunSignals() {
+    struct sigaction stop {
+    }, estop{};
+    stop.sa_handler = on_stop_signal;
+    estop.sa_handler = on_estop_signal;
+    sigemptyset(&stop.sa_mask);
+    sigemptyset(&estop.sa_mask);
+    sigaction(SIGINT, &stop, &old_int_);
+    sigaction(SIGTERM, &stop, &old_term_);
+    sigaction(SIGUSR1, &estop, &old_usr1_);
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGUSR1);
+    pthread_sigmask(SIG_UNBLOCK, &set, &old_mask_);
+  }
+  ~RunSignals() {
+    pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+    sigaction(SIGUSR1, &old_usr1_, nullptr);
+  }
+  RunSignals(const RunSignals&) = delete;
+  RunSignals& operator=(const RunSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {
+  }, old_term_{}, old_usr1_{};
+  sigset_t old_mask_{};
+};
+
 // A figure for people: at most one decimal.
 std::string fmt(double v) {
   char buf[32];
@@ -43,6 +82,10 @@ std::string default_session_name() {
 }  // namespace
 
 int cmd_run(const RunArgs& a, bool json_out) {
+  // First thing: a stop or an e-stop from here on, start-up included, is the run's (a clean stop; the e-stop).
+  g_control.stop = false;
+  g_control.estop = false;
+  const RunSignals signals;
   try {
     ServiceConfig config;
     if (a.config) config = load_service_config(*a.config);
@@ -51,12 +94,7 @@ int cmd_run(const RunArgs& a, bool json_out) {
     if (a.hand) config.hand = *a.hand, config.set_by_option("hand", "--robot");
     config.validate();
     const std::string session = a.session.value_or(default_session_name());
-    g_control.stop = false;
-    g_control.estop = false;
     TeleopService service(config, session, &g_control);
-    std::signal(SIGINT, on_stop_signal);
-    std::signal(SIGTERM, on_stop_signal);
-    std::signal(SIGUSR1, on_estop_signal);
     if (!json_out && !a.quiet)
       std::cerr << "telegrasp run: " << config.hand << " on " << config.gripper << ", operator " << config.operator_device << ", "
                 << config.rate_hz << " Hz, "
@@ -70,9 +108,6 @@ int cmd_run(const RunArgs& a, bool json_out) {
                     << "\n";
         },
         5.0);
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    std::signal(SIGUSR1, SIG_DFL);
     if (json_out) {
       std::cout << s.dump() << "\n";
     } else {

@@ -147,10 +147,13 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   } catch (const GripperUriError& e) {
     throw ConfigError(config.place("gripper") + ": " + e.what());
   }
+  // A stop requested during start-up (a signal) skips the set-up steps still to come that a stopped run
+  // does not need (planners, the operator's device, the task); the hand, its driver and the session log
+  // are always made, so that the log exists and run() closes it with the summary.
+  const auto stopping = [this] { return control_->stop.load(); };
   Impl& I = *impl_;
   I.config = config;
   I.robot = std::make_shared<const HandModel>(load_robot(config.hand, std::nullopt));
-  const HandModel human = load_hand(bundled_robots_dir() / "human_hand" / "actuation.yaml");
   const HandModel& m = *I.robot;
   if (m.num_actuators() > kMaxActuators)
     throw ConfigError(config.place("hand") + ": '" + m.name + "' has " + std::to_string(m.num_actuators()) +
@@ -164,62 +167,67 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   } catch (const GripperUriError& e) {
     throw ConfigError(config.place("gripper") + ": " + e.what());
   }
-  // The pipeline (the tick's checker, planner and roadmap) and the planning thread's own.
   I.acm = compute_allowed_collisions(m);
-  PipelineOptions po;
-  po.mapper = config.mapper;
-  po.mapping.ik.max_iterations = config.ik_iterations;
-  po.supervisor.margin_m = config.margin_m;
-  po.supervisor.slide_bisections = 2;  // at 1 kHz a step is a fraction of a count: a coarse slide costs little motion and bounds the tick
-  if (config.feedback) po.master = std::make_shared<const HandModel>(load_hand(bundled_robots_dir() / "haptic_3f" / "actuation.yaml"));
-  po.stale_input_s = config.stale_input_s;
-  po.halt_after_s = config.halt_after_s;
-  po.tick_period_s = 1.0 / config.rate_hz;
-  po.feedback_period_s = 10.0 / config.rate_hz;                // every tenth tick (100 Hz at the default 1 kHz)
-  po.hand_stale_s = std::max(0.1, 5.0 / I.driver->rate_hz());  // five of the device's periods, at least 100 ms
-  I.pipeline = std::make_unique<TeleopPipeline>(I.robot, I.acm, po);
-  PlanOptions plan;
-  plan.margin_m = config.margin_m;
-  I.async = std::make_unique<AsyncTransitionPlanner>(
-      I.robot, I.acm, plan, RoadmapOptions{},
-      [this](std::uint64_t, int to, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, const PlanResult& r) {
-        Impl& J = *impl_;
-        const int from_mode = J.stats.hand_mode_now.load();
-        auto name = [&](int k) {
-          return k >= 0 && k < static_cast<int>(J.robot->modes.size()) ? J.robot->modes[static_cast<size_t>(k)].name
-                                                                       : std::string(record_value::kNoMode);
-        };
-        PlanRecord p;
-        p.t = J.stats.t_now.load();
-        p.from_mode = name(from_mode);
-        p.to_mode = name(to);
-        p.from.assign(from.data(), from.data() + from.size());
-        p.goal.assign(goal.data(), goal.data() + goal.size());
-        p.status = r.status == PlanResult::Status::kSolved ? record_value::kPlanSolved : record_value::kPlanRefused;
-        p.reason = r.reason;
-        for (const auto& w : r.trajectory.waypoints) p.waypoints.emplace_back(w.data(), w.data() + w.size());
-        p.times_s = r.trajectory.times_s;
-        p.min_clearance_m = r.trajectory.min_clearance_m;
-        p.planning_s = r.planning_time_s;
-        J.recorder->push_side(std::move(p));
-      });
-  I.pipeline->use_async_planner(I.async.get());
-
-  // The operator's device (a recording's or a key file's errors name their file, line and field).
-  try {
-    I.device = make_operator_device(config, human, I.labels, I.timeline);
-  } catch (const LinkError& e) {
-    // The link's options were validated with the configuration: what is left is the key file.
-    throw ConfigError(config.place("operator.udp.key_file") + ": " + e.what());
-  }
-
-  // The simulated task: the simulated operator's scripted objects in the simulated gripper.
-  I.task_hand = dynamic_cast<SimHandDriver*>(I.driver.get());
-  if (I.task_hand && config.task_objects && !I.labels.empty()) {
-    SimulatedTaskOptions to;
-    to.hold_validation = config.hold_validation;
-    I.task = std::make_unique<SimulatedTask>(I.robot, I.labels, to);
-    I.pipeline->set_scenario(I.task.get());
+  if (!stopping()) {
+    const HandModel human = load_hand(bundled_robots_dir() / "human_hand" / "actuation.yaml");
+    // The pipeline (the tick's checker, planner and roadmap) and the planning thread's own.
+    PipelineOptions po;
+    po.mapper = config.mapper;
+    po.mapping.ik.max_iterations = config.ik_iterations;
+    po.supervisor.margin_m = config.margin_m;
+    po.supervisor.slide_bisections = 2;  // at 1 kHz a step is a fraction of a count: a coarse slide costs little motion and bounds the tick
+    if (config.feedback) po.master = std::make_shared<const HandModel>(load_hand(bundled_robots_dir() / "haptic_3f" / "actuation.yaml"));
+    po.stale_input_s = config.stale_input_s;
+    po.halt_after_s = config.halt_after_s;
+    po.tick_period_s = 1.0 / config.rate_hz;
+    po.feedback_period_s = 10.0 / config.rate_hz;                // every tenth tick (100 Hz at the default 1 kHz)
+    po.hand_stale_s = std::max(0.1, 5.0 / I.driver->rate_hz());  // five of the device's periods, at least 100 ms
+    I.pipeline = std::make_unique<TeleopPipeline>(I.robot, I.acm, po);
+    if (!stopping()) {
+      PlanOptions plan;
+      plan.margin_m = config.margin_m;
+      I.async = std::make_unique<AsyncTransitionPlanner>(
+          I.robot, I.acm, plan, RoadmapOptions{},
+          [this](std::uint64_t, int to, const Eigen::VectorXd& from, const Eigen::VectorXd& goal, const PlanResult& r) {
+            Impl& J = *impl_;
+            const int from_mode = J.stats.hand_mode_now.load();
+            auto name = [&](int k) {
+              return k >= 0 && k < static_cast<int>(J.robot->modes.size()) ? J.robot->modes[static_cast<size_t>(k)].name
+                                                                           : std::string(record_value::kNoMode);
+            };
+            PlanRecord p;
+            p.t = J.stats.t_now.load();
+            p.from_mode = name(from_mode);
+            p.to_mode = name(to);
+            p.from.assign(from.data(), from.data() + from.size());
+            p.goal.assign(goal.data(), goal.data() + goal.size());
+            p.status = r.status == PlanResult::Status::kSolved ? record_value::kPlanSolved : record_value::kPlanRefused;
+            p.reason = r.reason;
+            for (const auto& w : r.trajectory.waypoints) p.waypoints.emplace_back(w.data(), w.data() + w.size());
+            p.times_s = r.trajectory.times_s;
+            p.min_clearance_m = r.trajectory.min_clearance_m;
+            p.planning_s = r.planning_time_s;
+            J.recorder->push_side(std::move(p));
+          });
+      I.pipeline->use_async_planner(I.async.get());
+    }
+    // The operator's device (a recording's or a key file's errors name their file, line and field).
+    if (!stopping()) {
+      try {
+        I.device = make_operator_device(config, human, I.labels, I.timeline);
+      } catch (const LinkError& e) {
+        // The link's options were validated with the configuration: what is left is the key file.
+        throw ConfigError(config.place("operator.udp.key_file") + ": " + e.what());
+      }
+    }
+    // The simulated task: the simulated operator's scripted objects in the simulated gripper.
+    I.task_hand = dynamic_cast<SimHandDriver*>(I.driver.get());
+    if (!stopping() && I.task_hand && config.task_objects && !I.labels.empty()) {
+      SimulatedTaskOptions to;
+      to.hold_validation = config.hold_validation;
+      I.task = std::make_unique<SimulatedTask>(I.robot, I.labels, to);
+      I.pipeline->set_scenario(I.task.get());
+    }
   }
   I.stats.detected.reserve(4096);
 
@@ -403,81 +411,115 @@ void TeleopService::Impl::tick_loop(RunControl& control, Clock::time_point) {
 
 json TeleopService::run(const std::function<void(const ServiceProgress&)>& progress, double progress_period_s) {
   Impl& I = *impl_;
+  const HandModel& m = *I.robot;
+  RunControl& control = *control_;
+  const auto stopping = [&] { return control.stop.load(); };
+  // The log exists (the constructor wrote its header): from here every way out closes it with the
+  // summary — the run's end, a stop or an e-stop at any moment of start-up, or a fault bringing it up.
+  I.recorder->start();
+  bool ran = false;
+  try {
+    // Bring the hand up and start the pipeline where the hand is; a stop skips what is left of this.
+    // After an e-stop the hand is not brought up (activation and homing move it) and never commanded.
+    const bool built = I.pipeline && I.async && I.device;
+    if (built && !stopping()) I.driver->start();
+    if (built && !stopping() && !control.estop.load()) I.driver->bring_up();
+    HandDriverState& ds = I.hand_state;
+    if (built && !stopping()) {
+      const auto deadline = Clock::now() + std::chrono::seconds(5);
+      while (!I.driver->read_state(ds) && Clock::now() < deadline && !stopping()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      if (ds.seq == 0 && !stopping()) throw DriverError(I.driver->name() + ": no state from the gripper within 5 s");
+    }
+    if (built && !stopping()) {
+      const Eigen::VectorXd start = ds.actuators.size() == m.num_actuators() ? ds.actuators : m.home_actuators();
+      if (!I.pipeline->reset(start, 0.0))
+        throw DriverError(I.driver->name() +
+                          ": the hand's measured configuration is not collision-free with the margin; move it clear first");
+    }
+    if (built && !stopping()) {
+      ran = true;
+      const auto t0 = Clock::now();
+      I.device->start();
+      if (I.task)
+        I.task->start(
+            *I.task_hand, t0,
+            [&I](const HoldCheck& r) {
+              const TaskObject& o = I.task->objects()[static_cast<size_t>(r.object)];
+              if (!r.error.empty()) I.recorder->push_side(EventRecord{I.stats.t_now.load(), "hold_check_error", r.error});
+              else
+                I.recorder->push_side(HoldCheckRecord{I.stats.t_now.load(), o.name, o.grasp, r.held, r.slip_m, r.rotation_rad, r.reason});
+            },
+            [&I] { return I.stats.t_now.load(); });
+
+      // The tick thread.
+      std::atomic<bool> tick_done{false};
+      std::thread tick([&] {
+        try {
+          I.tick_loop(control, t0);
+        } catch (...) {
+          // Nothing on the tick throws by contract; should something, stop commanding and end the run.
+          I.stats.failed = true;
+        }
+        tick_done = true;
+      });
+
+      // Progress from this thread.
+      auto last_progress = Clock::now();
+      while (!tick_done.load()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        if (progress && Clock::now() - last_progress >= std::chrono::duration<double>(progress_period_s)) {
+          last_progress = Clock::now();
+          ServiceProgress p;
+          p.t_s = I.stats.t_now.load();
+          p.grasps = I.stats.grasps.load();
+          int scripted = 0;
+          for (const auto& l : I.labels) scripted += l.t_close <= p.t_s;
+          p.scripted_grasps = scripted;
+          const int hm = I.stats.hand_mode_now.load();
+          p.mode = hm >= 0 ? m.modes[static_cast<size_t>(hm)].name : "none";
+          p.transitions = I.stats.plan_requests.load();
+          p.tick_p99_us = I.stats.tick_p99.load();
+          p.overruns = I.stats.overruns.load();
+          p.state = to_string(static_cast<PipelineState>(I.stats.state_now.load()));
+          try {
+            progress(p);
+          } catch (...) {}
+        }
+      }
+      tick.join();
+    }
+  } catch (const std::exception& e) {
+    // A fault bringing the hand up: the log still ends with the summary saying so, then the fault goes on.
+    I.end_reason = std::string("start-up fault: ") + e.what();
+    try {
+      (void)finish();
+    } catch (...) {}
+    throw;
+  }
+  if (stopping()) I.end_reason = ran ? "stop requested (signal)" : "stop requested (signal) during start-up: the hand was not commanded";
+  if (I.stats.failed) I.end_reason = "internal error on the control tick (commanding stopped)";
+  return finish();
+}
+
+json TeleopService::finish() {
+  Impl& I = *impl_;
   const ServiceConfig& c = I.config;
   const HandModel& m = *I.robot;
   RunControl& control = *control_;
-
-  // Bring the hand up and start the pipeline where the hand is.
-  I.driver->start();
-  I.driver->bring_up();
-  HandDriverState& ds = I.hand_state;
-  const auto deadline = Clock::now() + std::chrono::seconds(5);
-  while (!I.driver->read_state(ds) && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  if (ds.seq == 0) throw DriverError(I.driver->name() + ": no state from the gripper within 5 s");
-  const Eigen::VectorXd start = ds.actuators.size() == m.num_actuators() ? ds.actuators : m.home_actuators();
-  if (!I.pipeline->reset(start, 0.0))
-    throw DriverError(I.driver->name() + ": the hand's measured configuration is not collision-free with the margin; move it clear first");
-
-  I.recorder->start();
-  const auto t0 = Clock::now();
-  I.device->start();
-  if (I.task)
-    I.task->start(
-        *I.task_hand, t0,
-        [&I](const HoldCheck& r) {
-          const TaskObject& o = I.task->objects()[static_cast<size_t>(r.object)];
-          if (!r.error.empty()) I.recorder->push_side(EventRecord{I.stats.t_now.load(), "hold_check_error", r.error});
-          else I.recorder->push_side(HoldCheckRecord{I.stats.t_now.load(), o.name, o.grasp, r.held, r.slip_m, r.rotation_rad, r.reason});
-        },
-        [&I] { return I.stats.t_now.load(); });
-
-  // The tick thread.
-  std::atomic<bool> tick_done{false};
-  std::thread tick([&] {
-    try {
-      I.tick_loop(control, t0);
-    } catch (...) {
-      // Nothing on the tick throws by contract; should something, stop commanding and end the run.
-      I.stats.failed = true;
-    }
-    tick_done = true;
-  });
-
-  // Progress from this thread.
-  auto last_progress = Clock::now();
-  while (!tick_done.load()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    if (progress && Clock::now() - last_progress >= std::chrono::duration<double>(progress_period_s)) {
-      last_progress = Clock::now();
-      ServiceProgress p;
-      p.t_s = I.stats.t_now.load();
-      p.grasps = I.stats.grasps.load();
-      int scripted = 0;
-      for (const auto& l : I.labels) scripted += l.t_close <= p.t_s;
-      p.scripted_grasps = scripted;
-      const int hm = I.stats.hand_mode_now.load();
-      p.mode = hm >= 0 ? m.modes[static_cast<size_t>(hm)].name : "none";
-      p.transitions = I.stats.plan_requests.load();
-      p.tick_p99_us = I.stats.tick_p99.load();
-      p.overruns = I.stats.overruns.load();
-      p.state = to_string(static_cast<PipelineState>(I.stats.state_now.load()));
-      try {
-        progress(p);
-      } catch (...) {}
-    }
-  }
-  tick.join();
-  if (control.stop.load()) I.end_reason = "stop requested (signal)";
-  if (I.stats.failed) I.end_reason = "internal error on the control tick (commanding stopped)";
   // The planning thread goes first: its hook writes into the log's side queue.
-  const std::uint64_t plans = I.async->plans();
-  I.pipeline->use_async_planner(nullptr);
+  const std::uint64_t plans = I.async ? I.async->plans() : 0;
+  if (I.pipeline) I.pipeline->use_async_planner(nullptr);
   I.async.reset();
-  I.device->stop();
+  if (I.device) I.device->stop();
   // Let a pending hold check finish, then stop the task and the driver (the hand keeps its command).
   if (I.task) I.task->stop();
   const std::vector<std::string> driver_faults = I.driver->faults();
   I.driver->stop();
+  // An e-stop before the first tick: latched all the same, and in the log.
+  if (control.estop.load() && !I.stats.estopped.load()) {
+    I.stats.estopped = true;
+    I.recorder->push_side(EventRecord{I.stats.t_now.load(), "estop", "e-stop during start-up: the hand was never commanded"});
+  }
 
   // The summary: detections against the script (score_grasps), transitions, holds, clearance, timing.
   TickStats& S = I.stats;
@@ -515,7 +557,7 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
       {"safety", {{"stale_input_events", S.stale_events.load()}, {"halts", S.halts.load()}, {"estop", S.estopped.load()}}},
       {"driver_faults", driver_faults},
       {"driver_fault_events", S.driver_faults_seen.load()},
-      {"operator_faults", I.device->faults()},
+      {"operator_faults", I.device ? I.device->faults() : std::vector<std::string>{}},
       {"log_records_dropped", I.recorder->dropped()},
       {"session", session_path_.string()}};
   I.recorder->stop();

@@ -70,6 +70,8 @@ class TeleopService {
   const std::filesystem::path& session_path() const { return session_path_; }
 
  private:
+  /// Stops what runs, appends the summary to the log and closes it, writes <session>.summary.json.
+  nlohmann::json finish();
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::filesystem::path session_path_;
