@@ -515,10 +515,11 @@ json TeleopService::finish() {
   if (I.task) I.task->stop();
   const std::vector<std::string> driver_faults = I.driver->faults();
   I.driver->stop();
-  // An e-stop before the first tick: latched all the same, and in the log.
+  // An e-stop no tick took (during start-up, or after the last tick): latched all the same, and in the log.
   if (control.estop.load() && !I.stats.estopped.load()) {
     I.stats.estopped = true;
-    I.recorder->push_side(EventRecord{I.stats.t_now.load(), "estop", "e-stop during start-up: the hand was never commanded"});
+    I.recorder->push_side(
+        EventRecord{I.stats.t_now.load(), "estop", "e-stop outside the control loop: the hand was not commanded after it"});
   }
 
   // The summary: detections against the script (score_grasps), transitions, holds, clearance, timing.
