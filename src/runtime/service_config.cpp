@@ -226,7 +226,8 @@ ServiceConfig load_service_config(const std::filesystem::path& path) {
   } catch (const YAML::BadFile&) {
     throw ConfigError(file + ": cannot read the file");
   } catch (const YAML::Exception& e) {
-    throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    // yaml-cpp's message may carry the offending byte itself: printable, as every quoted value.
+    throw ConfigError(file + ":" + std::to_string(e.mark.line + 1) + ": " + excerpt(e.msg) + " (expected a YAML mapping of fields)");
   }
   if (docs.size() > 1)
     throw ConfigError(file + ":" + std::to_string(docs[1].Mark().line + 1) + ": a second YAML document (expected one mapping of fields)");

@@ -89,6 +89,11 @@ TEST(RunBadInput, ConfigFieldsOfTheWrongTypeOrNotFiniteAreRefusedNamingTheField)
   const std::string e = config_error("mapper: \"" + std::string(5000, 'x') + "\\x01\"\n");
   EXPECT_NE(e.find("cfg.yaml:1: mapper:"), std::string::npos) << e;
   EXPECT_LT(e.size(), 300u) << e;
+  // A YAML syntax error naming a binary byte prints it escaped.
+  const std::string b = config_error("rate_hz: \"\\\xff\"\n");
+  EXPECT_NE(b.find("cfg.yaml:1: "), std::string::npos) << b;
+  EXPECT_NE(b.find("\\xff"), std::string::npos) << b;
+  EXPECT_EQ(b.find('\xff'), std::string::npos) << b;
   // Subnormal numbers are numbers.
   EXPECT_EQ(config_error("margin_m: 1e-310\n"), "");
 }
