@@ -180,9 +180,9 @@ LinkKey LinkKey::from_hex(std::string_view hex, const std::string& what) {
 }
 
 LinkKey LinkKey::from_file(const std::filesystem::path& path) {
-  const std::string file = path.string();
+  const std::string file = telegrasp::quoted(path.string());  // for messages
   struct stat st {};
-  if (::stat(file.c_str(), &st) != 0) throw LinkError(file + ": cannot read key file: " + os_error(errno));
+  if (::stat(path.c_str(), &st) != 0) throw LinkError(file + ": cannot read key file: " + os_error(errno));
   if (!S_ISREG(st.st_mode)) throw LinkError(file + ": key file is not a regular file");
   if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0)
     throw LinkError(file + ": key file is accessible by group or others (mode " + [&] {

@@ -114,6 +114,16 @@ TEST(RunBadInput, ConfigWithABadUdpAddressNamesTheFileLineAndField) {
   expect_refused("operator:\n  device: udp\n", "operator.udp.key_file: expected the pre-shared key file");
 }
 
+TEST(RunBadInput, UdpKeyFileThatCannotBeUsedNamesTheField) {
+  const fs::path dir = test::temp_dir("run_bad_key");
+  const std::string head = "operator:\n  device: udp\n  udp:\n    key_file: " + (dir / "key").string() + "\n";
+  expect_refused(head, "cfg.yaml:4: operator.udp.key_file: '" + (dir / "key").string() + "': cannot read key file");
+  std::ofstream(dir / "key") << std::string(64, 'a');
+  fs::permissions(dir / "key", fs::perms::owner_read | fs::perms::owner_write | fs::perms::group_read);
+  expect_refused(head, "cfg.yaml:4: operator.udp.key_file: '" + (dir / "key").string() + "': key file is accessible by group or others");
+  fs::remove_all(dir);
+}
+
 TEST(RunBadInput, MalformedGripperUriIsBadInputNamingTheField) {
   for (const std::string uri : {"robotiq_3f_tcp://127.0.0.1:0", "robotiq_3f_tcp://127.0.0.1:99999", "robotiq_3f_tcp://127.0.0.1:x",
                                 "http://127.0.0.1", "robotiq_3f_tcp://", "robotiq_3f_tcp://:502", "robotiq_3f_tcp://a b:502",
