@@ -2,7 +2,7 @@
 // operator performs a scripted task with the Bullet-simulated Robotiq 3F for about a minute.
 #include <signal.h>
 
-#include <csignal>
+#include <array>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
@@ -31,34 +31,27 @@ extern "C" void on_estop_signal(int) { g_control.estop.store(true); }
 class RunSignals {
  public:
   RunSignals() {
-    struct sigaction stop {
-    }, estop{};
-    stop.sa_handler = on_stop_signal;
-    estop.sa_handler = on_estop_signal;
-    sigemptyset(&stop.sa_mask);
-    sigemptyset(&estop.sa_mask);
-    sigaction(SIGINT, &stop, &old_int_);
-    sigaction(SIGTERM, &stop, &old_term_);
-    sigaction(SIGUSR1, &estop, &old_usr1_);
+    for (size_t i = 0; i < kSignals.size(); ++i) {
+      struct sigaction sa = {};
+      sa.sa_handler = kSignals[i] == SIGUSR1 ? on_estop_signal : on_stop_signal;
+      sigemptyset(&sa.sa_mask);
+      sigaction(kSignals[i], &sa, &old_[i]);
+    }
     sigset_t set;
     sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    sigaddset(&set, SIGUSR1);
+    for (int sig : kSignals) sigaddset(&set, sig);
     pthread_sigmask(SIG_UNBLOCK, &set, &old_mask_);
   }
   ~RunSignals() {
     pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-    sigaction(SIGUSR1, &old_usr1_, nullptr);
+    for (size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &old_[i], nullptr);
   }
   RunSignals(const RunSignals&) = delete;
   RunSignals& operator=(const RunSignals&) = delete;
 
  private:
-  struct sigaction old_int_ {
-  }, old_term_{}, old_usr1_{};
+  static constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGUSR1};
+  std::array<struct sigaction, 3> old_{};
   sigset_t old_mask_{};
 };
 
@@ -82,7 +75,7 @@ std::string default_session_name() {
 }  // namespace
 
 int cmd_run(const RunArgs& a, bool json_out) {
-  // First thing: a stop or an e-stop from here on, start-up included, is the run's (a clean stop; the e-stop).
+  // First thing: from here on, start-up included, SIGINT/SIGTERM is a clean stop and SIGUSR1 the e-stop.
   g_control.stop = false;
   g_control.estop = false;
   const RunSignals signals;
