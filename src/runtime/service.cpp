@@ -131,6 +131,7 @@ struct TeleopService::Impl {
   HandDriverState hand_state;           // the tick's copy of the hand's state (sized at bring-up)
   TickStats stats;
   std::string end_reason = "duration reached";
+  bool finished = false;  // the summary is written (finish() ran)
 
   void tick_loop(RunControl& control, Clock::time_point t0);
 };
@@ -251,6 +252,13 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
 
 TeleopService::~TeleopService() {
   Impl& I = *impl_;
+  // A log that exists is closed with the summary, even when run() was never called.
+  if (I.recorder && !I.finished) {
+    I.end_reason = "not run (the service was destroyed before run())";
+    try {
+      (void)finish();
+    } catch (...) {}
+  }
   if (I.pipeline) I.pipeline->use_async_planner(nullptr);
   I.async.reset();  // first: the planning thread's hook writes into the recorder
   if (I.task) I.task->stop();
@@ -503,6 +511,7 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
 
 json TeleopService::finish() {
   Impl& I = *impl_;
+  I.finished = true;
   const ServiceConfig& c = I.config;
   const HandModel& m = *I.robot;
   RunControl& control = *control_;
