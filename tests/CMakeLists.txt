@@ -154,3 +154,18 @@ add_dependencies(mutation_test telegrasp)
 target_compile_options(mutation_test PRIVATE -Wno-restrict)
 add_test(NAME mutation_full COMMAND mutation_test)
 set_tests_properties(mutation_full PROPERTIES LABELS full ENVIRONMENT TELEGRASP_MUTATION_SCALE=10 TIMEOUT 3600)
+
+# Issue 22, `telegrasp run`: bad configuration, gripper URIs and recordings (exit 2 naming file:line:
+# field), signals at any moment of a run, the operator-side inputs run reads.
+telegrasp_test(operator_input_test operator/operator_input_test.cpp)
+target_link_libraries(operator_input_test PRIVATE telegrasp::operator)
+telegrasp_test(robotiq_host_test driver/robotiq_host_test.cpp support/robotiq_peer.cpp)
+target_link_libraries(robotiq_host_test PRIVATE telegrasp::driver PkgConfig::MODBUS)
+telegrasp_test(run_bad_input_test service/run_bad_input_test.cpp)
+add_dependencies(run_bad_input_test telegrasp)
+target_link_libraries(run_bad_input_test PRIVATE telegrasp::runtime)
+telegrasp_test(run_signals_test service/run_signals_test.cpp)
+add_dependencies(run_signals_test telegrasp)
+target_link_libraries(run_signals_test PRIVATE telegrasp::session nlohmann_json::nlohmann_json)
+telegrasp_test(service_log_closed_test service/service_log_closed_test.cpp)
+target_link_libraries(service_log_closed_test PRIVATE telegrasp::runtime telegrasp::session telegrasp::driver)

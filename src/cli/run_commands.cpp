@@ -1,6 +1,8 @@
 // `telegrasp run`: the teleoperation service. With no arguments, the embedded default: the simulated
 // operator performs a scripted task with the Bullet-simulated Robotiq 3F for about a minute.
-#include <csignal>
+#include <signal.h>
+
+#include <array>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
@@ -9,6 +11,7 @@
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/driver/hand_driver.hpp"
+#include "telegrasp/operator/operator_csv.hpp"
 #include "telegrasp/operator/operator_device.hpp"
 #include "telegrasp/operator/udp_link.hpp"
 #include "telegrasp/runtime/service.hpp"
@@ -21,6 +24,36 @@ namespace {
 RunControl g_control;
 extern "C" void on_stop_signal(int) { g_control.stop.store(true); }
 extern "C" void on_estop_signal(int) { g_control.estop.store(true); }
+
+// The run's signal handlers, installed for its whole length (start-up included) and the caller's
+// restored when it ends, however it ends. The signals are unblocked too: one that arrived while they were
+// blocked (before the handlers existed) is delivered, as a stop or an e-stop, the moment they are installed.
+class RunSignals {
+ public:
+  RunSignals() {
+    for (size_t i = 0; i < kSignals.size(); ++i) {
+      struct sigaction sa = {};
+      sa.sa_handler = kSignals[i] == SIGUSR1 ? on_estop_signal : on_stop_signal;
+      sigemptyset(&sa.sa_mask);
+      sigaction(kSignals[i], &sa, &old_[i]);
+    }
+    sigset_t set;
+    sigemptyset(&set);
+    for (int sig : kSignals) sigaddset(&set, sig);
+    pthread_sigmask(SIG_UNBLOCK, &set, &old_mask_);
+  }
+  ~RunSignals() {
+    pthread_sigmask(SIG_SETMASK, &old_mask_, nullptr);
+    for (size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &old_[i], nullptr);
+  }
+  RunSignals(const RunSignals&) = delete;
+  RunSignals& operator=(const RunSignals&) = delete;
+
+ private:
+  static constexpr std::array<int, 3> kSignals = {SIGINT, SIGTERM, SIGUSR1};
+  std::array<struct sigaction, 3> old_{};
+  sigset_t old_mask_{};
+};
 
 // A figure for people: at most one decimal.
 std::string fmt(double v) {
@@ -42,20 +75,19 @@ std::string default_session_name() {
 }  // namespace
 
 int cmd_run(const RunArgs& a, bool json_out) {
+  // First thing: from here on, start-up included, SIGINT/SIGTERM is a clean stop and SIGUSR1 the e-stop.
+  g_control.stop = false;
+  g_control.estop = false;
+  const RunSignals signals;
   try {
     ServiceConfig config;
     if (a.config) config = load_service_config(*a.config);
-    if (a.duration_s) config.duration_s = *a.duration_s;
-    if (a.gripper) config.gripper = *a.gripper;
-    if (a.hand) config.hand = *a.hand;
+    if (a.duration_s) config.duration_s = *a.duration_s, config.set_by_option("duration_s", "--duration");
+    if (a.gripper) config.gripper = *a.gripper, config.set_by_option("gripper", "--gripper");
+    if (a.hand) config.hand = *a.hand, config.set_by_option("hand", "--robot");
     config.validate();
     const std::string session = a.session.value_or(default_session_name());
-    g_control.stop = false;
-    g_control.estop = false;
     TeleopService service(config, session, &g_control);
-    std::signal(SIGINT, on_stop_signal);
-    std::signal(SIGTERM, on_stop_signal);
-    std::signal(SIGUSR1, on_estop_signal);
     if (!json_out && !a.quiet)
       std::cerr << "telegrasp run: " << config.hand << " on " << config.gripper << ", operator " << config.operator_device << ", "
                 << config.rate_hz << " Hz, "
@@ -69,9 +101,6 @@ int cmd_run(const RunArgs& a, bool json_out) {
                     << "\n";
         },
         5.0);
-    std::signal(SIGINT, SIG_DFL);
-    std::signal(SIGTERM, SIG_DFL);
-    std::signal(SIGUSR1, SIG_DFL);
     if (json_out) {
       std::cout << s.dump() << "\n";
     } else {
@@ -98,6 +127,9 @@ int cmd_run(const RunArgs& a, bool json_out) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const ModelError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const CsvError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const OperatorDeviceError& e) {
