@@ -3,13 +3,17 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <type_traits>
 
 #include "telegrasp/model/loader.hpp"
 #include "telegrasp/operator/calibration.hpp"
 #include "telegrasp/operator/operator_csv.hpp"
+#include "telegrasp/util/excerpt.hpp"
 
 namespace telegrasp::cli {
 
@@ -23,16 +27,102 @@ HandModel load_hand(const RobotArgs& r, bool load_meshes) {
   return load_robot(r.robot, act, opt);
 }
 
-double parse_number(const std::string& text, const std::string& what) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw InputError(what + ": '" + text + "' is not a number");
+namespace {
+
+std::string_view trimmed(std::string_view t) {
+  while (!t.empty() && (t.front() == ' ' || t.front() == '\t')) t.remove_prefix(1);
+  while (!t.empty() && (t.back() == ' ' || t.back() == '\t')) t.remove_suffix(1);
+  return t;
+}
+
+// The decimal order of magnitude of a number std::from_chars found out of range: negative for an
+// underflow (0.000...1, 1e-400), positive for an overflow (1e400, 1000...0).
+long long decimal_order(std::string_view t) {
+  long long order = 0;
+  size_t i = 0;
+  if (i < t.size() && t[i] == '-') ++i;
+  bool seen_digit = false, after_point = false;
+  long long lead = 0;  // digits before the point once the first non-zero one is seen, minus leading fraction zeros
+  for (; i < t.size() && t[i] != 'e' && t[i] != 'E'; ++i) {
+    if (t[i] == '.') {
+      after_point = true;
+    } else if (!seen_digit && t[i] == '0') {
+      if (after_point) --lead;
+    } else {
+      seen_digit = true;
+      if (!after_point) ++lead;
+    }
   }
-  if (used != text.size()) throw InputError(what + ": '" + text + "' is not a number");
-  if (!std::isfinite(v)) throw InputError(what + ": '" + text + "' is not finite");
+  if (i < t.size()) {
+    long long e = 0;
+    const size_t at = i + 1 < t.size() && t[i + 1] == '+' ? i + 2 : i + 1;
+    const auto r = std::from_chars(t.data() + at, t.data() + t.size(), e);
+    if (r.ec == std::errc::result_out_of_range) e = t[i + 1] == '-' ? -1000000 : 1000000;
+    order = e;
+  }
+  return order + lead;
+}
+
+bool is_decimal_start(std::string_view t) {
+  const size_t i = !t.empty() && t[0] == '-' ? 1 : 0;
+  return i < t.size() && (std::isdigit(static_cast<unsigned char>(t[i])) || t[i] == '.');
+}
+
+}  // namespace
+
+std::string number_problem(std::string_view text, double& value) {
+  std::string_view t = trimmed(text);
+  if (t.empty()) return "empty value";
+  if (t.size() > 1 && t[0] == '+' && t[1] != '-') t.remove_prefix(1);
+  double v = 0.0;
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v, std::chars_format::general);
+  const bool whole = r.ptr == t.data() + t.size();
+  if (whole && r.ec == std::errc() && !std::isfinite(v)) return quoted(text) + " is not a finite number";  // nan, inf
+  if (!is_decimal_start(t)) return quoted(text) + " is not a number";
+  if (!whole) {
+    if (r.ptr < t.data() + t.size() && (*r.ptr == 'x' || *r.ptr == 'X'))
+      return quoted(text) + " is not a decimal number (hexadecimal is not accepted)";
+    return quoted(text) + " is not a number";
+  }
+  if (r.ec == std::errc::result_out_of_range) {
+    if (decimal_order(t) > 0) return quoted(text) + " is too large for a number (largest magnitude 1.8e308)";
+    v = t[0] == '-' ? -0.0 : 0.0;  // below the smallest subnormal: rounds to zero
+  } else if (r.ec != std::errc()) {
+    return quoted(text) + " is not a number";
+  }
+  if (!std::isfinite(v)) return quoted(text) + " is not a finite number";
+  value = v;
+  return {};
+}
+
+namespace {
+template <typename T>
+std::string integer_problem_t(std::string_view text, T& value) {
+  std::string_view t = trimmed(text);
+  if (t.empty()) return "empty value";
+  if (t.size() > 1 && t[0] == '+' && t[1] != '-') t.remove_prefix(1);
+  T v{};
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v, 10);
+  if (r.ec == std::errc::result_out_of_range) {
+    if (std::is_unsigned_v<T> && t[0] == '-') return quoted(text) + " is negative";
+    return quoted(text) + " is out of range for an integer";
+  }
+  if (r.ec != std::errc() || r.ptr != t.data() + t.size()) {
+    if (std::is_unsigned_v<T> && t[0] == '-') return quoted(text) + " is negative";
+    return quoted(text) + " is not an integer";
+  }
+  value = v;
+  return {};
+}
+}  // namespace
+
+std::string integer_problem(std::string_view text, long long& value) { return integer_problem_t(text, value); }
+std::string unsigned_problem(std::string_view text, unsigned long long& value) { return integer_problem_t(text, value); }
+
+double parse_number(const std::string& text, const std::string& what) {
+  double v = 0.0;
+  const std::string problem = number_problem(text, v);
+  if (!problem.empty()) throw InputError(what + ": " + problem + (problem == "empty value" ? "; expected a number" : ""));
   return v;
 }
 

@@ -6,6 +6,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "commands.hpp"
@@ -20,7 +21,18 @@ struct InputError : std::runtime_error {
 
 /// The hand named by --robot / --actuation / --hand-length / --package-path.
 HandModel load_hand(const RobotArgs& robot, bool load_meshes = true);
-/// A finite decimal number, or InputError naming `what`.
+/// Why `text` is not a finite decimal number (empty when it is one, stored in `value`). The rules of
+/// every number the command line reads (options, --actuators lists, CSV cells): surrounding spaces and
+/// tabs are ignored, one leading '+' is allowed; decimal notation only (no hexadecimal floats, no
+/// "nan"/"inf"); every finite double is accepted, subnormals included, and a value below the smallest
+/// subnormal rounds to zero; a magnitude above the largest double (1e400) is refused. The problem
+/// quotes the text with telegrasp::quoted().
+std::string number_problem(std::string_view text, double& value);
+/// The same for a decimal integer: digits with an optional sign ('-' not for an unsigned target), no
+/// exponent, fraction or base prefix, inside the type's range.
+std::string integer_problem(std::string_view text, long long& value);
+std::string unsigned_problem(std::string_view text, unsigned long long& value);
+/// A finite decimal number (number_problem's rules), or InputError "<what>: <problem>".
 double parse_number(const std::string& text, const std::string& what);
 std::vector<std::string> split(const std::string& s, char sep);
 /// One value per actuator, comma-separated, in the hand's order; inside the limits when check_limits.
