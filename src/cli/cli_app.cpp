@@ -1,11 +1,90 @@
 // The telegrasp command line: its options, help texts and the dispatch to the commands (run_cli).
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
 #include <iostream>
 
+#include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/regress/regress.hpp"
+#include "telegrasp/util/excerpt.hpp"
 
 namespace {
+// Every numeric option is checked on its text before CLI11 converts it: CLI11 alone takes "nan", "inf"
+// and 1e400 as values, and its CLI::Range lets NaN through. The check is cli_support's number rules
+// (finite decimal, subnormals included) and the option's range; it hands CLI11 an exact text of the
+// value it checked (a hexadecimal float, a decimal integer), so the value used is the value checked.
+std::string fmt_bound(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+/// A finite number in [lo, hi] (lo excluded when lo_open), in `unit`.
+CLI::Validator real_in(double lo, double hi, const std::string& unit, bool lo_open = false) {
+  const std::string range = (lo_open ? "(" : "[") + fmt_bound(lo) + ", " + fmt_bound(hi) + "]" + (unit.empty() ? "" : " " + unit);
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double v = 0.0;
+        const std::string problem = telegrasp::cli::number_problem(text, v);
+        if (!problem.empty()) return problem + "; expected a number in " + range;
+        if (!(lo_open ? v > lo : v >= lo) || !(v <= hi)) return telegrasp::quoted(text) + " is outside " + range;
+        char buf[48];
+        std::snprintf(buf, sizeof buf, "%a", v);
+        text = buf;
+        return {};
+      },
+      "NUMBER in " + range, "real_in");
+}
+
+/// An integer in [lo, hi].
+CLI::Validator integer_in(long long lo, long long hi) {
+  const std::string range = "[" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        long long v = 0;
+        const std::string problem = telegrasp::cli::integer_problem(text, v);
+        if (!problem.empty()) return problem + "; expected an integer in " + range;
+        if (v < lo || v > hi) return telegrasp::quoted(text) + " is outside " + range;
+        text = std::to_string(v);
+        return {};
+      },
+      "INTEGER in " + range, "integer_in");
+}
+
+/// Any unsigned 64-bit integer (a seed).
+CLI::Validator any_unsigned() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        unsigned long long v = 0;
+        const std::string problem = telegrasp::cli::unsigned_problem(text, v);
+        if (!problem.empty()) return problem + "; expected an integer in [0, 18446744073709551615]";
+        text = std::to_string(v);
+        return {};
+      },
+      "INTEGER >= 0", "any_unsigned");
+}
+
+// CLI11's message for a parse error, as one printable line that quotes no argument whole: every
+// argument that is long or not printable is replaced by its excerpt, and the line is bounded.
+std::string parse_error_message(std::string msg, int argc, char** argv) {
+  auto replace_all = [&msg](const std::string& from, const std::string& to) {
+    if (from.empty() || from == to) return;
+    for (size_t at = msg.find(from); at != std::string::npos; at = msg.find(from, at + to.size())) msg.replace(at, from.size(), to);
+  };
+  std::vector<std::string> args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const size_t eq = a.find('=');
+    if (eq != std::string::npos) args.push_back(a.substr(eq + 1));
+    args.push_back(a);
+  }
+  // Longest first, so an argument is replaced before any of its parts.
+  std::sort(args.begin(), args.end(), [](const std::string& x, const std::string& y) { return x.size() > y.size(); });
+  for (const auto& a : args) replace_all(a, telegrasp::excerpt(a));
+  return telegrasp::excerpt(msg, 400);
+}
+
 void add_robot_options(CLI::App* cmd, telegrasp::cli::RobotArgs& r) {
   cmd->add_option("--robot", r.robot,
                   "Hand: a bundled name (robotiq_3f, schunk_svh, human_hand, haptic_3f), a .urdf (its actuation "
@@ -14,7 +93,8 @@ void add_robot_options(CLI::App* cmd, telegrasp::cli::RobotArgs& r) {
   cmd->add_option("--actuation", r.actuation, "Actuation file for a --robot given as .urdf (schema: robots/README.md)");
   cmd->add_option("--hand-length", r.hand_length,
                   "Operator hand length in m (wrist crease to middle fingertip, 0.10-0.30); human_hand only, "
-                  "scales every segment (default: the nominal 0.19 m)");
+                  "scales every segment (default: the nominal 0.19 m)")
+      ->transform(real_in(0.10, 0.30, "m"));
   cmd->add_option("--package-path", r.package_paths,
                   "Directory searched for package://NAME/... mesh URIs (repeatable; ROS_PACKAGE_PATH is searched too)");
 }
@@ -52,9 +132,12 @@ int run_cli(int argc, char** argv) {
                    "file (each OBJ o-group / mesh part one convex piece; frame and mass as in the file)")
       ->required();
   hold->add_option("--grasp", hold_grasp, "Grasp, snake_case (power_sphere, medium_wrap, palmar_pinch, ...; seed 001 Table 1)")->required();
-  hold->add_option("--mass", hold_object.mass, "Object mass in kg (default: the URDF's; primitives 0.2, OBJ/STL 0.1)");
-  hold->add_option("--radius", hold_object.radius, "Sphere/cylinder/disk radius in m (defaults 0.035/0.033/0.05)");
-  hold->add_option("--length", hold_object.length, "Cylinder/disk length in m (defaults 0.12/0.015)");
+  hold->add_option("--mass", hold_object.mass, "Object mass in kg (default: the URDF's; primitives 0.2, OBJ/STL 0.1)")
+      ->transform(real_in(0.001, 1000.0, "kg"));
+  hold->add_option("--radius", hold_object.radius, "Sphere/cylinder/disk radius in m (defaults 0.035/0.033/0.05)")
+      ->transform(real_in(0.0, 0.5, "m", true));
+  hold->add_option("--length", hold_object.length, "Cylinder/disk length in m (defaults 0.12/0.015)")
+      ->transform(real_in(0.0, 1.0, "m", true));
   hold->add_option("--size", hold_object.size, "Box edges x,y,z in m (default 0.05,0.05,0.05)");
   hold->add_flag("--json", json, "Print only a JSON document on stdout");
 
@@ -67,12 +150,13 @@ int run_cli(int argc, char** argv) {
                                 "Prints the best grasp: mode, hand pose in the object frame (X_OH), actuator targets, scores");
   add_robot_options(gp, gp_robot);
   gp->add_option("--object", gp_object.object, "sphere | cylinder | box | disk, or an object .urdf/.obj/.stl file")->required();
-  gp->add_option("--mass", gp_object.mass, "Object mass in kg (default: the URDF's; primitives 0.2, OBJ/STL 0.1)");
-  gp->add_option("--radius", gp_object.radius, "Sphere/cylinder/disk radius in m");
-  gp->add_option("--length", gp_object.length, "Cylinder/disk length in m");
+  gp->add_option("--mass", gp_object.mass, "Object mass in kg (default: the URDF's; primitives 0.2, OBJ/STL 0.1)")
+      ->transform(real_in(0.001, 1000.0, "kg"));
+  gp->add_option("--radius", gp_object.radius, "Sphere/cylinder/disk radius in m")->transform(real_in(0.0, 0.5, "m", true));
+  gp->add_option("--length", gp_object.length, "Cylinder/disk length in m")->transform(real_in(0.0, 1.0, "m", true));
   gp->add_option("--size", gp_object.size, "Box edges x,y,z in m");
-  gp->add_option("--candidates", gp_candidates, "Placements to score (default 100)");
-  gp->add_option("--validate", gp_validate, "Candidates validated in Bullet (default 5)");
+  gp->add_option("--candidates", gp_candidates, "Placements to score (default 100)")->transform(integer_in(1, 10000));
+  gp->add_option("--validate", gp_validate, "Candidates validated in Bullet (default 5)")->transform(integer_in(0, 100));
   gp->add_flag("--json", json, "Print only a JSON document on stdout");
 
   std::string tt_robots = "robotiq_3f,schunk_svh", tt_output = "taxonomy-test.md";
@@ -87,7 +171,7 @@ int run_cli(int argc, char** argv) {
   tt->add_option("--objects", tt_objects,
                  "Object models directory (default ../shared/reference/objects when it exists); "
                  "'none': primitive stand-ins only");
-  tt->add_option("--threads", tt_threads, "Worker threads (default 2)");
+  tt->add_option("--threads", tt_threads, "Worker threads (default 2)")->transform(integer_in(1, 64));
   tt->add_flag("--json", json, "Print the results as JSON instead of the Markdown");
 
   telegrasp::cli::RobotArgs fb_robot;
@@ -114,7 +198,8 @@ int run_cli(int argc, char** argv) {
                          "SIGINT/SIGTERM stop cleanly (the hand keeps its last command); SIGUSR1 is the e-stop (docs/service.md)");
   run->add_option("--config", run_args.config, "YAML configuration (every field documented in docs/service.md)");
   run->add_option("--session", run_args.session, "Session log path (default: telegrasp-session-<date>-<time>.log here)");
-  run->add_option("--duration", run_args.duration_s, "Seconds to run (default 60; 0: until the operator stream ends)");
+  run->add_option("--duration", run_args.duration_s, "Seconds to run (default 60; 0: until the operator stream ends)")
+      ->transform(real_in(0.0, 86400.0, "s"));
   run->add_option("--gripper", run_args.gripper,
                   "Gripper URI (overrides the configuration): sim, robotiq_3f_tcp://HOST[:PORT], "
                   "robotiq_3f_rtu:///dev/X, schunk_svh:///dev/X");
@@ -148,7 +233,7 @@ int run_cli(int argc, char** argv) {
                       "I/N (0-based); default: SLURM_ARRAY_TASK_ID/COUNT or JOB_COMPLETION_INDEX + TELEGRASP_SHARD_COUNT");
   regress->add_option("--merge", reg.merge, "Combine shard result files")->expected(1, -1);
   regress->add_option("--robot", reg.robots, "Extra hand (repeatable)");
-  regress->add_option("--seeds", reg.seeds, "Simulated-operator sessions per hand (default 3)");
+  regress->add_option("--seeds", reg.seeds, "Simulated-operator sessions per hand (default 3)")->transform(integer_in(0, 1000));
   regress->add_flag("--json", json, "Print only a JSON document on stdout");
 
   telegrasp::cli::DriverArgs drv;
@@ -171,7 +256,8 @@ int run_cli(int argc, char** argv) {
   driver->add_option("--actuators", drv.actuators,
                      "Position to command, comma-separated in the hand's actuator units and hardware order: Robotiq counts "
                      "A,B,C,scissor (0-255); SVH 9 channels in rad");
-  driver->add_option("--timeout", drv.timeout_s, "Seconds to wait for activation, homing, a mode change or the position (default 20)");
+  driver->add_option("--timeout", drv.timeout_s, "Seconds to wait for activation, homing, a mode change or the position (default 20)")
+      ->transform(real_in(0.0, 600.0, "s", true));
   driver->add_flag("--json", json, "Print only a JSON document on stdout");
 
   telegrasp::cli::RobotArgs fk_robot;
@@ -197,7 +283,7 @@ int run_cli(int argc, char** argv) {
                  "Control mode: starts from its ready configuration and holds the actuators it does not close "
                  "(Robotiq: the scissor, so each finger is a 1-D solve). Without it every actuator is free");
   ik->add_option("--seed", ik_seed, "Start actuator values, comma-separated (default: the mode's ready or home)");
-  ik->add_option("--tolerance", ik_tol, "Largest accepted fingertip error in m (default 1e-4)")->check(CLI::Range(1e-9, 1.0));
+  ik->add_option("--tolerance", ik_tol, "Largest accepted fingertip error in m (default 1e-4)")->transform(real_in(1e-9, 1.0, "m"));
   ik->add_flag("--json", json, "Print only a JSON document on stdout");
 
   // ---- intent and mapping core ----
@@ -212,7 +298,7 @@ int run_cli(int argc, char** argv) {
                       "Operator calibration (YAML from 'telegrasp calibrate'); without one the detector starts from "
                       "typical hand dimensions and adapts to the operator online");
     cmd->add_option("--glove-hand-length", a.hand_length, "Operator hand length in m for glove-only input (default 0.19)")
-        ->check(CLI::Range(0.10, 0.30));
+        ->transform(real_in(0.10, 0.30, "m"));
   };
   telegrasp::cli::StreamArgs det_in;
   auto* detect = app.add_subcommand("detect",
@@ -257,8 +343,9 @@ int run_cli(int argc, char** argv) {
   auto* simulate = app.add_subcommand("simulate-operator",
                                       "Write a simulated operator's recording (human-hand model performing labelled "
                                       "gestures; hand size, speed, tremor, noise, rate, jitter and drops from --seed)");
-  simulate->add_option("--seed", sim.seed, "Operator seed (every parameter is drawn from it)");
-  simulate->add_option("--gestures", sim.gestures, "Number of gestures, each mode equally often (default 12)");
+  simulate->add_option("--seed", sim.seed, "Operator seed (every parameter is drawn from it)")->transform(any_unsigned());
+  simulate->add_option("--gestures", sim.gestures, "Number of gestures, each mode equally often (default 12)")
+      ->transform(integer_in(1, 10000));
   simulate->add_option("--ranges", sim.ranges, "Parameter ranges: evaluation (default), training or stress")
       ->check(CLI::IsMember({"evaluation", "training", "stress"}));
   simulate->add_option("--output", sim.output, "Operator CSV to write (fingertips and glove joints)")->required();
@@ -271,8 +358,9 @@ int run_cli(int argc, char** argv) {
   auto* intent_eval = app.add_subcommand("intent-eval",
                                          "Score grasp detection on simulated operators: confusion matrix (beside seed "
                                          "001 Table 2), missed/spurious grasps, decision latency");
-  intent_eval->add_option("--operators", eval_ops, "How many operators (default 40)");
-  intent_eval->add_option("--first-seed", eval_seed, "Seed of the first operator (default 1000; the classifier was tuned on 0-39)");
+  intent_eval->add_option("--operators", eval_ops, "How many operators (default 40)")->transform(integer_in(1, 10000));
+  intent_eval->add_option("--first-seed", eval_seed, "Seed of the first operator (default 1000; the classifier was tuned on 0-39)")
+      ->transform(any_unsigned());
   intent_eval->add_option("--ranges", eval_ranges, "evaluation (default), training or stress")
       ->check(CLI::IsMember({"evaluation", "training", "stress"}));
   intent_eval->add_flag("--json", json, "Print only a JSON document on stdout");
@@ -288,7 +376,8 @@ int run_cli(int argc, char** argv) {
   check->add_option("--joints", chk_joints,
                     "Joint values name=v,... (rad or m) inside the joint limits, ignoring the coupling; "
                     "unnamed joints are 0, or their nearest limit when 0 is outside");
-  check->add_option("--margin", chk_margin, "Safety margin in m: pairs closer than this count as colliding (default 0)");
+  check->add_option("--margin", chk_margin, "Safety margin in m: pairs closer than this count as colliding (default 0)")
+      ->transform(real_in(0.0, 0.1, "m"));
   bool chk_list = false;
   check->add_flag("--list-allowed", chk_list,
                   "List the allowed-collision matrix (link pairs never checked, with the reason: "
@@ -308,7 +397,7 @@ int run_cli(int argc, char** argv) {
   auto* pta = plan->add_option("--to-actuators", plan_to_a, "Goal: actuator values, comma-separated");
   pf->excludes(pfa);
   pt->excludes(pta);
-  plan->add_option("--margin", plan_margin, "Clearance kept along the path in m (default 0.001)");
+  plan->add_option("--margin", plan_margin, "Clearance kept along the path in m (default 0.001)")->transform(real_in(0.0, 0.1, "m"));
   plan->add_flag("--json", json, "Print only a JSON document on stdout");
 
   telegrasp::cli::RobotArgs tr_robot;
@@ -317,7 +406,7 @@ int run_cli(int argc, char** argv) {
                                          "Every ordered pair of the hand's modes, from ready and from closed: "
                                          "status, duration, clearance, planning time (mode roadmap)");
   add_robot_options(transitions, tr_robot);
-  transitions->add_option("--margin", tr_margin, "Clearance in m (default 0.001)");
+  transitions->add_option("--margin", tr_margin, "Clearance in m (default 0.001)")->transform(real_in(0.0, 0.1, "m"));
   transitions->add_flag("--json", json, "Print only a JSON document on stdout");
 
   auto* tour = app.add_subcommand("tour", "Tour of the bundled hands and of the intent and mapping core (the default command)");
@@ -330,7 +419,7 @@ int run_cli(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "error: " << e.what() << " (see telegrasp --help)\n";
+    std::cerr << "error: " << parse_error_message(e.what(), argc, argv) << " (see telegrasp --help)\n";
     return 2;
   }
   try {
@@ -359,7 +448,7 @@ int run_cli(int argc, char** argv) {
     if (intent_eval->parsed()) return telegrasp::cli::cmd_intent_eval(eval_ops, eval_seed, eval_ranges, json);
     return telegrasp::cli::cmd_tour(json);
   } catch (const std::exception& e) {
-    std::cerr << "error: internal: " << e.what() << "\n";
+    std::cerr << "error: internal: " << telegrasp::excerpt(e.what(), 400) << "\n";
     return 1;
   }
 }
