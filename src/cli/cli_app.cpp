@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <new>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -414,6 +415,11 @@ int run_cli(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+    // What CLI11 cannot say alone: each end of a plan given one way or the other.
+    if (plan->parsed()) {
+      if (!plan_from && !plan_from_a) throw CLI::RequiredError("plan: --from MODE or --from-actuators v,... (the start)");
+      if (!plan_to && !plan_to_a) throw CLI::RequiredError("plan: --to MODE or --to-actuators v,... (the goal)");
+    }
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -435,11 +441,7 @@ int run_cli(int argc, char** argv) {
     if (gp->parsed()) return telegrasp::cli::cmd_grasp_plan(gp_robot, gp_object, gp_candidates, gp_validate, json);
     if (hold->parsed()) return telegrasp::cli::cmd_hold(hold_robot, hold_object, hold_grasp, json);
     if (check->parsed()) return telegrasp::cli::cmd_check(chk_robot, chk_act, chk_joints, chk_margin, chk_list, json);
-    if (plan->parsed()) {
-      if (!plan_from && !plan_from_a) throw CLI::RequiredError("--from or --from-actuators");
-      if (!plan_to && !plan_to_a) throw CLI::RequiredError("--to or --to-actuators");
-      return telegrasp::cli::cmd_plan(plan_robot, plan_from, plan_from_a, plan_to, plan_to_a, plan_margin, json);
-    }
+    if (plan->parsed()) return telegrasp::cli::cmd_plan(plan_robot, plan_from, plan_from_a, plan_to, plan_to_a, plan_margin, json);
     if (transitions->parsed()) return telegrasp::cli::cmd_transitions(tr_robot, tr_margin, json);
     if (detect->parsed()) return telegrasp::cli::cmd_detect(det_in, json);
     if (calibrate->parsed()) return telegrasp::cli::cmd_calibrate(cal_in, cal_out, cal_name, json);
@@ -447,7 +449,13 @@ int run_cli(int argc, char** argv) {
     if (simulate->parsed()) return telegrasp::cli::cmd_simulate_operator(sim, json);
     if (intent_eval->parsed()) return telegrasp::cli::cmd_intent_eval(eval_ops, eval_seed, eval_ranges, json);
     return telegrasp::cli::cmd_tour(json);
-  } catch (const std::exception& e) {
+  } catch (const CLI::ParseError& e) {  // an option a command checks itself in CLI11's terms: bad input too
+    std::cerr << "error: " << parse_error_message(e.what(), argc, argv) << " (see telegrasp --help)\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {  // a bug: every bad input is reported by its command (exit 2)
     std::cerr << "error: internal: " << telegrasp::excerpt(e.what(), 400) << "\n";
     return 1;
   }

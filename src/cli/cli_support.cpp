@@ -10,6 +10,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "telegrasp/driver/hand_driver.hpp"
 #include "telegrasp/model/loader.hpp"
 #include "telegrasp/operator/calibration.hpp"
 #include "telegrasp/operator/operator_csv.hpp"
@@ -77,20 +78,20 @@ std::string number_problem(std::string_view text, double& value) {
   double v = 0.0;
   const auto r = std::from_chars(t.data(), t.data() + t.size(), v, std::chars_format::general);
   const bool whole = r.ptr == t.data() + t.size();
-  if (whole && r.ec == std::errc() && !std::isfinite(v)) return quoted(text) + " is not a finite number";  // nan, inf
-  if (!is_decimal_start(t)) return quoted(text) + " is not a number";
+  if (whole && r.ec == std::errc() && !std::isfinite(v)) return telegrasp::quoted(text) + " is not a finite number";  // nan, inf
+  if (!is_decimal_start(t)) return telegrasp::quoted(text) + " is not a number";
   if (!whole) {
     if (r.ptr < t.data() + t.size() && (*r.ptr == 'x' || *r.ptr == 'X'))
-      return quoted(text) + " is not a decimal number (hexadecimal is not accepted)";
-    return quoted(text) + " is not a number";
+      return telegrasp::quoted(text) + " is not a decimal number (hexadecimal is not accepted)";
+    return telegrasp::quoted(text) + " is not a number";
   }
   if (r.ec == std::errc::result_out_of_range) {
-    if (decimal_order(t) > 0) return quoted(text) + " is too large for a number (largest magnitude 1.8e308)";
+    if (decimal_order(t) > 0) return telegrasp::quoted(text) + " is too large for a number (largest magnitude 1.8e308)";
     v = t[0] == '-' ? -0.0 : 0.0;  // below the smallest subnormal: rounds to zero
   } else if (r.ec != std::errc()) {
-    return quoted(text) + " is not a number";
+    return telegrasp::quoted(text) + " is not a number";
   }
-  if (!std::isfinite(v)) return quoted(text) + " is not a finite number";
+  if (!std::isfinite(v)) return telegrasp::quoted(text) + " is not a finite number";
   value = v;
   return {};
 }
@@ -104,12 +105,12 @@ std::string integer_problem_t(std::string_view text, T& value) {
   T v{};
   const auto r = std::from_chars(t.data(), t.data() + t.size(), v, 10);
   if (r.ec == std::errc::result_out_of_range) {
-    if (std::is_unsigned_v<T> && t[0] == '-') return quoted(text) + " is negative";
-    return quoted(text) + " is out of range for an integer";
+    if (std::is_unsigned_v<T> && t[0] == '-') return telegrasp::quoted(text) + " is negative";
+    return telegrasp::quoted(text) + " is out of range for an integer";
   }
   if (r.ec != std::errc() || r.ptr != t.data() + t.size()) {
-    if (std::is_unsigned_v<T> && t[0] == '-') return quoted(text) + " is negative";
-    return quoted(text) + " is not an integer";
+    if (std::is_unsigned_v<T> && t[0] == '-') return telegrasp::quoted(text) + " is negative";
+    return telegrasp::quoted(text) + " is not an integer";
   }
   value = v;
   return {};
@@ -159,12 +160,12 @@ Eigen::VectorXd parse_joints(const HandModel& m, const std::string& text, const 
   Eigen::VectorXd q = m.default_joints();
   for (const auto& item : split(text, ',')) {
     const auto eq = item.find('=');
-    if (eq == std::string::npos) throw InputError(flag + ": '" + item + "': expected name=value");
+    if (eq == std::string::npos) throw InputError(flag + ": " + telegrasp::quoted(item) + ": expected name=value");
     const std::string name = item.substr(0, eq);
     const int ji = m.find_joint(name);
-    if (ji < 0) throw InputError(flag + ": no joint '" + name + "' in " + m.urdf_path.string());
+    if (ji < 0) throw InputError(flag + ": no joint " + telegrasp::quoted(name) + " in " + m.urdf_path.string());
     const Joint& j = m.joints[static_cast<size_t>(ji)];
-    if (!j.movable()) throw InputError(flag + ": '" + name + "' is a fixed joint");
+    if (!j.movable()) throw InputError(flag + ": " + telegrasp::quoted(name) + " is a fixed joint");
     const double v = parse_number(item.substr(eq + 1), flag + " " + name);
     if (v < j.lower || v > j.upper) {
       std::ostringstream s;
@@ -193,6 +194,9 @@ int run_guarded(const std::function<int()>& body) {
     std::cerr << "error: " << e.what() << "\n";  // a path the file system refuses (too long, unreadable)
   } catch (const nlohmann::json::exception& e) {
     std::cerr << "error: " << e.what() << "\n";  // e.g. a name that is not valid UTF-8 in a JSON document
+  } catch (const DriverError& e) {
+    std::cerr << "error: " << excerpt(e.what(), 400) << "\n";  // a device fault, not bad input
+    return 1;
   }
   return 2;
 }

@@ -41,7 +41,7 @@ Eigen::VectorXd parse_actuators(const HandModel& m, const std::string& text, con
 /// HandModel::default_joints().
 Eigen::VectorXd parse_joints(const HandModel& m, const std::string& text, const std::string& flag);
 /// Runs body; bad input of any kind (InputError, ModelError, CSV, calibration, invalid_argument) → one
-/// "error:" line, exit 2.
+/// "error:" line, exit 2; a DriverError (a device fault) → one "error:" line, exit 1.
 int run_guarded(const std::function<int()>& body);
 
 }  // namespace telegrasp::cli
