@@ -1,6 +1,7 @@
 #include "commands.hpp"
 
 #include "cli_support.hpp"
+#include "telegrasp/util/excerpt.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -123,16 +124,16 @@ int cmd_ik(const RobotArgs& r, const std::vector<std::string>& fingertips, const
     std::vector<IkTarget> targets;
     for (const auto& item : fingertips) {
       const auto eq = item.find('=');
-      if (eq == std::string::npos) throw InputError("--fingertip '" + item + "': expected name=x,y,z");
+      if (eq == std::string::npos) throw InputError("--fingertip " + telegrasp::quoted(item) + ": expected name=x,y,z");
       const std::string name = item.substr(0, eq);
       const int f = m.find_fingertip(name);
       if (f < 0) {
         std::string all;
         for (const auto& t : m.fingertips) all += (all.empty() ? "" : ", ") + t.name;
-        throw InputError("--fingertip: no fingertip '" + name + "' on " + m.name + "; expected one of: " + all);
+        throw InputError("--fingertip: no fingertip " + telegrasp::quoted(name) + " on " + m.name + "; expected one of: " + all);
       }
       for (const auto& t : targets)
-        if (t.fingertip == f) throw InputError("--fingertip: '" + name + "' given twice");
+        if (t.fingertip == f) throw InputError("--fingertip: " + telegrasp::quoted(name) + " given twice");
       const auto xyz = split(item.substr(eq + 1), ',');
       if (xyz.size() != 3) throw InputError("--fingertip " + name + ": expected three coordinates x,y,z in m");
       IkTarget t;
@@ -147,7 +148,7 @@ int cmd_ik(const RobotArgs& r, const std::vector<std::string>& fingertips, const
       if (mi < 0) {
         std::string all;
         for (const auto& md : m.modes) all += (all.empty() ? "" : ", ") + md.name;
-        throw InputError("--mode: no mode '" + *mode + "' on " + m.name + "; expected one of: " + all);
+        throw InputError("--mode: no mode " + telegrasp::quoted(*mode) + " on " + m.name + "; expected one of: " + all);
       }
       a = m.modes[mi].ready;
       for (int i = 0; i < m.num_actuators(); ++i) free_c[i] = m.modes[mi].closing[i] != 0.0;

@@ -15,6 +15,7 @@
 #include "telegrasp/driver/svh_driver.hpp"
 #include "telegrasp/model/loader.hpp"
 #include "telegrasp/runtime/driver_factory.hpp"
+#include "telegrasp/util/excerpt.hpp"
 
 namespace telegrasp::cli {
 namespace {
@@ -134,7 +135,7 @@ int cmd_driver(const DriverArgs& a, bool json_out) {
     if (a.mode) {
       if (o.kind != Kind::kRobotiq) throw InputError("--mode: firmware modes are the Robotiq's (basic, pinch, wide, scissor)");
       mode = robotiq::parse_mode(*a.mode);
-      if (!mode) throw InputError("--mode: '" + *a.mode + "': expected basic, pinch, wide or scissor");
+      if (!mode) throw InputError("--mode: " + telegrasp::quoted(*a.mode) + ": expected basic, pinch, wide or scissor");
     }
     std::optional<Eigen::VectorXd> target;
     if (a.actuators) {
