@@ -13,6 +13,7 @@
 #include "telegrasp/model/loader.hpp"
 #include "telegrasp/planning/mode_roadmap.hpp"
 #include "telegrasp/planning/transition_planner.hpp"
+#include "telegrasp/util/excerpt.hpp"
 
 namespace telegrasp::cli {
 namespace {
@@ -24,7 +25,7 @@ int mode_index(const HandModel& m, const std::string& name, const std::string& f
   if (i < 0) {
     std::string names;
     for (const auto& md : m.modes) names += (names.empty() ? "" : ", ") + md.name;
-    throw InputError(flag + ": no mode '" + name + "' (this hand has " + names + ")");
+    throw InputError(flag + ": no mode " + telegrasp::quoted(name) + " (this hand has " + names + ")");
   }
   return i;
 }
@@ -102,7 +103,7 @@ int cmd_plan(const RobotArgs& r, const std::optional<std::string>& from_mode, co
     TransitionPlanner planner(m, acm, po);
     auto config = [&](const std::optional<std::string>& mode, const std::optional<std::string>& act, const char* flag) {
       if (mode) return Eigen::VectorXd(m.modes[static_cast<size_t>(mode_index(m, *mode, flag))].ready);
-      return parse_actuators(m, *act, std::string(flag) + "-actuators", false);  // limits are the planner's to refuse
+      return parse_actuators(m, *act, std::string(flag) + "-actuators");  // outside the limits: bad input, not "infeasible"
     };
     const Eigen::VectorXd from = config(from_mode, from_act, "--from"), to = config(to_mode, to_act, "--to");
     const PlanResult p = planner.plan(from, to);
