@@ -49,7 +49,14 @@ TransitionPlanner::TransitionPlanner(HandModelPtr model_ptr, const AllowedCollis
     throw std::invalid_argument("planning time limit: expected (0, 60] s, got " + std::to_string(options.time_limit_s));
   if (!(options.resolution > 0.0 && options.resolution < 0.5))
     throw std::invalid_argument("planning resolution: expected (0, 0.5), got " + std::to_string(options.resolution));
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  // OMPL's console prints its own "Warning:"/"Error:" lines on stderr, beside the one error line a command
+  // may print (issue 22): every outcome the planner needs comes back through OMPL's return values (the
+  // planner status, the path), so OMPL's output is off, process-wide.
+  static std::once_flag quiet;
+  std::call_once(quiet, [] {
+    ompl::msg::noOutputHandler();
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  });
   // OMPL's seed is process-wide and can only be set before its first random number: set it once (a
   // second planner in the same process — the service has two — would only get OMPL's error message).
   static std::once_flag seeded;
