@@ -144,3 +144,9 @@ add_test(NAME install_consumer
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/install_consumer)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
+
+# Issue 22, the command line's bad input (h/cli): numeric options, numbers, plan's ends and limits,
+# quoting, the tactile CSV, third-party output.
+telegrasp_test(bad_options_cli_test cli/bad_options_test.cpp)
+add_dependencies(bad_options_cli_test telegrasp)
+target_link_libraries(bad_options_cli_test PRIVATE telegrasp::planning telegrasp::collision telegrasp::dep_ompl)
