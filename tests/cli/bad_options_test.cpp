@@ -273,6 +273,29 @@ TEST(BadInput, OmplPrintsNothingOnceAPlannerExists) {
   EXPECT_TRUE(out.empty()) << out;
 }
 
+TEST(BadInput, ObjectUrdfUrdfdomCannotParseIsRefusedWithItsWordsAndNoLibraryLines) {
+  const std::string dir = test::temp_dir("bad_object_urdf").string();
+  const std::string link =
+      "<link name=\"a\"><inertial><mass value=\"MASS\"/><inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" "
+      "izz=\"1e-4\"/></inertial><collision><geometry>GEOM</geometry></collision></link>";
+  auto object = [&](const std::string& name, const std::string& mass, const std::string& geom, const std::string& extra = "") {
+    std::string l = link;
+    l.replace(l.find("MASS"), 4, mass);
+    l.replace(l.find("GEOM"), 4, geom);
+    return write(dir, name, "<robot name=\"o\">" + l + extra + "</robot>");
+  };
+  const std::string box = "<box size=\"0.05 0.05 0.05\"/>";
+  for (const std::string& verb : {std::string("hold"), std::string("grasp-plan")}) {
+    const std::string cmd = verb + " --robot robotiq_3f " + (verb == "hold" ? "--grasp power_sphere " : "--candidates 2 --validate 0 ");
+    expect_refused(cmd + "--object " + object("nanmass.urdf", "nan", box), {"nanmass.urdf: not a valid URDF: ", "mass [nan]"});
+    expect_refused(cmd + "--object " + object("flatbox.urdf", "0.1", "<box size=\"0.05 0.05\"/>"), {"flatbox.urdf: not a valid URDF: "});
+    expect_refused(
+        cmd + "--object " +
+            object("dangling.urdf", "0.1", box, "<joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"z\"/></joint>"),
+        {"dangling.urdf: not a valid URDF: ", "[z]"});
+  }
+}
+
 TEST(BadInput, InfeasiblePlansAndTransitionsPrintNoLibraryLines) {
   for (const char* args : {"plan --robot robotiq_3f --from-actuators 200,200,200,250 --to basic",
                            "plan --robot robotiq_3f --from basic --to-actuators 255,255,255,255 --margin 0.1",
