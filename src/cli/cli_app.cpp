@@ -456,7 +456,7 @@ int run_cli(int argc, char** argv) {
     std::cerr << "error: out of memory\n";
     return 1;
   } catch (const std::exception& e) {  // a bug: every bad input is reported by its command (exit 2)
-    std::cerr << "error: internal: " << telegrasp::excerpt(e.what(), 400) << "\n";
+    std::cerr << "error: internal: " << telegrasp::cli::error_line(e.what()) << "\n";
     return 1;
   }
 }

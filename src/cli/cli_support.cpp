@@ -177,25 +177,53 @@ Eigen::VectorXd parse_joints(const HandModel& m, const std::string& text, const 
   return q;
 }
 
+std::string error_line(std::string_view msg, size_t max_bytes) {
+  std::string out;
+  out.reserve(std::min(msg.size(), max_bytes) + 8);
+  size_t i = 0;
+  while (i < msg.size()) {
+    const auto c = static_cast<unsigned char>(msg[i]);
+    // A valid UTF-8 sequence is kept whole (messages write "…"), anything else not printable is \xHH.
+    size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool valid = n > 0 && i + n <= msg.size();
+    for (size_t k = 1; valid && k < n; ++k) valid = (static_cast<unsigned char>(msg[i + k]) >> 6) == 0x2;
+    std::string piece;
+    if (valid && (n > 1 || (c >= 0x20 && c < 0x7F))) {
+      piece.assign(msg.substr(i, n));
+    } else {
+      static const char* hex = "0123456789ABCDEF";
+      piece = {'\\', 'x', hex[c >> 4], hex[c & 0xF]};
+      n = 1;
+    }
+    if (out.size() + piece.size() > max_bytes) {
+      out += "...";
+      break;
+    }
+    out += piece;
+    i += n;
+  }
+  return out;
+}
+
 int run_guarded(const std::function<int()>& body) {
   try {
     return body();
   } catch (const InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << error_line(e.what()) << "\n";
   } catch (const ModelError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << error_line(e.what()) << "\n";
   } catch (const CsvError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << error_line(e.what()) << "\n";
   } catch (const CalibrationError& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << error_line(e.what()) << "\n";
   } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    std::cerr << "error: " << error_line(e.what()) << "\n";
   } catch (const std::filesystem::filesystem_error& e) {
-    std::cerr << "error: " << e.what() << "\n";  // a path the file system refuses (too long, unreadable)
+    std::cerr << "error: " << error_line(e.what()) << "\n";  // a path the file system refuses (too long, unreadable)
   } catch (const nlohmann::json::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";  // e.g. a name that is not valid UTF-8 in a JSON document
+    std::cerr << "error: " << error_line(e.what()) << "\n";  // e.g. a name that is not valid UTF-8 in a JSON document
   } catch (const DriverError& e) {
-    std::cerr << "error: " << excerpt(e.what(), 400) << "\n";  // a device fault, not bad input
+    std::cerr << "error: " << error_line(e.what()) << "\n";  // a device fault, not bad input
     return 1;
   }
   return 2;

@@ -40,8 +40,12 @@ Eigen::VectorXd parse_actuators(const HandModel& m, const std::string& text, con
 /// Joint vector from name=value,... (rad or m) inside the joint limits; unnamed joints take
 /// HandModel::default_joints().
 Eigen::VectorXd parse_joints(const HandModel& m, const std::string& text, const std::string& flag);
+/// An error message as the one line stderr gets: control characters and bytes that are not UTF-8
+/// written \xHH (a newline in a message cannot start a second line), cut at max_bytes ("..." marks the
+/// cut). The backstop under every message; a bad value itself is quoted with telegrasp::quoted().
+std::string error_line(std::string_view msg, size_t max_bytes = 1000);
 /// Runs body; bad input of any kind (InputError, ModelError, CSV, calibration, invalid_argument) → one
-/// "error:" line, exit 2; a DriverError (a device fault) → one "error:" line, exit 1.
+/// "error:" line (error_line), exit 2; a DriverError (a device fault) → one "error:" line, exit 1.
 int run_guarded(const std::function<int()>& body);
 
 }  // namespace telegrasp::cli

@@ -193,6 +193,15 @@ TEST(BadInput, LongOrBinaryValuesAreQuotedAsShortPrintableExcerpts) {
   }
 }
 
+TEST(BadInput, MessagesFromEveryLayerAreOnePrintableLine) {
+  // A value with a newline and an "error:" of its own, and raw bytes, through the model loader's and the
+  // driver's messages: still one line on stderr, the bytes written \xHH.
+  const std::string nl = "\"$(printf 'x\\nerror: second line\\001\\377')\"";
+  for (const std::string& args : {"fk --robot " + nl, "check --robot " + nl + ".urdf", "fk --robot robotiq_3f --actuation " + nl,
+                                  "driver --gripper " + nl, "driver --gripper robotiq_3f_tcp://" + nl})
+    expect_refused(args, {});
+}
+
 // ---- the tactile CSV of feedback ----
 
 std::string write(const std::string& dir, const std::string& name, const std::string& content) {
