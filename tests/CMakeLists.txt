@@ -169,3 +169,9 @@ add_dependencies(run_signals_test telegrasp)
 target_link_libraries(run_signals_test PRIVATE telegrasp::session nlohmann_json::nlohmann_json)
 telegrasp_test(service_log_closed_test service/service_log_closed_test.cpp)
 target_link_libraries(service_log_closed_test PRIVATE telegrasp::runtime telegrasp::session telegrasp::driver)
+
+# Issue 22, the command line's bad input (h/cli): numeric options, numbers, plan's ends and limits,
+# quoting, the tactile CSV, third-party output.
+telegrasp_test(bad_options_cli_test cli/bad_options_test.cpp)
+add_dependencies(bad_options_cli_test telegrasp)
+target_link_libraries(bad_options_cli_test PRIVATE telegrasp::planning telegrasp::collision telegrasp::dep_ompl)
