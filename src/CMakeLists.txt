@@ -144,6 +144,13 @@ target_include_directories(telegrasp_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(telegrasp_cli PRIVATE telegrasp::mapping telegrasp::planning telegrasp::sim telegrasp::feedback
                       telegrasp::driver telegrasp::operator telegrasp::session telegrasp::analysis telegrasp::regress
                       telegrasp::runtime telegrasp::pipeline CLI11::CLI11 nlohmann_json::nlohmann_json telegrasp::warnings)
-add_executable(telegrasp cli/main.cpp)
-target_link_libraries(telegrasp PRIVATE telegrasp_cli telegrasp::warnings)
-install(TARGETS telegrasp EXPORT telegraspTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# telegrasp-core is the program; telegrasp, the command users run, is a front door that loads only the C
+# library, holds run's signals (cli/launcher.cpp) and executes telegrasp-core beside it.
+add_executable(telegrasp_core cli/main.cpp)
+set_target_properties(telegrasp_core PROPERTIES OUTPUT_NAME telegrasp-core)
+target_link_libraries(telegrasp_core PRIVATE telegrasp_cli telegrasp::warnings)
+add_executable(telegrasp cli/launcher.cpp)
+target_link_libraries(telegrasp PRIVATE telegrasp::warnings)
+target_link_options(telegrasp PRIVATE -static)  # no loader work at all before main (libc.a: libc6-dev)
+add_dependencies(telegrasp telegrasp_core)
+install(TARGETS telegrasp telegrasp_core EXPORT telegraspTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

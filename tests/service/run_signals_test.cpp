@@ -5,11 +5,13 @@
 // from 0 to 1 s, through start-up (configuration, the hand, planners, the log, the hand's bring-up) and
 // into the tick loop.
 //
-// A process cannot handle a signal before its handler exists, and on a loaded machine loading the
-// binary alone can take a few hundred ms. So each delay is tried twice: counted from the spawn, with the
-// three signals blocked at spawn (the mask is inherited across exec: a signal sent at 0 ms is pending
-// until `run` installs its handlers and unblocks them, which it does first thing); and counted from the
-// moment the handlers exist (/proc/PID/status SigCgt), spawned with nothing blocked, as from a shell.
+// A process cannot handle a signal before it runs at all. `telegrasp` is a static front door
+// (src/cli/launcher.cpp) that blocks the three signals within a millisecond of its exec and then
+// executes telegrasp-core, whose libraries take tens of ms to load (hundreds on a loaded machine); the
+// blocked signals stay pending until `run` installs its handlers and unblocks them. So each delay is
+// tried three ways: counted from the spawn with the signals blocked at spawn (a signal at 0 ms);
+// counted from the spawn with nothing blocked, as from a shell (from 20 ms: the front door's own exec);
+// and counted from the moment the handlers exist (/proc/PID/status SigCgt).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -48,9 +50,17 @@ bool catches(pid_t pid, int sig) {
   return false;
 }
 
-// Spawns `telegrasp run ...`, sends `sig` delay_ms after the spawn (blocked: the signals blocked at spawn)
-// or after the handler exists (not blocked), waits (at most 60 s).
-Outcome run_and_signal(const fs::path& dir, int sig, int delay_ms, bool blocked) {
+enum class Start { kBlockedAtSpawn, kFromSpawn, kFromHandlers };
+std::string describe(Start s) {
+  return s == Start::kBlockedAtSpawn ? " from the spawn (blocked)"
+         : s == Start::kFromSpawn    ? " from the spawn (as from a shell)"
+                                     : " from the handlers";
+}
+
+// Spawns `telegrasp run ...`, sends `sig` delay_ms after the spawn (the signals blocked at spawn or not)
+// or after the handler exists, waits (at most 60 s).
+Outcome run_and_signal(const fs::path& dir, int sig, int delay_ms, Start start) {
+  const bool blocked = start == Start::kBlockedAtSpawn;
   const std::string bin = test::telegrasp_binary().string(), session = (dir / "s.log").string(), out = (dir / "out").string(),
                     err = (dir / "err").string();
   std::vector<std::string> args = {bin, "run", "--quiet", "--json", "--duration", "2", "--session", session};
@@ -84,7 +94,7 @@ Outcome run_and_signal(const fs::path& dir, int sig, int delay_ms, bool blocked)
   Outcome o;
   if (rc != 0) return o;
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (!blocked && !catches(pid, sig) && std::chrono::steady_clock::now() < give_up)
+  while (start == Start::kFromHandlers && !catches(pid, sig) && std::chrono::steady_clock::now() < give_up)
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   if (delay_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
   kill(pid, sig);
@@ -145,16 +155,17 @@ json expect_clean_end(const fs::path& dir, const Outcome& o, const std::string& 
   return summary;
 }
 
-const int kDelaysMs[] = {0, 30, 150, 400, 1000};
+const int kDelaysMs[] = {0, 20, 30, 150, 400, 1000};
 
 TEST(RunSignals, SigintOrSigtermAtAnyMomentIncludingStartUpIsACleanStop) {
   for (int sig : {SIGINT, SIGTERM})
     for (int delay : kDelaysMs)
-      for (bool blocked : {true, false}) {
-        const std::string what = std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " at " + std::to_string(delay) + " ms" +
-                                 (blocked ? " from the spawn (blocked)" : " from the handlers");
+      for (Start start : {Start::kBlockedAtSpawn, Start::kFromSpawn, Start::kFromHandlers}) {
+        if (start == Start::kFromSpawn && delay < 20) continue;
+        const std::string what =
+            std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " at " + std::to_string(delay) + " ms" + describe(start);
         const fs::path dir = test::temp_dir("run_signal_stop");
-        const Outcome o = run_and_signal(dir, sig, delay, blocked);
+        const Outcome o = run_and_signal(dir, sig, delay, start);
         const json s = expect_clean_end(dir, o, what);
         if (s.is_null()) continue;
         // Stopped at once: during start-up, or at the next tick (the 2 s run outlasts the last delay).
@@ -168,11 +179,11 @@ TEST(RunSignals, SigintOrSigtermAtAnyMomentIncludingStartUpIsACleanStop) {
 
 TEST(RunSignals, Sigusr1AtAnyMomentIncludingStartUpIsTheEstop) {
   for (int delay : kDelaysMs)
-    for (bool blocked : {true, false}) {
-      const std::string what =
-          "SIGUSR1 at " + std::to_string(delay) + " ms" + (blocked ? " from the spawn (blocked)" : " from the handlers");
+    for (Start start : {Start::kBlockedAtSpawn, Start::kFromSpawn, Start::kFromHandlers}) {
+      if (start == Start::kFromSpawn && delay < 20) continue;
+      const std::string what = "SIGUSR1 at " + std::to_string(delay) + " ms" + describe(start);
       const fs::path dir = test::temp_dir("run_signal_estop");
-      const Outcome o = run_and_signal(dir, SIGUSR1, delay, blocked);
+      const Outcome o = run_and_signal(dir, SIGUSR1, delay, start);
       const json s = expect_clean_end(dir, o, what);
       if (s.is_null()) continue;
       // The e-stop holds the hand; the run goes on to its end (2 s outlast the last delay).
