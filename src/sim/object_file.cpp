@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <set>
 
 #include "telegrasp/model/loader.hpp"
 #include "telegrasp/util/excerpt.hpp"
@@ -99,11 +100,20 @@ SimObject load_object_file(const std::filesystem::path& path, std::optional<doub
   const std::filesystem::path dir = path.parent_path();
   double mass = 0.0;
   // Walk the tree from the root through fixed joints.
+  // A link reached twice is a cycle or a second parent (urdfdom accepts both): refused, never walked for
+  // ever.
   std::vector<std::pair<urdf::LinkConstSharedPtr, Pose>> stack{{model->getRoot(), Pose{}}};
+  std::set<std::string> visited;
   while (!stack.empty()) {
     const auto [link, X_OL] = stack.back();
     stack.pop_back();
-    const std::string where = path.string() + ": link '" + link->name + "'";
+    const std::string where = path.string() + ": link " + telegrasp::quoted(link->name);
+    if (!visited.insert(link->name).second) {
+      const std::string parent = link->getParent() ? link->getParent()->name : std::string("?");
+      throw ModelError(where + " is reached twice from the root (a cycle or a second parent, e.g. through joint " +
+                       telegrasp::quoted(link->parent_joint ? link->parent_joint->name : std::string("?")) + " from " +
+                       telegrasp::quoted(parent) + "): an object's links must form a tree");
+    }
     if (link->inertial) {
       if (!(link->inertial->mass >= 0.0) || !std::isfinite(link->inertial->mass))
         throw ModelError(where + ": <mass>: expected a finite value >= 0");

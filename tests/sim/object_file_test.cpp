@@ -134,5 +134,25 @@ TEST(ObjectFile, MalformedFilesAreRefusedWithTheFileAndTheReason) {
   EXPECT_THROW(load_object_file(dir / "cube.obj", std::nan("")), ModelError);
 }
 
+// Issue 22, cause 1 for object files: urdfdom accepts a link given a second parent (a cycle below the
+// root); the walk from the root then went round it for ever (hold and grasp-plan hung).
+TEST(ObjectFile, AnObjectUrdfWithACycleIsRefusedNamingTheLink) {
+  const auto dir = test::temp_dir("object_cycle");
+  const std::string box = "<collision><geometry><box size=\"0.05 0.05 0.05\"/></geometry></collision>";
+  write(dir / "cycle.urdf", "<?xml version=\"1.0\"?><robot name=\"o\"><link name=\"a\">" + box + "</link><link name=\"b\">" + box +
+                                "</link><link name=\"c\">" + box +
+                                "</link><joint name=\"ab\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>"
+                                "<joint name=\"bc\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/></joint>"
+                                "<joint name=\"cb\" type=\"fixed\"><parent link=\"c\"/><child link=\"b\"/></joint></robot>");
+  try {
+    (void)load_object_file(dir / "cycle.urdf");
+    ADD_FAILURE() << "a cycle was accepted";
+  } catch (const ModelError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("cycle.urdf"), std::string::npos) << what;
+    EXPECT_NE(what.find("reached twice"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace telegrasp
