@@ -205,8 +205,11 @@ std::vector<Mutant> concat(std::vector<Mutant> a, const std::vector<Mutant>& b) 
   return a;
 }
 
+// n of v spread over it (structured and byte-level mutants alike).
 std::vector<Mutant> take(const std::vector<Mutant>& v, size_t n) {
-  return {v.begin(), v.begin() + static_cast<std::ptrdiff_t>(std::min(n, v.size()))};
+  std::vector<Mutant> out;
+  for (size_t i = 0; i < n && i < v.size(); ++i) out.push_back(v[i * v.size() / std::min(n, v.size())]);
+  return out;
 }
 
 // ---- the formats --------------------------------------------------------------------------------
@@ -240,9 +243,11 @@ Suite actuation_suite(const std::string& hand) {
   };
   return s;
 }
-std::vector<Mutant> yaml_cases(const std::string& base, const std::set<int>& unknown_keys, int n, std::uint64_t seed) {
+std::vector<Mutant> yaml_cases(const std::string& base, const std::set<int>& unknown_keys, int n, std::uint64_t seed,
+                               const std::set<int>& empty = kReject) {
   std::mt19937_64 rng(seed);
   TextRules rules;
+  rules.empty = empty;
   return concat(yaml_mutants(base, unknown_keys, rng, n), text_mutants(base, rules, rng, std::max(8, n / 10)));
 }
 
@@ -427,8 +432,8 @@ TEST(Mutation, SvhActuationYaml) {
 
 TEST(Mutation, ServiceConfig) {
   const std::string base = yaml_base(kServiceConfig);
-  // Unknown keys are errors (docs/service.md).
-  run_suite(config_suite(), base, yaml_cases(base, kReject, 40 * scale(), 15), CaseMode::kInProcess);
+  // Unknown keys are errors (docs/service.md); an empty file (or one of comments only) is every default.
+  run_suite(config_suite(), base, yaml_cases(base, kReject, 40 * scale(), 15, kUsedOrRejected), CaseMode::kInProcess);
 }
 
 TEST(Mutation, CalibrationYaml) {
@@ -453,7 +458,7 @@ TEST(MutationBinary, EveryFormat) {
   const std::string act = yaml_base(read(robot_file("schunk_svh", "actuation.yaml")));
   run_suite(actuation_suite("schunk_svh"), act, take(yaml_cases(act, kUsedOrRejected, n, 22), n), CaseMode::kBinary);
   const std::string cfg = yaml_base(kServiceConfig);
-  run_suite(config_suite(), cfg, take(yaml_cases(cfg, kReject, n / 3, 23), n / 3), CaseMode::kBinary);
+  run_suite(config_suite(), cfg, take(yaml_cases(cfg, kReject, n / 3, 23, kUsedOrRejected), n / 3), CaseMode::kBinary);
   const std::string cal = yaml_base(calibration_yaml());
   run_suite(calibration_suite(), cal, take(yaml_cases(cal, kUsedOrRejected, n, 24), n), CaseMode::kBinary);
   run_suite(operator_csv_suite(), operator_csv(), take(operator_csv_cases(n, 25), n), CaseMode::kBinary);
