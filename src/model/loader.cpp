@@ -6,13 +6,19 @@
 
 #include <console_bridge/console.h>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
+
+#include "telegrasp/util/excerpt.hpp"
+#include "urdf_check.hpp"
 
 namespace telegrasp {
 namespace fs = std::filesystem;
@@ -24,6 +30,9 @@ namespace {
 
 [[noreturn]] void fail(const std::string& message) { throw ModelError(message); }
 
+// An excerpt of a value in quotes (telegrasp::quoted, named so that std::quoted is not found by ADL).
+std::string q(std::string_view v) { return telegrasp::quoted(v); }
+
 std::string where(const fs::path& file, const YAML::Node& node) {
   std::ostringstream s;
   s << file.string();
@@ -31,27 +40,64 @@ std::string where(const fs::path& file, const YAML::Node& node) {
   return s.str();
 }
 
-// urdfdom reports problems through console_bridge; collect them so the error names them.
+// urdfdom reports problems through console_bridge (which would print "Error: ..." lines on stderr):
+// collect them instead, so the one error message names them.
 class CollectingHandler : public console_bridge::OutputHandler {
  public:
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
-      if (!messages.empty()) messages += "; ";
-      messages += text;
-    }
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override { add(text, level); }
+  void add(const std::string& text, console_bridge::LogLevel level) {
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;  // debug, info and warnings: not a reason to refuse
+    if (!errors.empty()) errors += "; ";
+    errors += text;
   }
-  std::string messages;
+  std::string errors;
 };
 
-std::string read_file(const fs::path& path, const char* what) {
+// The whole of a file the loader reads: a regular, readable file. `what` names its role ("URDF",
+// "actuation file"), `origin` where its path came from ("act.yaml:3: urdf", "--robot"), when known.
+std::string path_head(const fs::path& path, const std::string& what, const std::string& origin) {
+  return origin.empty() ? path.string() + ": " + what : origin + ": " + what + " " + q(path.string());
+}
+
+void require_regular_file(const fs::path& path, const std::string& what, const std::string& origin) {
+  const std::string head = path_head(path, what, origin);
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (st.type() == fs::file_type::not_found) fail(head + ": no such file (cannot open it); expected an existing file");
+  if (ec) fail(head + ": cannot be read (" + ec.message() + "); expected a readable file");
+  if (st.type() == fs::file_type::directory) fail(head + ": is a directory; expected a regular file");
+  if (st.type() != fs::file_type::regular) fail(head + ": is not a regular file; expected a regular file");
+}
+
+std::string read_file(const fs::path& path, const std::string& what, const std::string& origin = "") {
+  require_regular_file(path, what, origin);
+  const std::string head = path_head(path, what, origin);
   std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path.string() + ": cannot open " + what + " (does the file exist and is it readable?)");
+  if (!in) fail(head + ": cannot open it (" + std::strerror(errno) + "); expected a readable file");
   std::ostringstream s;
   s << in.rdbuf();
+  if (in.bad()) fail(head + ": read error (" + std::strerror(errno) + ")");
   return s.str();
 }
 
 bool finite(double v) { return std::isfinite(v); }
+
+// The largest magnitude an actuation-file number may have: far beyond any real hand (lengths in m,
+// angles in rad, actuator counts), small enough that differences and products stay finite.
+constexpr double kMaxMagnitude = 1e9;
+// The most entries an actuation-file list may hold (a hand has tens): bounds the loader's work.
+constexpr size_t kMaxEntries = 10000;
+
+const char* kind_of(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Null: return "nothing";
+    case YAML::NodeType::Undefined: return "nothing";
+    case YAML::NodeType::Scalar: break;
+  }
+  return "a scalar";
+}
 
 // ---------------------------------------------------------------------------------------------
 // YAML field access with messages naming file, line and field
@@ -139,6 +185,38 @@ fs::path resolve_mesh_uri(const std::string& uri, const fs::path& urdf_dir, cons
   return p.is_absolute() ? p : urdf_dir / p;
 }
 
+// The offset of the first byte that is not part of a well-formed UTF-8 sequence, if any.
+std::optional<size_t> first_invalid_utf8(const std::string& s) {
+  const auto* b = reinterpret_cast<const unsigned char*>(s.data());
+  for (size_t i = 0; i < s.size();) {
+    const unsigned c = b[i];
+    size_t n = 0;
+    unsigned min = 0;
+    if (c >= 0x80) {
+      if ((c & 0xE0) == 0xC0) {
+        n = 1;
+        min = 0x80;
+      } else if ((c & 0xF0) == 0xE0) {
+        n = 2;
+        min = 0x800;
+      } else if ((c & 0xF8) == 0xF0) {
+        n = 3;
+        min = 0x10000;
+      } else {
+        return i;
+      }
+    }
+    unsigned cp = n == 0 ? c : c & (0x3Fu >> n);
+    for (size_t k = 1; k <= n; ++k) {
+      if (i + k >= s.size() || (b[i + k] & 0xC0) != 0x80) return i;
+      cp = (cp << 6) | (b[i + k] & 0x3Fu);
+    }
+    if (n > 0 && (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))) return i;
+    i += n + 1;
+  }
+  return std::nullopt;
+}
+
 Pose pose_from_urdf(const urdf::Pose& pose, double scale) {
   Pose X;
   const auto& r = pose.rotation;
@@ -150,129 +228,95 @@ Pose pose_from_urdf(const urdf::Pose& pose, double scale) {
 // ---------------------------------------------------------------------------------------------
 // URDF → kinematic tree
 
-void load_urdf(const fs::path& urdf_path, const LoadOptions& options, double scale, HandModel& model) {
-  const std::string xml = read_file(urdf_path, "URDF");
+void load_urdf(const fs::path& urdf_path, const std::string& origin, const LoadOptions& options, double scale, HandModel& model) {
+  std::string xml = read_file(urdf_path, "URDF", origin);
+  const std::string file = urdf_path.string();
+  model_detail::UrdfSummary summary;
   {
+    // XML is UTF-8 here (tinyxml2 and urdfdom read nothing else); urdfdom's reader trips on bytes tinyxml2 lets pass.
+    if (const auto bad = first_invalid_utf8(xml))
+      fail(file + ":" + std::to_string(1 + std::count(xml.begin(), xml.begin() + static_cast<long>(*bad), '\n')) +
+           ": not valid UTF-8 (byte " + excerpt(xml.substr(*bad, 1)) + "); expected a UTF-8 XML document");
     tinyxml2::XMLDocument doc;
-    if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
-      fail(urdf_path.string() + ":" + std::to_string(doc.ErrorLineNum()) + ": malformed XML: " + doc.ErrorStr());
+    if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+      if (doc.ErrorID() == tinyxml2::XML_ERROR_EMPTY_DOCUMENT) fail(file + ": empty file; expected a URDF <robot> document");
+      fail(file + (doc.ErrorLineNum() > 0 ? ":" + std::to_string(doc.ErrorLineNum()) : std::string()) + ": malformed XML (" +
+           doc.ErrorName() + "); expected a well-formed URDF document");
+    }
     if (!doc.RootElement() || std::string(doc.RootElement()->Name()) != "robot")
-      fail(urdf_path.string() + ": root element: expected <robot>");
-    // Names urdfdom would accept silently but that break later stages.
-    for (auto* j = doc.RootElement()->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
-      const char* type = j->Attribute("type");
-      const char* name = j->Attribute("name");
-      const std::string jn = name ? name : "?";
-      if (type && (std::string(type) == "floating" || std::string(type) == "planar"))
-        fail(urdf_path.string() + ":" + std::to_string(j->GetLineNum()) + ": joint '" + jn + "': type '" + type +
-             "' is not supported; expected revolute, continuous, prismatic or fixed");
-      if (auto* lim = j->FirstChildElement("limit")) {
-        for (const char* attr : {"lower", "upper", "velocity", "effort"}) {
-          const char* v = lim->Attribute(attr);
-          if (!v) continue;
-          char* end = nullptr;
-          const double d = std::strtod(v, &end);
-          if (end == v || *end != '\0' || !std::isfinite(d))
-            fail(urdf_path.string() + ":" + std::to_string(lim->GetLineNum()) + ": joint '" + jn + "' <limit " + attr + "=\"" + v +
-                 "\">: expected a finite number");
-        }
-      }
+      fail(file + ": root element: expected <robot>, got " + (doc.RootElement() ? q(doc.RootElement()->Name()) : std::string("none")));
+    summary = model_detail::check_urdf(doc, file);
+    if (summary.normalized) {
+      tinyxml2::XMLPrinter printer;
+      doc.Print(&printer);
+      xml = printer.CStr();
     }
   }
+  if (xml.rfind("\xEF\xBB\xBF", 0) == 0) xml.erase(0, 3);  // a UTF-8 BOM: tinyxml2 skips it, urdfdom's reader may not
 
+  // urdfdom reports through console_bridge: its lines are captured, never printed; an error it logs
+  // (it may log and drop an element) refuses the file.
   CollectingHandler handler;
   console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr urdf_model;
   try {
     urdf_model = urdf::parseURDF(xml);
   } catch (const std::exception& e) {
-    handler.messages += std::string(handler.messages.empty() ? "" : "; ") + e.what();
+    handler.add(e.what(), console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
   }
   console_bridge::restorePreviousOutputHandler();
-  if (!urdf_model) fail(urdf_path.string() + ": invalid URDF: " + (handler.messages.empty() ? "urdfdom rejected it" : handler.messages));
+  if (!urdf_model || !handler.errors.empty())
+    fail(file + ": invalid URDF: urdfdom: " + excerpt(handler.errors.empty() ? "rejected it" : handler.errors, 200));
+
+  // What urdfdom kept must be what the file holds: a link, joint, shape or inertial it left out would
+  // make a hand with fewer collision pairs or a lighter link.
+  if (urdf_model->links_.size() != summary.links.size() || urdf_model->joints_.size() != summary.joint_lines.size())
+    fail(file + ": invalid URDF: urdfdom read " + std::to_string(urdf_model->links_.size()) + " links and " +
+         std::to_string(urdf_model->joints_.size()) + " joints of the file's " + std::to_string(summary.links.size()) + " and " +
+         std::to_string(summary.joint_lines.size()));
+  for (const auto& [name, counts] : summary.links) {
+    const auto link = urdf_model->getLink(name);
+    const std::string ctx = file + ":" + std::to_string(counts.line) + ": link " + q(name);
+    if (!link) fail(ctx + ": urdfdom left the link out; expected every link read");
+    if (static_cast<int>(link->collision_array.size()) != counts.collisions)
+      fail(ctx + ": urdfdom read " + std::to_string(link->collision_array.size()) + " of its " + std::to_string(counts.collisions) +
+           " <collision> elements; expected all");
+    if (static_cast<int>(link->visual_array.size()) != counts.visuals)
+      fail(ctx + ": urdfdom read " + std::to_string(link->visual_array.size()) + " of its " + std::to_string(counts.visuals) +
+           " <visual> elements; expected all");
+    if (static_cast<bool>(link->inertial) != counts.inertial) fail(ctx + ": urdfdom did not read its <inertial>; expected it read");
+  }
 
   const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
-  if (!root) fail(urdf_path.string() + ": no root link");
+  if (!root || root->name != summary.root_link) fail(file + ": no root link; expected the link that is no joint's child");
 
   const fs::path urdf_dir = urdf_path.parent_path();
-  // Depth-first over the tree; urdfdom's child lists are sorted by name, so the order is deterministic.
-  std::function<void(const urdf::LinkConstSharedPtr&, int, int)> visit = [&](const urdf::LinkConstSharedPtr& link, int parent_link,
-                                                                             int parent_joint) {
-    const int li = static_cast<int>(model.links.size());
-    model.links.push_back({link->name, parent_joint, parent_link, {}});
-    if (link->inertial) {
-      const double mass = link->inertial->mass;
-      const auto& c = link->inertial->origin.position;
-      if (!std::isfinite(mass) || mass < 0)
-        fail(urdf_path.string() + ": link '" + link->name + "' <inertial><mass>: expected a finite value >= 0 kg, got " +
-             std::to_string(mass));
-      if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
-        fail(urdf_path.string() + ": link '" + link->name + "' <inertial><origin>: expected finite xyz");
-      model.links.back().inertia.mass_kg = mass;
-      model.links.back().inertia.com_L = scale * Eigen::Vector3d(c.x, c.y, c.z);
-    }
-
-    for (const auto& col : link->collision_array) {
-      if (!col || !col->geometry) continue;
-      CollisionShape s;
-      s.link = li;
-      s.X_LS = pose_from_urdf(col->origin, scale);
-      const std::string ctx = urdf_path.string() + ": link '" + link->name + "' <collision>";
-      switch (col->geometry->type) {
-        case urdf::Geometry::BOX: {
-          const auto* b = dynamic_cast<const urdf::Box*>(col->geometry.get());
-          s.kind = CollisionShape::Kind::kBox;
-          s.box_size = scale * Eigen::Vector3d(b->dim.x, b->dim.y, b->dim.z);
-          if (!(s.box_size.minCoeff() > 0)) fail(ctx + " <box size>: expected three positive lengths");
-          break;
-        }
-        case urdf::Geometry::SPHERE: {
-          const auto* b = dynamic_cast<const urdf::Sphere*>(col->geometry.get());
-          s.kind = CollisionShape::Kind::kSphere;
-          s.radius = scale * b->radius;
-          if (!(s.radius > 0)) fail(ctx + " <sphere radius>: expected a positive radius");
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          const auto* b = dynamic_cast<const urdf::Cylinder*>(col->geometry.get());
-          // Convention (robots/README.md): a cylinder in a <collision name="capsule..."> is the straight
-          // part of a capsule with hemispherical caps of the same radius.
-          s.kind = col->name.rfind("capsule", 0) == 0 ? CollisionShape::Kind::kCapsule : CollisionShape::Kind::kCylinder;
-          s.radius = scale * b->radius;
-          s.length = scale * b->length;
-          if (!(s.radius > 0) || !(s.length >= 0)) fail(ctx + " <cylinder>: expected radius > 0 and length >= 0");
-          break;
-        }
-        case urdf::Geometry::MESH: {
-          const auto* m = dynamic_cast<const urdf::Mesh*>(col->geometry.get());
-          s.kind = CollisionShape::Kind::kMesh;
-          s.mesh_uri = m->filename;
-          s.mesh_path = resolve_mesh_uri(m->filename, urdf_dir, options.package_paths);
-          if (options.load_meshes) {
-            if (s.mesh_path.empty() || !fs::exists(s.mesh_path))
-              fail(ctx + " <mesh filename=\"" + m->filename + "\">: file not found" +
-                   (s.mesh_path.empty() ? std::string(" (package not found; pass its parent directory as a package path)")
-                                        : " (looked at " + s.mesh_path.string() + ")"));
-            const Eigen::Vector3d mesh_scale = scale * Eigen::Vector3d(m->scale.x, m->scale.y, m->scale.z);
-            try {
-              load_mesh_file(s.mesh_path, mesh_scale, s.vertices_S, s.triangles);
-            } catch (const ModelError& e) {
-              fail(ctx + ": " + e.what());
-            }
-          }
-          break;
-        }
-      }
-      model.collision.push_back(std::move(s));
-    }
-
-    for (const auto& child_joint : link->child_joints) {
-      const auto child_link = urdf_model->getLink(child_joint->child_link_name);
+  auto link_line = [&](const std::string& name) { return file + ":" + std::to_string(summary.links.at(name).line); };
+  auto joint_line = [&](const std::string& name) { return file + ":" + std::to_string(summary.joint_lines.at(name)); };
+  // Depth-first over the tree with an explicit stack (a long chain needs no deeper call stack);
+  // urdfdom's child lists are in joint-name order, so the order is deterministic. The DFS pushes a
+  // link right after its parent joint, so links[i + 1] has parent joint i.
+  struct Pending {
+    urdf::LinkConstSharedPtr link;
+    int parent_link;
+    urdf::JointConstSharedPtr joint;  // null for the root
+  };
+  std::vector<Pending> stack{{root, -1, nullptr}};
+  std::set<std::string> visited;
+  while (!stack.empty()) {
+    const Pending item = stack.back();
+    stack.pop_back();
+    const urdf::LinkConstSharedPtr link = item.link;
+    if (!link || !visited.insert(link->name).second)
+      fail(file + ": the joints do not form a tree (link " + q(link ? link->name : "?") + " reached twice); expected a tree");
+    int parent_joint = -1;
+    if (item.joint) {
+      const auto& child_joint = item.joint;
       Joint j;
       j.name = child_joint->name;
-      j.parent_link = li;
+      j.parent_link = item.parent_link;
       j.X_PJ = pose_from_urdf(child_joint->parent_to_joint_origin_transform, scale);
-      const std::string ctx = urdf_path.string() + ": joint '" + j.name + "'";
+      const std::string ctx = joint_line(j.name) + ": joint " + q(j.name);
       switch (child_joint->type) {
         case urdf::Joint::FIXED: j.type = JointType::kFixed; break;
         case urdf::Joint::REVOLUTE: j.type = JointType::kRevolute; break;
@@ -313,14 +357,88 @@ void load_urdf(const fs::path& urdf_path, const LoadOptions& options, double sca
           j.max_effort = child_joint->limits->effort;
         }
       }
-      const int ji = static_cast<int>(model.joints.size());
+      parent_joint = static_cast<int>(model.joints.size());
       model.joints.push_back(j);
-      // The joint index of link i+1 is i: push the joint before visiting its child.
-      visit(child_link, li, ji);
     }
-  };
+
+    const int li = static_cast<int>(model.links.size());
+    model.links.push_back({link->name, parent_joint, item.parent_link, {}});
+    const std::string lctx = link_line(link->name) + ": link " + q(link->name);
+    if (link->inertial) {
+      const double mass = link->inertial->mass;
+      const auto& c = link->inertial->origin.position;
+      if (!std::isfinite(mass) || mass < 0) fail(lctx + " <inertial><mass>: expected a finite value >= 0 kg");
+      if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) fail(lctx + " <inertial><origin>: expected finite xyz");
+      model.links.back().inertia.mass_kg = mass;
+      model.links.back().inertia.com_L = scale * Eigen::Vector3d(c.x, c.y, c.z);
+    }
+
+    for (const auto& col : link->collision_array) {
+      if (!col || !col->geometry) fail(lctx + " <collision>: no geometry read; expected a <box>, <sphere>, <cylinder> or <mesh>");
+      CollisionShape s;
+      s.link = li;
+      s.X_LS = pose_from_urdf(col->origin, scale);
+      const std::string ctx = lctx + " <collision>";
+      switch (col->geometry->type) {
+        case urdf::Geometry::BOX: {
+          const auto* b = dynamic_cast<const urdf::Box*>(col->geometry.get());
+          s.kind = CollisionShape::Kind::kBox;
+          s.box_size = scale * Eigen::Vector3d(b->dim.x, b->dim.y, b->dim.z);
+          if (!(s.box_size.minCoeff() > 0) || !s.box_size.allFinite()) fail(ctx + " <box size>: expected three positive lengths");
+          break;
+        }
+        case urdf::Geometry::SPHERE: {
+          const auto* b = dynamic_cast<const urdf::Sphere*>(col->geometry.get());
+          s.kind = CollisionShape::Kind::kSphere;
+          s.radius = scale * b->radius;
+          if (!(s.radius > 0) || !std::isfinite(s.radius)) fail(ctx + " <sphere radius>: expected a positive radius");
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto* b = dynamic_cast<const urdf::Cylinder*>(col->geometry.get());
+          // Convention (robots/README.md): a cylinder in a <collision name="capsule..."> is the straight
+          // part of a capsule with hemispherical caps of the same radius.
+          s.kind = col->name.rfind("capsule", 0) == 0 ? CollisionShape::Kind::kCapsule : CollisionShape::Kind::kCylinder;
+          s.radius = scale * b->radius;
+          s.length = scale * b->length;
+          if (!(s.radius > 0) || !(s.length >= 0) || !std::isfinite(s.radius) || !std::isfinite(s.length))
+            fail(ctx + " <cylinder>: expected radius > 0 and length >= 0");
+          break;
+        }
+        case urdf::Geometry::MESH: {
+          const auto* m = dynamic_cast<const urdf::Mesh*>(col->geometry.get());
+          s.kind = CollisionShape::Kind::kMesh;
+          s.mesh_uri = m->filename;
+          s.mesh_path = resolve_mesh_uri(m->filename, urdf_dir, options.package_paths);
+          if (options.load_meshes) {
+            const std::string mctx = ctx + " <mesh filename=" + q(m->filename) + ">";
+            std::error_code ec;
+            if (s.mesh_path.empty() || !fs::exists(s.mesh_path, ec))
+              fail(mctx + ": file not found" +
+                   (s.mesh_path.empty() ? std::string(" (package not found; pass its parent directory as a package path)")
+                                        : " (looked at " + q(s.mesh_path.string()) + ")"));
+            if (!fs::is_regular_file(s.mesh_path, ec))
+              fail(mctx + ": " + q(s.mesh_path.string()) + " is not a regular file; expected a mesh file");
+            const Eigen::Vector3d mesh_scale = scale * Eigen::Vector3d(m->scale.x, m->scale.y, m->scale.z);
+            try {
+              load_mesh_file(s.mesh_path, mesh_scale, s.vertices_S, s.triangles);
+            } catch (const ModelError& e) {
+              fail(mctx + ": " + e.what());
+            }
+          }
+          break;
+        }
+      }
+      model.collision.push_back(std::move(s));
+    }
+
+    // Children in reverse so the first (in joint-name order) is taken first.
+    for (auto it = link->child_joints.rbegin(); it != link->child_joints.rend(); ++it) {
+      const auto child_link = urdf_model->getLink((*it)->child_link_name);
+      stack.push_back({child_link, li, *it});
+    }
+  }
   // The DFS pushes a link after its parent joint, so links[i + 1] has parent joint i as documented.
-  visit(root, -1, -1);
   for (size_t i = 1; i < model.links.size(); ++i) {
     if (model.links[i].parent_joint != static_cast<int>(i - 1)) fail("internal: link/joint ordering");
     model.joints[i - 1].child_link = static_cast<int>(i);
@@ -608,7 +726,7 @@ HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) 
               "(top level)");
   const std::string format = y.string(y.require(root, "format", "(top level)"), "format");
   if (format != "telegrasp-actuation/1")
-    fail(where(actuation_file, root["format"]) + ": format: expected 'telegrasp-actuation/1', got '" + format + "'");
+    fail(where(actuation_file, root["format"]) + ": format: expected 'telegrasp-actuation/1', got " + q(format));
   model.name = y.string(y.require(root, "name", "(top level)"), "name");
   if (root["description"]) model.description = y.string(root["description"], "description");
 
@@ -629,13 +747,16 @@ HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) 
   }
   model.length_scale = scale;
 
+  std::string urdf_origin;
   if (options.urdf_path) {
     model.urdf_path = *options.urdf_path;
+    urdf_origin = options.source;
   } else {
     const std::string rel = y.string(y.require(root, "urdf", "(top level)"), "urdf");
     model.urdf_path = actuation_file.parent_path() / rel;
+    urdf_origin = where(actuation_file, root["urdf"]) + ": urdf";
   }
-  load_urdf(model.urdf_path, options, scale, model);
+  load_urdf(model.urdf_path, urdf_origin, options, scale, model);
   load_actuation(y, root, scale, model);
   return model;
 }
@@ -666,34 +787,40 @@ HandModel load_robot(const std::string& robot, const std::optional<fs::path>& ac
   const fs::path p(robot);
   const std::string ext = p.extension().string();
   if (ext == ".urdf" || ext == ".xml") {
-    if (!fs::exists(p)) fail(robot + ": URDF file not found");
+    require_regular_file(p, "URDF", options.source);
     fs::path act;
     if (actuation_file) {
       act = *actuation_file;
     } else {
       const fs::path a1 = p.parent_path() / (p.stem().string() + ".actuation.yaml");
       const fs::path a2 = p.parent_path() / "actuation.yaml";
-      if (fs::exists(a1)) act = a1;
-      else if (fs::exists(a2)) act = a2;
+      std::error_code ec;
+      if (fs::exists(a1, ec)) act = a1;
+      else if (fs::exists(a2, ec)) act = a2;
       else
-        fail(robot + ": no actuation file; expected " + a1.string() + " or " + a2.string() +
+        fail(path_head(p, "URDF", options.source) + ": no actuation file beside it; expected " + q(a1.string()) + " or " + q(a2.string()) +
              " (or pass --actuation FILE; the schema is in robots/README.md)");
     }
     options.urdf_path = p;
     return load_hand(act, options);
   }
   if (ext == ".yaml" || ext == ".yml") {
-    if (!fs::exists(p)) fail(robot + ": actuation file not found");
+    if (options.actuation_source.empty()) options.actuation_source = options.source;
     return load_hand(p, options);
   }
+  std::error_code ec;
   const fs::path bundled = bundled_robots_dir() / robot / "actuation.yaml";
-  if (robot.find('/') == std::string::npos && fs::exists(bundled)) {
+  if (!robot.empty() && robot.find('/') == std::string::npos && robot != "." && robot != ".." && fs::exists(bundled, ec)) {
     if (actuation_file) return load_hand(*actuation_file, options);
     return load_hand(bundled, options);
   }
   std::string names;
   for (const auto& n : bundled_robot_names()) names += (names.empty() ? "" : ", ") + n;
-  fail("robot '" + robot + "': unknown; expected one of the bundled hands (" + names +
+  const std::string head = options.source.empty() ? std::string("robot") : options.source;
+  if (fs::is_directory(p, ec))
+    fail(head + ": " + q(robot) + " is a directory; expected one of the bundled hands (" + names +
+         "), a path to a .urdf, or a path to an actuation .yaml");
+  fail(head + ": " + q(robot) + ": unknown robot; expected one of the bundled hands (" + names +
        "), a path to a .urdf, or a path to an actuation .yaml");
 }
 

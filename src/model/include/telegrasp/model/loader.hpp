@@ -23,6 +23,11 @@ struct LoadOptions {
   /// Extra directories searched for package://NAME/... URIs (besides ROS_PACKAGE_PATH and the
   /// URDF's ancestors).
   std::vector<std::filesystem::path> package_paths;
+  /// Where the robot (a name or a path) came from, e.g. "--robot" or "config.yaml:3: hand": named in
+  /// messages about that path itself (missing, a directory, not a regular file). Empty: the path alone.
+  std::string source;
+  /// The same for a separately given actuation file (e.g. "--actuation").
+  std::string actuation_source;
 };
 
 /// Loads a hand from its actuation file.
