@@ -17,6 +17,8 @@
 #include <set>
 #include <sstream>
 
+#include "telegrasp/model/grasp_taxonomy.hpp"
+#include "telegrasp/model/human_hand_joints.hpp"
 #include "telegrasp/util/excerpt.hpp"
 #include "urdf_check.hpp"
 
@@ -106,31 +108,36 @@ struct Yaml {
   fs::path file;
 
   YAML::Node require(const YAML::Node& parent, const std::string& key, const std::string& field) const {
-    if (!parent.IsMap()) fail(where(file, parent) + ": " + field + ": expected a mapping");
+    if (!parent.IsMap()) fail(where(file, parent) + ": " + field + ": expected a mapping, got " + kind_of(parent));
     YAML::Node n = parent[key];
     if (!n) fail(where(file, parent) + ": " + field + "." + key + ": missing (required)");
     return n;
   }
 
   double number(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsScalar()) fail(where(file, n) + ": " + field + ": expected a number");
+    if (!n.IsScalar()) fail(where(file, n) + ": " + field + ": expected a number, got " + kind_of(n));
     double v = 0.0;
     try {
       v = n.as<double>();
     } catch (const YAML::Exception&) {
-      fail(where(file, n) + ": " + field + ": expected a number, got '" + n.Scalar() + "'");
+      fail(where(file, n) + ": " + field + ": expected a number, got " + q(n.Scalar()));
     }
-    if (!finite(v)) fail(where(file, n) + ": " + field + ": expected a finite number, got '" + n.Scalar() + "'");
+    if (!finite(v)) fail(where(file, n) + ": " + field + ": expected a finite number, got " + q(n.Scalar()));
+    if (std::abs(v) > kMaxMagnitude)
+      fail(where(file, n) + ": " + field + ": expected a number of magnitude at most 1e9, got " + q(n.Scalar()));
     return v;
   }
 
   std::string string(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsScalar() || n.Scalar().empty()) fail(where(file, n) + ": " + field + ": expected a non-empty string");
+    if (!n.IsScalar()) fail(where(file, n) + ": " + field + ": expected a non-empty string, got " + kind_of(n));
+    if (n.Scalar().empty()) fail(where(file, n) + ": " + field + ": expected a non-empty string, got an empty one");
     return n.Scalar();
   }
 
   Eigen::Vector3d vec3(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsSequence() || n.size() != 3) fail(where(file, n) + ": " + field + ": expected a list of 3 numbers [x, y, z]");
+    if (!n.IsSequence() || n.size() != 3)
+      fail(where(file, n) + ": " + field + ": expected a list of 3 numbers [x, y, z], got " +
+           (n.IsSequence() ? "a list of " + std::to_string(n.size()) : std::string(kind_of(n))));
     return {number(n[0], field + "[0]"), number(n[1], field + "[1]"), number(n[2], field + "[2]")};
   }
 
@@ -139,13 +146,37 @@ struct Yaml {
     return n ? number(n, field + "." + key) : fallback;
   }
 
+  /// n is a list of at most kMaxEntries entries (`what` describes one entry for the message).
+  void list(const YAML::Node& n, const std::string& field, const char* what, bool non_empty = false) const {
+    if (!n.IsSequence()) fail(where(file, n) + ": " + field + ": expected a list of " + what + ", got " + kind_of(n));
+    if (non_empty && n.size() == 0) fail(where(file, n) + ": " + field + ": empty; expected a non-empty list of " + what);
+    if (n.size() > kMaxEntries)
+      fail(where(file, n) + ": " + field + ": " + std::to_string(n.size()) + " entries; expected at most " + std::to_string(kMaxEntries));
+  }
+
+  /// n is a mapping whose keys are names (scalars), each given once: yaml-cpp keeps a duplicated
+  /// key and answers a lookup with the first, so a second value would be ignored without a word.
+  void map(const YAML::Node& n, const std::string& field, const char* expected = "a mapping") const {
+    if (!n.IsMap()) fail(where(file, n) + ": " + field + ": expected " + expected + ", got " + kind_of(n));
+    std::map<std::string, int> seen;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar())
+        fail(where(file, kv.first) + ": " + field + ": a key that is " + kind_of(kv.first) + "; expected a name (a plain scalar)");
+      const auto [it, fresh] = seen.emplace(kv.first.Scalar(), kv.first.Mark().line + 1);
+      if (!fresh)
+        fail(where(file, kv.first) + ": " + field + "." + excerpt(kv.first.Scalar()) + ": duplicate key (first at line " +
+             std::to_string(it->second) + "); expected each key once");
+    }
+  }
+
   void only_keys(const YAML::Node& n, std::initializer_list<const char*> allowed, const std::string& field) const {
+    map(n, field);
     for (const auto& kv : n) {
       const std::string key = kv.first.Scalar();
       if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
         std::string list;
         for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-        fail(where(file, kv.first) + ": " + field + ": unknown key '" + key + "'; expected one of: " + list);
+        fail(where(file, kv.first) + ": " + field + ": unknown key " + q(key) + "; expected one of: " + list);
       }
     }
   }
@@ -458,23 +489,23 @@ void load_urdf(const fs::path& urdf_path, const std::string& origin, const LoadO
 void read_actuator_map(const Yaml& y, const HandModel& model, const YAML::Node& parent, const char* key, const std::string& f,
                        Eigen::VectorXd& out, bool check_range) {
   const YAML::Node mp = y.require(parent, key, f);
-  if (!mp.IsMap()) fail(where(y.file, mp) + ": " + f + "." + key + ": expected a mapping actuator: value");
+  y.map(mp, f + "." + key, "a mapping actuator: value");
   for (const auto& kv : mp) {
     const std::string an = kv.first.Scalar();
     const int ai = model.find_actuator(an);
-    if (ai < 0) fail(where(y.file, kv.first) + ": " + f + "." + key + ": no actuator named '" + an + "'");
+    if (ai < 0) fail(where(y.file, kv.first) + ": " + f + "." + key + ": no actuator named " + q(an));
     out[ai] = y.number(kv.second, f + "." + key + "." + an);
     const Actuator& a = model.actuators[static_cast<size_t>(ai)];
     if (check_range && (out[ai] < a.min || out[ai] > a.max))
-      fail(where(y.file, kv.second) + ": " + f + "." + key + "." + an + ": expected within [" + std::to_string(a.min) + ", " +
-           std::to_string(a.max) + "] " + a.unit);
+      fail(where(y.file, kv.second) + ": " + f + "." + key + "." + an + ": " + q(kv.second.Scalar()) +
+           " is outside the limits; expected within [" + std::to_string(a.min) + ", " + std::to_string(a.max) + "] " + a.unit);
   }
 }
 
 void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandModel& model) {
   // Actuators.
   const YAML::Node acts = y.require(root, "actuators", "(top level)");
-  if (!acts.IsSequence() || acts.size() == 0) fail(where(y.file, acts) + ": actuators: expected a non-empty list");
+  y.list(acts, "actuators", "actuators", true);
   for (size_t i = 0; i < acts.size(); ++i) {
     const std::string f = "actuators[" + std::to_string(i) + "]";
     const YAML::Node n = acts[i];
@@ -495,7 +526,7 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
     if (!(a.min < a.max)) fail(where(y.file, n) + ": " + f + ": expected min < max");
     if (!(a.max_speed > 0)) fail(where(y.file, n) + ": " + f + ".max_speed: expected > 0 (" + a.unit + "/s)");
     if (a.home < a.min || a.home > a.max) fail(where(y.file, n) + ": " + f + ".home: expected within [min, max]");
-    if (model.find_actuator(a.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate actuator '" + a.name + "'");
+    if (model.find_actuator(a.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate actuator " + q(a.name));
     model.actuators.push_back(a);
   }
 
@@ -505,15 +536,15 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
   auto joint_q = [&](const YAML::Node& n, const std::string& f) {
     const std::string jn = y.string(y.require(n, "joint", f), f + ".joint");
     const int ji = model.find_joint(jn);
-    if (ji < 0) fail(where(y.file, n) + ": " + f + ".joint: no joint '" + jn + "' in " + model.urdf_path.string());
+    if (ji < 0) fail(where(y.file, n) + ": " + f + ".joint: no joint " + q(jn) + " in " + model.urdf_path.string());
     const int qi = model.joints[ji].q_index;
-    if (qi < 0) fail(where(y.file, n) + ": " + f + ".joint: '" + jn + "' is fixed; expected a movable joint");
-    if (assigned[qi]) fail(where(y.file, n) + ": " + f + ".joint: '" + jn + "' is already coupled or held");
+    if (qi < 0) fail(where(y.file, n) + ": " + f + ".joint: " + q(jn) + " is fixed; expected a movable joint");
+    if (assigned[qi]) fail(where(y.file, n) + ": " + f + ".joint: " + q(jn) + " is already coupled or held");
     assigned[qi] = true;
     return qi;
   };
   if (const YAML::Node cps = root["couplings"]) {
-    if (!cps.IsSequence()) fail(where(y.file, cps) + ": couplings: expected a list");
+    y.list(cps, "couplings", "{joint, actuator, knots or multiplier}");
     for (size_t i = 0; i < cps.size(); ++i) {
       const std::string f = "couplings[" + std::to_string(i) + "]";
       const YAML::Node n = cps[i];
@@ -523,11 +554,13 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
       Coupling& c = model.couplings[qi];
       const std::string an = y.string(y.require(n, "actuator", f), f + ".actuator");
       c.actuator = model.find_actuator(an);
-      if (c.actuator < 0) fail(where(y.file, n) + ": " + f + ".actuator: no actuator named '" + an + "'");
+      if (c.actuator < 0) fail(where(y.file, n) + ": " + f + ".actuator: no actuator named " + q(an));
       const Actuator& act = model.actuators[c.actuator];
       const Joint& jt = model.joints[model.q_joint[qi]];
       const double lin = jt.type == JointType::kPrismatic ? scale : 1.0;
       if (n["knots"] && n["multiplier"]) fail(where(y.file, n) + ": " + f + ": give either knots or multiplier, not both");
+      if (n["knots"] && n["offset"])
+        fail(where(y.file, n["offset"]) + ": " + f + ".offset: applies to a multiplier; expected no offset with knots");
       if (const YAML::Node k = n["knots"]) {
         if (!k.IsSequence() || k.size() < 2)
           fail(where(y.file, k) + ": " + f + ".knots: expected a list of at least two [actuator, joint] pairs");
@@ -550,7 +583,7 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
     }
   }
   if (const YAML::Node held = root["held"]) {
-    if (!held.IsSequence()) fail(where(y.file, held) + ": held: expected a list of {joint, value}");
+    y.list(held, "held", "{joint, value}");
     for (size_t i = 0; i < held.size(); ++i) {
       const std::string f = "held[" + std::to_string(i) + "]";
       y.only_keys(held[i], {"joint", "value"}, f);
@@ -564,8 +597,8 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
   }
   for (size_t qi = 0; qi < assigned.size(); ++qi) {
     if (!assigned[qi])
-      fail(y.file.string() + ": couplings: movable joint '" + model.joints[model.q_joint[qi]].name +
-           "' is neither coupled to an actuator nor listed under held; expected one of the two");
+      fail(y.file.string() + ": couplings: movable joint " + q(model.joints[model.q_joint[qi]].name) +
+           " is neither coupled to an actuator nor listed under held; expected one of the two");
   }
 
   // Palm.
@@ -580,17 +613,17 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
 
   // Fingertips.
   if (const YAML::Node tips = root["fingertips"]) {
-    if (!tips.IsSequence()) fail(where(y.file, tips) + ": fingertips: expected a list");
+    y.list(tips, "fingertips", "fingertips");
     for (size_t i = 0; i < tips.size(); ++i) {
       const std::string f = "fingertips[" + std::to_string(i) + "]";
       const YAML::Node n = tips[i];
       y.only_keys(n, {"name", "link", "position", "normal", "max_force_n", "workspace", "description"}, f);
       Fingertip t;
       t.name = y.string(y.require(n, "name", f), f + ".name");
-      if (model.find_fingertip(t.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate fingertip '" + t.name + "'");
+      if (model.find_fingertip(t.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate fingertip " + q(t.name));
       const std::string ln = y.string(y.require(n, "link", f), f + ".link");
       t.link = model.find_link(ln);
-      if (t.link < 0) fail(where(y.file, n) + ": " + f + ".link: no link '" + ln + "' in " + model.urdf_path.string());
+      if (t.link < 0) fail(where(y.file, n) + ": " + f + ".link: no link " + q(ln) + " in " + model.urdf_path.string());
       t.p_LF = scale * y.vec3(y.require(n, "position", f), f + ".position");
       if (n["normal"]) {
         t.n_L = y.vec3(n["normal"], f + ".normal");
@@ -617,14 +650,14 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
 
   // Modes.
   if (const YAML::Node modes = root["modes"]) {
-    if (!modes.IsSequence()) fail(where(y.file, modes) + ": modes: expected a list");
+    y.list(modes, "modes", "modes");
     for (size_t i = 0; i < modes.size(); ++i) {
       const std::string f = "modes[" + std::to_string(i) + "]";
       const YAML::Node n = modes[i];
       y.only_keys(n, {"name", "description", "ready", "closing"}, f);
       Mode m;
       m.name = y.string(y.require(n, "name", f), f + ".name");
-      if (model.find_mode(m.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate mode '" + m.name + "'");
+      if (model.find_mode(m.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate mode " + q(m.name));
       if (n["description"]) m.description = y.string(n["description"], f + ".description");
       m.ready = model.home_actuators();
       m.closing = Eigen::VectorXd::Zero(model.num_actuators());
@@ -639,17 +672,17 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
   // Operator fingers → fingertips.
   static constexpr const char* kOperatorFingers[5] = {"thumb", "index", "middle", "ring", "pinky"};
   if (const YAML::Node of = root["operator_fingers"]) {
-    if (!of.IsMap()) fail(where(y.file, of) + ": operator_fingers: expected a mapping finger: fingertip");
+    y.map(of, "operator_fingers", "a mapping finger: fingertip");
     for (const auto& kv : of) {
       const std::string finger = kv.first.Scalar();
       int k = -1;
       for (int i = 0; i < 5; ++i)
         if (finger == kOperatorFingers[i]) k = i;
       if (k < 0)
-        fail(where(y.file, kv.first) + ": operator_fingers: unknown finger '" + finger + "' (expected thumb, index, middle, ring, pinky)");
+        fail(where(y.file, kv.first) + ": operator_fingers: unknown finger " + q(finger) + " (expected thumb, index, middle, ring, pinky)");
       const std::string tip = y.string(kv.second, "operator_fingers." + finger);
       const int f = model.find_fingertip(tip);
-      if (f < 0) fail(where(y.file, kv.second) + ": operator_fingers." + finger + ": no fingertip named '" + tip + "'");
+      if (f < 0) fail(where(y.file, kv.second) + ": operator_fingers." + finger + ": no fingertip named " + q(tip));
       model.operator_fingertips[static_cast<size_t>(k)] = f;
     }
   } else {
@@ -662,7 +695,7 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
 
   // Joint-to-joint map.
   if (const YAML::Node jm = root["joint_mapping"]) {
-    if (!jm.IsSequence()) fail(where(y.file, jm) + ": joint_mapping: expected a list");
+    y.list(jm, "joint_mapping", "{actuator, from, offset}");
     for (size_t i = 0; i < jm.size(); ++i) {
       const std::string f = "joint_mapping[" + std::to_string(i) + "]";
       const YAML::Node n = jm[i];
@@ -670,30 +703,51 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
       JointMapEntry e;
       const std::string an = y.string(y.require(n, "actuator", f), f + ".actuator");
       e.actuator = model.find_actuator(an);
-      if (e.actuator < 0) fail(where(y.file, n["actuator"]) + ": " + f + ".actuator: no actuator named '" + an + "'");
+      if (e.actuator < 0) fail(where(y.file, n["actuator"]) + ": " + f + ".actuator: no actuator named " + q(an));
+      for (const JointMapEntry& other : model.joint_mapping)
+        if (other.actuator == e.actuator)
+          fail(where(y.file, n["actuator"]) + ": " + f + ".actuator: " + q(an) +
+               " already has a joint_mapping entry; expected one entry per actuator");
       const YAML::Node from = y.require(n, "from", f);
-      if (!from.IsMap() || from.size() == 0) fail(where(y.file, from) + ": " + f + ".from: expected a mapping human_joint: gain");
-      for (const auto& kv : from) e.from.emplace_back(kv.first.Scalar(), y.number(kv.second, f + ".from." + kv.first.Scalar()));
-      e.offset = y.number_or(n, "offset", 0.0, f + ".offset");
+      y.map(from, f + ".from", "a mapping glove_joint: gain");
+      if (from.size() == 0) fail(where(y.file, from) + ": " + f + ".from: empty; expected a mapping glove_joint: gain");
+      for (const auto& kv : from) {
+        const std::string joint = kv.first.Scalar();
+        if (std::find(kHumanHandJointNames.begin(), kHumanHandJointNames.end(), joint) == kHumanHandJointNames.end())
+          fail(where(y.file, kv.first) + ": " + f + ".from: unknown glove joint " + q(joint) +
+               "; expected a human_hand joint (thumb_cmc_abduction, thumb_cmc_flexion, thumb_mcp, thumb_ip, index_abduction ... "
+               "little_dip)");
+        e.from.emplace_back(joint, y.number(kv.second, f + ".from." + joint));
+      }
+      e.offset = y.number_or(n, "offset", 0.0, f);
       model.joint_mapping.push_back(std::move(e));
     }
   }
 
   // Grasp poses.
   if (const YAML::Node gp = root["grasp_poses"]) {
-    if (!gp.IsSequence()) fail(where(y.file, gp) + ": grasp_poses: expected a list");
+    y.list(gp, "grasp_poses", "{grasp, mode, open, closed}");
     for (size_t i = 0; i < gp.size(); ++i) {
       const std::string f = "grasp_poses[" + std::to_string(i) + "]";
       const YAML::Node n = gp[i];
       y.only_keys(n, {"grasp", "mode", "open", "closed"}, f);
       GraspPose pose;
       pose.grasp = y.string(y.require(n, "grasp", f), f + ".grasp");
+      if (!find_grasp(pose.grasp)) {
+        std::string names;
+        for (const auto& g : grasp_table()) names += (names.empty() ? "" : ", ") + std::string(g.name);
+        fail(where(y.file, n["grasp"]) + ": " + f + ".grasp: unknown grasp " + q(pose.grasp) + "; expected one of " + names);
+      }
+      for (const GraspPose& other : model.grasp_poses)
+        if (other.grasp == pose.grasp)
+          fail(where(y.file, n["grasp"]) + ": " + f + ".grasp: " + q(pose.grasp) + " is already given (" + other.where +
+               "); expected one pose per grasp");
       pose.where = where(y.file, n) + ": " + f;
       pose.open = model.home_actuators();
       if (const YAML::Node mn = n["mode"]) {
         const std::string mode = y.string(mn, f + ".mode");
         const int mi = model.find_mode(mode);
-        if (mi < 0) fail(where(y.file, mn) + ": " + f + ".mode: no mode named '" + mode + "'");
+        if (mi < 0) fail(where(y.file, mn) + ": " + f + ".mode: no mode named " + q(mode));
         pose.open = model.modes[static_cast<size_t>(mi)].ready;
       }
       read_actuator_map(y, model, n, "open", f, pose.open, true);
@@ -711,12 +765,13 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
 HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) {
   HandModel model;
   model.actuation_path = actuation_file;
-  const std::string text = read_file(actuation_file, "actuation file");
+  const std::string text = read_file(actuation_file, "actuation file", options.actuation_source);
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    fail(actuation_file.string() + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+    fail(actuation_file.string() + (e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) : std::string()) +
+         ": malformed YAML: " + excerpt(e.msg));
   }
   const Yaml y{actuation_file};
   if (!root.IsMap()) fail(actuation_file.string() + ": expected a YAML mapping at the top level");
