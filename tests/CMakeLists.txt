@@ -144,3 +144,5 @@ add_test(NAME install_consumer
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/install_consumer)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
+# Issue 22, the hand-model loader: hostile URDFs, actuation files and meshes (tests/model/bad_input_test.cpp).
+telegrasp_test(model_bad_input_test model/bad_input_test.cpp)

@@ -165,7 +165,7 @@ INSTANTIATE_TEST_SUITE_P(
                 R"(<robot name="t"><link name="base"/>
   <joint name="j1" type="fixed"><parent link="nowhere"/><child link="base"/></joint></robot>)",
                 nullptr,
-                {"hand.urdf", "invalid URDF"}},
+                {"hand.urdf:2", "j1", "<parent link>", "no link named 'nowhere'"}},
         BadCase{"floating joint",
                 R"(<robot name="t"><link name="base"/><link name="l1"/>
   <joint name="j1" type="floating"><parent link="base"/><child link="l1"/></joint></robot>)",
