@@ -597,8 +597,8 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
   }
   for (size_t qi = 0; qi < assigned.size(); ++qi) {
     if (!assigned[qi])
-      fail(y.file.string() + ": couplings: movable joint " + q(model.joints[model.q_joint[qi]].name) +
-           " is neither coupled to an actuator nor listed under held; expected one of the two");
+      fail((root["couplings"] ? where(y.file, root["couplings"]) : y.file.string() + ":1") + ": couplings: movable joint " +
+           q(model.joints[model.q_joint[qi]].name) + " is neither coupled to an actuator nor listed under held; expected one of the two");
   }
 
   // Palm.
@@ -774,7 +774,8 @@ HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) 
          ": malformed YAML: " + excerpt(e.msg));
   }
   const Yaml y{actuation_file};
-  if (!root.IsMap()) fail(actuation_file.string() + ": expected a YAML mapping at the top level");
+  if (!root.IsMap())
+    fail(actuation_file.string() + ":1: (top level): expected a mapping (format, name, urdf, actuators, ...), got " + kind_of(root));
   y.only_keys(root,
               {"format", "name", "description", "urdf", "nominal_hand_length_m", "actuators", "couplings", "held", "fingertips", "modes",
                "operator_fingers", "joint_mapping", "grasp_poses", "palm"},
@@ -871,12 +872,10 @@ HandModel load_robot(const std::string& robot, const std::optional<fs::path>& ac
   }
   std::string names;
   for (const auto& n : bundled_robot_names()) names += (names.empty() ? "" : ", ") + n;
-  const std::string head = options.source.empty() ? std::string("robot") : options.source;
+  const std::string head = (options.source.empty() ? std::string() : options.source + ": ") + "robot " + q(robot);
   if (fs::is_directory(p, ec))
-    fail(head + ": " + q(robot) + " is a directory; expected one of the bundled hands (" + names +
-         "), a path to a .urdf, or a path to an actuation .yaml");
-  fail(head + ": " + q(robot) + ": unknown robot; expected one of the bundled hands (" + names +
-       "), a path to a .urdf, or a path to an actuation .yaml");
+    fail(head + ": is a directory; expected one of the bundled hands (" + names + "), a path to a .urdf, or a path to an actuation .yaml");
+  fail(head + ": unknown; expected one of the bundled hands (" + names + "), a path to a .urdf, or a path to an actuation .yaml");
 }
 
 }  // namespace telegrasp
