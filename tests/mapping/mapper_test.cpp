@@ -388,16 +388,9 @@ TEST(MappingTables, BadEntriesNameFileAndField) {
   expect_load_error("operator_fingers: {thumb: finger_z}\n", "no fingertip named 'finger_z'");
   expect_load_error("joint_mapping:\n  - {actuator: nope, from: {index_mcp: 1}}\n", "joint_mapping[0].actuator");
   expect_load_error("grasp_poses:\n  - {grasp: medium_wrap, open: {}, closed: {finger_a: 300}}\n", "grasp_poses[0].closed.finger_a");
-  // Names resolved by the mappers.
-  const HandModel bad_joint = load_hand(with("joint_mapping:\n  - {actuator: finger_a, from: {elbow: 1}}\n"), lo);
-  EXPECT_THROW((void)make_mapper("joint", bad_joint), ModelError);
-  const HandModel bad_grasp = load_hand(with("grasp_poses:\n  - {grasp: fist, open: {}, closed: {finger_a: 100}}\n"), lo);
-  try {
-    (void)make_mapper("pose", bad_grasp);
-    ADD_FAILURE();
-  } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("grasp_poses[0].grasp: unknown grasp 'fist'"), std::string::npos) << e.what();
-  }
+  // Glove-joint and grasp names are resolved at load (issue 22), not first by the mappers.
+  expect_load_error("joint_mapping:\n  - {actuator: finger_a, from: {elbow: 1}}\n", "joint_mapping[0].from: unknown glove joint 'elbow'");
+  expect_load_error("grasp_poses:\n  - {grasp: fist, open: {}, closed: {finger_a: 100}}\n", "grasp_poses[0].grasp: unknown grasp 'fist'");
   // Without operator_fingers the Robotiq's fingertips (finger_a…) match no operator finger.
   const HandModel no_map = load_hand(with(""), lo);
   EXPECT_THROW((void)make_mapper("contact_sphere", no_map), ModelError);
