@@ -35,9 +35,13 @@ namespace {
 // An excerpt of a value in quotes (telegrasp::quoted, named so that std::quoted is not found by ADL).
 std::string q(std::string_view v) { return telegrasp::quoted(v); }
 
+// A file the loader has opened, as messages name it: printable (a newline in a file name must not
+// split the one error line), not cut (an existing path is at most PATH_MAX long).
+std::string shown(const fs::path& p) { return excerpt(p.string(), 4096); }
+
 std::string where(const fs::path& file, const YAML::Node& node) {
   std::ostringstream s;
-  s << file.string();
+  s << shown(file);
   if (node.Mark().line >= 0) s << ":" << node.Mark().line + 1;
   return s.str();
 }
@@ -58,7 +62,7 @@ class CollectingHandler : public console_bridge::OutputHandler {
 // The whole of a file the loader reads: a regular, readable file. `what` names its role ("URDF",
 // "actuation file"), `origin` where its path came from ("act.yaml:3: urdf", "--robot"), when known.
 std::string path_head(const fs::path& path, const std::string& what, const std::string& origin) {
-  return origin.empty() ? path.string() + ": " + what : origin + ": " + what + " " + q(path.string());
+  return origin.empty() ? q(path.string()) + ": " + what : origin + ": " + what + " " + q(path.string());
 }
 
 void require_regular_file(const fs::path& path, const std::string& what, const std::string& origin) {
@@ -200,14 +204,17 @@ fs::path resolve_mesh_uri(const std::string& uri, const fs::path& urdf_dir, cons
       for (std::string item; std::getline(ss, item, ':');)
         if (!item.empty()) roots.emplace_back(item);
     }
+    // error_code forms: a path the file system refuses (too long) is "not found", not an exception.
+    std::error_code ec;
+    auto exists = [&](const fs::path& f) { return fs::exists(f, ec); };
     for (const auto& root : roots) {
-      if (fs::exists(root / pkg / rel)) return root / pkg / rel;
-      if (root.filename() == pkg && fs::exists(root / rel)) return root / rel;
+      if (exists(root / pkg / rel)) return root / pkg / rel;
+      if (root.filename() == pkg && exists(root / rel)) return root / rel;
     }
     // Walk up from the URDF: a directory named like the package, or a sibling of an ancestor.
-    for (fs::path dir = fs::absolute(urdf_dir); !dir.empty(); dir = dir.parent_path()) {
-      if (dir.filename() == pkg && fs::exists(dir / rel)) return dir / rel;
-      if (fs::exists(dir / pkg / rel)) return dir / pkg / rel;
+    for (fs::path dir = fs::absolute(urdf_dir, ec); !dir.empty(); dir = dir.parent_path()) {
+      if (dir.filename() == pkg && exists(dir / rel)) return dir / rel;
+      if (exists(dir / pkg / rel)) return dir / pkg / rel;
       if (dir == dir.parent_path()) break;
     }
     return {};
@@ -261,7 +268,7 @@ Pose pose_from_urdf(const urdf::Pose& pose, double scale) {
 
 void load_urdf(const fs::path& urdf_path, const std::string& origin, const LoadOptions& options, double scale, HandModel& model) {
   std::string xml = read_file(urdf_path, "URDF", origin);
-  const std::string file = urdf_path.string();
+  const std::string file = shown(urdf_path);
   model_detail::UrdfSummary summary;
   {
     // XML is UTF-8 here (tinyxml2 and urdfdom read nothing else); urdfdom's reader trips on bytes tinyxml2 lets pass.
@@ -536,7 +543,7 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
   auto joint_q = [&](const YAML::Node& n, const std::string& f) {
     const std::string jn = y.string(y.require(n, "joint", f), f + ".joint");
     const int ji = model.find_joint(jn);
-    if (ji < 0) fail(where(y.file, n) + ": " + f + ".joint: no joint " + q(jn) + " in " + model.urdf_path.string());
+    if (ji < 0) fail(where(y.file, n) + ": " + f + ".joint: no joint " + q(jn) + " in " + shown(model.urdf_path));
     const int qi = model.joints[ji].q_index;
     if (qi < 0) fail(where(y.file, n) + ": " + f + ".joint: " + q(jn) + " is fixed; expected a movable joint");
     if (assigned[qi]) fail(where(y.file, n) + ": " + f + ".joint: " + q(jn) + " is already coupled or held");
@@ -597,7 +604,7 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
   }
   for (size_t qi = 0; qi < assigned.size(); ++qi) {
     if (!assigned[qi])
-      fail((root["couplings"] ? where(y.file, root["couplings"]) : y.file.string() + ":1") + ": couplings: movable joint " +
+      fail((root["couplings"] ? where(y.file, root["couplings"]) : shown(y.file) + ":1") + ": couplings: movable joint " +
            q(model.joints[model.q_joint[qi]].name) + " is neither coupled to an actuator nor listed under held; expected one of the two");
   }
 
@@ -623,7 +630,7 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
       if (model.find_fingertip(t.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate fingertip " + q(t.name));
       const std::string ln = y.string(y.require(n, "link", f), f + ".link");
       t.link = model.find_link(ln);
-      if (t.link < 0) fail(where(y.file, n) + ": " + f + ".link: no link " + q(ln) + " in " + model.urdf_path.string());
+      if (t.link < 0) fail(where(y.file, n) + ": " + f + ".link: no link " + q(ln) + " in " + shown(model.urdf_path));
       t.p_LF = scale * y.vec3(y.require(n, "position", f), f + ".position");
       if (n["normal"]) {
         t.n_L = y.vec3(n["normal"], f + ".normal");
@@ -770,12 +777,12 @@ HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) 
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    fail(actuation_file.string() + (e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) : std::string()) +
+    fail(shown(actuation_file) + (e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) : std::string()) +
          ": malformed YAML: " + excerpt(e.msg));
   }
   const Yaml y{actuation_file};
   if (!root.IsMap())
-    fail(actuation_file.string() + ":1: (top level): expected a mapping (format, name, urdf, actuators, ...), got " + kind_of(root));
+    fail(shown(actuation_file) + ":1: (top level): expected a mapping (format, name, urdf, actuators, ...), got " + kind_of(root));
   y.only_keys(root,
               {"format", "name", "description", "urdf", "nominal_hand_length_m", "actuators", "couplings", "held", "fingertips", "modes",
                "operator_fingers", "joint_mapping", "grasp_poses", "palm"},
@@ -794,7 +801,7 @@ HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) 
   }
   if (options.hand_length) {
     if (!model.nominal_hand_length)
-      fail(actuation_file.string() +
+      fail(shown(actuation_file) +
            ": hand length given, but this hand declares no nominal_hand_length_m; expected a hand that scales (the human hand)");
     if (!(std::isfinite(*options.hand_length) && *options.hand_length >= 0.10 && *options.hand_length <= 0.30))
       fail("hand length " + std::to_string(*options.hand_length) +

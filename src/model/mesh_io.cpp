@@ -24,10 +24,11 @@ std::vector<MeshPart> load_mesh_parts(const std::filesystem::path& path, const E
   const aiScene* scene = importer.ReadFile(
       path.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode)
-    throw ModelError(path.string() + ": cannot read the mesh (" + excerpt(importer.GetErrorString()) +
+    throw ModelError(excerpt(path.string(), 4096) + ": cannot read the mesh (" + excerpt(importer.GetErrorString()) +
                      "); expected an STL, OBJ, COLLADA or other assimp-readable mesh");
   if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)
-    throw ModelError(path.string() + ": the mesh file is incomplete (assimp could not read all of it); expected a complete mesh");
+    throw ModelError(excerpt(path.string(), 4096) +
+                     ": the mesh file is incomplete (assimp could not read all of it); expected a complete mesh");
   std::vector<MeshPart> parts;
   std::function<void(const aiNode*, const aiMatrix4x4&)> walk = [&](const aiNode* node, const aiMatrix4x4& parent) {
     const aiMatrix4x4 T = parent * node->mTransformation;
@@ -44,19 +45,21 @@ std::vector<MeshPart> load_mesh_parts(const std::filesystem::path& path, const E
         if (face.mNumIndices != 3) continue;
         for (unsigned k = 0; k < 3; ++k)
           if (face.mIndices[k] >= mesh->mNumVertices)
-            throw ModelError(path.string() + ": mesh part " + q(part.name) + " has a face index past its vertices; expected a valid mesh");
+            throw ModelError(excerpt(path.string(), 4096) + ": mesh part " + q(part.name) +
+                             " has a face index past its vertices; expected a valid mesh");
         part.triangles.push_back(
             {static_cast<int>(face.mIndices[0]), static_cast<int>(face.mIndices[1]), static_cast<int>(face.mIndices[2])});
       }
       for (const auto& v : part.vertices)
         if (!v.allFinite())
-          throw ModelError(path.string() + ": mesh part " + q(part.name) + " has a non-finite vertex; expected finite coordinates");
+          throw ModelError(excerpt(path.string(), 4096) + ": mesh part " + q(part.name) +
+                           " has a non-finite vertex; expected finite coordinates");
       if (!part.triangles.empty()) parts.push_back(std::move(part));
     }
     for (unsigned c = 0; c < node->mNumChildren; ++c) walk(node->mChildren[c], T);
   };
   walk(scene->mRootNode, aiMatrix4x4());
-  if (parts.empty()) throw ModelError(path.string() + ": mesh holds no triangles");
+  if (parts.empty()) throw ModelError(excerpt(path.string(), 4096) + ": mesh holds no triangles");
   return parts;
 }
 

@@ -327,6 +327,28 @@ TEST(BadInput, UrdfPathThatIsADirectoryOrMissingOrNotARegularFileSaysSo) {
   fs::remove_all(dir);
 }
 
+TEST(BadInput, LongOrBinaryPathsAreQuotedShortAndPrintable) {
+  for (const std::string& robot :
+       {std::string(100000, 'a') + ".urdf", std::string("bad\nname\x01.urdf"), std::string(5000, 'b') + ".yaml", std::string(3000, 'c')}) {
+    const std::string msg = load_error(robot);
+    EXPECT_FALSE(msg.empty());
+    EXPECT_LT(msg.size(), 400u) << msg.substr(0, 400);
+    for (char ch : msg) EXPECT_TRUE(ch >= 0x20 && ch < 0x7f) << "unprintable byte in '" << msg << "'";
+  }
+  // A mesh filename the file system refuses (too long) is "not found", not a filesystem exception.
+  const fs::path dir = test::temp_dir("long_mesh");
+  write(dir / "actuation.yaml",
+        "format: telegrasp-actuation/1\nname: m\nactuators: [{name: none, unit: '-', min: 0, max: 1, max_speed: 1}]\n");
+  for (const std::string& mesh : {std::string(5000, 'm') + ".stl", "package://" + std::string(5000, 'p') + "/x.stl"}) {
+    write(dir / "hand.urdf", "<robot name=\"m\"><link name=\"mesh_link\"><collision><geometry><mesh filename=\"" + mesh +
+                                 "\"/></geometry></collision></link></robot>");
+    const std::string msg = load_error(dir / "hand.urdf");
+    expect_mentions(msg, {"hand.urdf:1", "link 'mesh_link'", "not found"}, "long mesh name");
+    EXPECT_LT(msg.size(), 600u) << msg.substr(0, 600);
+  }
+  fs::remove_all(dir);
+}
+
 // ------------------------------------------------------------------------------------------ cause 4
 
 const char* kUrdf = R"(<robot name="t">
