@@ -97,6 +97,11 @@ TEST(BadInput, UrdfWithACycleIsRefusedNamingItsJointsAndLinks) {
   // Every command that loads a hand refuses it the same way (it crashed with SIGSEGV).
   for (const std::string& args : {"check --robot " + h.urdf.string(), "fk --robot " + h.urdf.string() + " --actuators 0,0,0,0"})
     expect_refused(args, {"robotiq_3f.urdf:", "cycle", "loop_back"}, args);
+  // run --config: the service refuses it before starting, and writes no session log.
+  write(h.dir / "config.yaml", "hand: " + h.urdf.string() + "\n");
+  expect_refused("run --config " + (h.dir / "config.yaml").string() + " --duration 1 --session " + (h.dir / "s.log").string(),
+                 {"robotiq_3f.urdf:", "cycle", "loop_back"}, "run --config");
+  EXPECT_FALSE(fs::exists(h.dir / "s.log"));
   fs::remove_all(h.dir);
 }
 
@@ -293,6 +298,11 @@ TEST(BadInput, NeutralUrdfMutationsGiveTheSameHand) {
     for (size_t i = 0; i < m.joints.size(); ++i) EXPECT_TRUE(m.joints[i].X_PJ.p.isApprox(ref.joints[i].X_PJ.p)) << label;
     for (size_t i = 0; i < m.collision.size(); ++i) EXPECT_TRUE(m.collision[i].box_size.isApprox(ref.collision[i].box_size)) << label;
   }
+  // Subnormal and signed numbers are numbers (urdfdom's stream reads them too).
+  write(h.urdf, replaced(h.xml, "<origin xyz=\"-0.00378 -0.00159 0.00000\"", "<origin xyz=\"-0.00378 -0.00159 1e-310\""));
+  EXPECT_EQ(load_error(h.urdf), "");
+  write(h.urdf, replaced(h.xml, "<box size=\"0.13364 0.10518 0.13057\"/>", "<box size=\"+0.13364 0.10518 0.13057\"/>"));
+  EXPECT_EQ(load_error(h.urdf), "");
   fs::remove_all(h.dir);
 }
 
