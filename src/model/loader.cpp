@@ -13,12 +13,14 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
 
 #include "telegrasp/model/grasp_taxonomy.hpp"
 #include "telegrasp/model/human_hand_joints.hpp"
+#include "telegrasp/model/third_party_log.hpp"
 #include "telegrasp/util/excerpt.hpp"
 #include "urdf_check.hpp"
 
@@ -58,6 +60,8 @@ class CollectingHandler : public console_bridge::OutputHandler {
   }
   std::string errors;
 };
+
+std::mutex console_bridge_mutex;
 
 // The whole of a file the loader reads: a regular, readable file. `what` names its role ("URDF",
 // "actuation file"), `origin` where its path came from ("act.yaml:3: urdf", "--robot"), when known.
@@ -294,17 +298,17 @@ void load_urdf(const fs::path& urdf_path, const std::string& origin, const LoadO
 
   // urdfdom reports through console_bridge: its lines are captured, never printed; an error it logs
   // (it may log and drop an element) refuses the file.
-  CollectingHandler handler;
-  console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr urdf_model;
-  try {
-    urdf_model = urdf::parseURDF(xml);
-  } catch (const std::exception& e) {
-    handler.add(e.what(), console_bridge::CONSOLE_BRIDGE_LOG_ERROR);
-  }
-  console_bridge::restorePreviousOutputHandler();
-  if (!urdf_model || !handler.errors.empty())
-    fail(file + ": invalid URDF: urdfdom: " + excerpt(handler.errors.empty() ? "rejected it" : handler.errors, 200));
+  std::string thrown;
+  const std::string logged = run_capturing_console_bridge([&] {
+    try {
+      urdf_model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      thrown = e.what();
+    }
+  });
+  const std::string errors = logged + (logged.empty() || thrown.empty() ? "" : "; ") + thrown;
+  if (!urdf_model || !errors.empty()) fail(file + ": invalid URDF: urdfdom: " + excerpt(errors.empty() ? "rejected it" : errors, 200));
 
   // What urdfdom kept must be what the file holds: a link, joint, shape or inertial it left out would
   // make a hand with fewer collision pairs or a lighter link.
@@ -768,6 +772,17 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
 }  // namespace
 
 // -----------------------------------------------------------------------------------------------
+
+std::string run_capturing_console_bridge(const std::function<void()>& body) {
+  const std::lock_guard<std::mutex> lock(console_bridge_mutex);
+  CollectingHandler handler;
+  console_bridge::useOutputHandler(&handler);
+  struct Restore {
+    ~Restore() { console_bridge::restorePreviousOutputHandler(); }
+  } restore;
+  body();
+  return handler.errors;
+}
 
 HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) {
   HandModel model;

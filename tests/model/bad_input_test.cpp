@@ -4,6 +4,7 @@
 // written to a temporary directory.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include "support/test_paths.hpp"
 #include "telegrasp/model/human_hand_joints.hpp"
 #include "telegrasp/model/loader.hpp"
+#include "telegrasp/model/third_party_log.hpp"
 #include "telegrasp/operator/operator_csv.hpp"
 
 namespace telegrasp {
@@ -304,6 +306,20 @@ TEST(BadInput, NeutralUrdfMutationsGiveTheSameHand) {
   write(h.urdf, replaced(h.xml, "<box size=\"0.13364 0.10518 0.13057\"/>", "<box size=\"+0.13364 0.10518 0.13057\"/>"));
   EXPECT_EQ(load_error(h.urdf), "");
   fs::remove_all(h.dir);
+}
+
+TEST(BadInput, UrdfdomLogLinesAreCapturedIntoTheMessageNotPrinted) {
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  urdf::ModelInterfaceSharedPtr m;
+  const std::string logged =
+      run_capturing_console_bridge([&] { m = urdf::parseURDF("<robot name='x'><link name='a'/><link name='a'/></robot>"); });
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_FALSE(m);
+  EXPECT_NE(logged.find("not unique"), std::string::npos) << logged;
+  EXPECT_EQ(err, "");
+  EXPECT_EQ(out, "");
 }
 
 // ------------------------------------------------------------------------------------------ cause 3
