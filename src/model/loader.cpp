@@ -811,8 +811,9 @@ HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) 
   double scale = 1.0;
   if (root["nominal_hand_length_m"]) {
     model.nominal_hand_length = y.number(root["nominal_hand_length_m"], "nominal_hand_length_m");
-    if (!(*model.nominal_hand_length > 0))
-      fail(where(actuation_file, root["nominal_hand_length_m"]) + ": nominal_hand_length_m: expected > 0");
+    if (!(*model.nominal_hand_length >= 0.05 && *model.nominal_hand_length <= 0.5))
+      fail(where(actuation_file, root["nominal_hand_length_m"]) + ": nominal_hand_length_m: " + q(root["nominal_hand_length_m"].Scalar()) +
+           " is not a hand length; expected between 0.05 and 0.5 m");
   }
   if (options.hand_length) {
     if (!model.nominal_hand_length)

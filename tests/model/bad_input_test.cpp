@@ -482,6 +482,37 @@ TEST(BadInput, ActuationSubnormalNumbersAreValidNumbers) {
   EXPECT_EQ(actuation_error(replaced(kActuation, "position: [0.1, 0, 0]", "position: [0.1, 1e-310, 0]")), "");
 }
 
+TEST(BadInput, ActuationCrlfBomAndReorderedKeysGiveTheSameHand) {
+  const fs::path dir = test::temp_dir("actuation_neutral");
+  fs::copy_file(test::robots_dir() / "robotiq_3f" / "robotiq_3f.urdf", dir / "robotiq_3f.urdf");
+  const std::string yaml = slurp(test::robots_dir() / "robotiq_3f" / "actuation.yaml");
+  write(dir / "actuation.yaml", yaml);
+  const HandModel ref = load_hand(dir / "actuation.yaml");
+  std::string crlf;
+  for (char c : yaml) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  // The top-level sections in reverse order (each starts at a line that begins with a letter).
+  std::vector<std::string> sections{""};
+  std::istringstream in(yaml);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && std::isalpha(static_cast<unsigned char>(line[0])) && !sections.back().empty()) sections.emplace_back();
+    sections.back() += line + "\n";
+  }
+  ASSERT_GT(sections.size(), 5u);
+  std::string reordered;
+  for (auto it = sections.rbegin(); it != sections.rend(); ++it) reordered += *it;
+  const std::pair<const char*, std::string> variants[] = {{"CRLF", crlf}, {"BOM", "\xEF\xBB\xBF" + yaml}, {"reordered", reordered}};
+  for (const auto& [label, text] : variants) {
+    write(dir / "actuation.yaml", text);
+    const HandModel m = load_hand(dir / "actuation.yaml");
+    ASSERT_EQ(m.num_actuators(), ref.num_actuators()) << label;
+    for (int i = 0; i < m.num_actuators(); ++i) EXPECT_EQ(m.actuators[i].name, ref.actuators[i].name) << label;
+    ASSERT_EQ(m.modes.size(), ref.modes.size()) << label;
+    for (size_t i = 0; i < m.modes.size(); ++i) EXPECT_TRUE(m.modes[i].ready.isApprox(ref.modes[i].ready)) << label;
+    EXPECT_EQ(m.fingertips.size(), ref.fingertips.size()) << label;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(BadInput, GloveJointNamesAreTheHumanHandsAndTheOperatorCsvs) {
   const HandModel human = test::bundled("human_hand");
   const auto csv = glove_joint_names();
