@@ -293,8 +293,9 @@ void Checker::joint(XMLElement* j, const std::string& name) {
            "; expected lower <= upper");
   }
   if (XMLElement* d = single(j, "dynamics", ctx, false)) {
-    number(d, "damping", Range::kAny, false, ctx, "a finite number");
-    number(d, "friction", Range::kAny, false, ctx, "a finite number");
+    const auto damping = number(d, "damping", Range::kAny, false, ctx, "a finite number");
+    const auto friction = number(d, "friction", Range::kAny, false, ctx, "a finite number");
+    if (!damping && !friction) fail(at(d) + ": " + ctx + " <dynamics>: neither damping nor friction; expected at least one");
   }
   if (XMLElement* c = single(j, "calibration", ctx, false)) {
     number(c, "rising", Range::kAny, false, ctx, "a finite number");
