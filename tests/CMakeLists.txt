@@ -175,3 +175,6 @@ target_link_libraries(service_log_closed_test PRIVATE telegrasp::runtime telegra
 telegrasp_test(bad_options_cli_test cli/bad_options_test.cpp)
 add_dependencies(bad_options_cli_test telegrasp)
 target_link_libraries(bad_options_cli_test PRIVATE telegrasp::planning telegrasp::collision telegrasp::dep_ompl)
+
+# Issue 22, the hand-model loader: hostile URDFs, actuation files and meshes (tests/model/bad_input_test.cpp).
+telegrasp_test(model_bad_input_test model/bad_input_test.cpp)

@@ -6,13 +6,23 @@
 
 #include <console_bridge/console.h>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
+
+#include "telegrasp/model/grasp_taxonomy.hpp"
+#include "telegrasp/model/human_hand_joints.hpp"
+#include "telegrasp/model/third_party_log.hpp"
+#include "telegrasp/util/excerpt.hpp"
+#include "urdf_check.hpp"
 
 namespace telegrasp {
 namespace fs = std::filesystem;
@@ -24,34 +34,80 @@ namespace {
 
 [[noreturn]] void fail(const std::string& message) { throw ModelError(message); }
 
+// An excerpt of a value in quotes (telegrasp::quoted, named so that std::quoted is not found by ADL).
+std::string q(std::string_view v) { return telegrasp::quoted(v); }
+
+// A file the loader has opened, as messages name it: printable (a newline in a file name must not
+// split the one error line), not cut (an existing path is at most PATH_MAX long).
+std::string shown(const fs::path& p) { return excerpt(p.string(), 4096); }
+
 std::string where(const fs::path& file, const YAML::Node& node) {
   std::ostringstream s;
-  s << file.string();
+  s << shown(file);
   if (node.Mark().line >= 0) s << ":" << node.Mark().line + 1;
   return s.str();
 }
 
-// urdfdom reports problems through console_bridge; collect them so the error names them.
+// urdfdom reports problems through console_bridge (which would print "Error: ..." lines on stderr):
+// collect them instead, so the one error message names them.
 class CollectingHandler : public console_bridge::OutputHandler {
  public:
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
-      if (!messages.empty()) messages += "; ";
-      messages += text;
-    }
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override { add(text, level); }
+  void add(const std::string& text, console_bridge::LogLevel level) {
+    if (level < console_bridge::CONSOLE_BRIDGE_LOG_ERROR) return;  // debug, info and warnings: not a reason to refuse
+    if (!errors.empty()) errors += "; ";
+    errors += text;
   }
-  std::string messages;
+  std::string errors;
 };
 
-std::string read_file(const fs::path& path, const char* what) {
+std::mutex console_bridge_mutex;
+
+// The whole of a file the loader reads: a regular, readable file. `what` names its role ("URDF",
+// "actuation file"), `origin` where its path came from ("act.yaml:3: urdf", "--robot"), when known.
+std::string path_head(const fs::path& path, const std::string& what, const std::string& origin) {
+  return origin.empty() ? q(path.string()) + ": " + what : origin + ": " + what + " " + q(path.string());
+}
+
+void require_regular_file(const fs::path& path, const std::string& what, const std::string& origin) {
+  const std::string head = path_head(path, what, origin);
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (st.type() == fs::file_type::not_found) fail(head + ": no such file (cannot open it); expected an existing file");
+  if (ec) fail(head + ": cannot be read (" + ec.message() + "); expected a readable file");
+  if (st.type() == fs::file_type::directory) fail(head + ": is a directory; expected a regular file");
+  if (st.type() != fs::file_type::regular) fail(head + ": is not a regular file; expected a regular file");
+}
+
+std::string read_file(const fs::path& path, const std::string& what, const std::string& origin = "") {
+  require_regular_file(path, what, origin);
+  const std::string head = path_head(path, what, origin);
   std::ifstream in(path, std::ios::binary);
-  if (!in) fail(path.string() + ": cannot open " + what + " (does the file exist and is it readable?)");
+  if (!in) fail(head + ": cannot open it (" + std::strerror(errno) + "); expected a readable file");
   std::ostringstream s;
   s << in.rdbuf();
+  if (in.bad()) fail(head + ": read error (" + std::strerror(errno) + ")");
   return s.str();
 }
 
 bool finite(double v) { return std::isfinite(v); }
+
+// The largest magnitude an actuation-file number may have: far beyond any real hand (lengths in m,
+// angles in rad, actuator counts), small enough that differences and products stay finite.
+constexpr double kMaxMagnitude = 1e9;
+// The most entries an actuation-file list may hold (a hand has tens): bounds the loader's work.
+constexpr size_t kMaxEntries = 10000;
+
+const char* kind_of(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    case YAML::NodeType::Null: return "nothing";
+    case YAML::NodeType::Undefined: return "nothing";
+    case YAML::NodeType::Scalar: break;
+  }
+  return "a scalar";
+}
 
 // ---------------------------------------------------------------------------------------------
 // YAML field access with messages naming file, line and field
@@ -60,31 +116,36 @@ struct Yaml {
   fs::path file;
 
   YAML::Node require(const YAML::Node& parent, const std::string& key, const std::string& field) const {
-    if (!parent.IsMap()) fail(where(file, parent) + ": " + field + ": expected a mapping");
+    if (!parent.IsMap()) fail(where(file, parent) + ": " + field + ": expected a mapping, got " + kind_of(parent));
     YAML::Node n = parent[key];
     if (!n) fail(where(file, parent) + ": " + field + "." + key + ": missing (required)");
     return n;
   }
 
   double number(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsScalar()) fail(where(file, n) + ": " + field + ": expected a number");
+    if (!n.IsScalar()) fail(where(file, n) + ": " + field + ": expected a number, got " + kind_of(n));
     double v = 0.0;
     try {
       v = n.as<double>();
     } catch (const YAML::Exception&) {
-      fail(where(file, n) + ": " + field + ": expected a number, got '" + n.Scalar() + "'");
+      fail(where(file, n) + ": " + field + ": expected a number, got " + q(n.Scalar()));
     }
-    if (!finite(v)) fail(where(file, n) + ": " + field + ": expected a finite number, got '" + n.Scalar() + "'");
+    if (!finite(v)) fail(where(file, n) + ": " + field + ": expected a finite number, got " + q(n.Scalar()));
+    if (std::abs(v) > kMaxMagnitude)
+      fail(where(file, n) + ": " + field + ": expected a number of magnitude at most 1e9, got " + q(n.Scalar()));
     return v;
   }
 
   std::string string(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsScalar() || n.Scalar().empty()) fail(where(file, n) + ": " + field + ": expected a non-empty string");
+    if (!n.IsScalar()) fail(where(file, n) + ": " + field + ": expected a non-empty string, got " + kind_of(n));
+    if (n.Scalar().empty()) fail(where(file, n) + ": " + field + ": expected a non-empty string, got an empty one");
     return n.Scalar();
   }
 
   Eigen::Vector3d vec3(const YAML::Node& n, const std::string& field) const {
-    if (!n.IsSequence() || n.size() != 3) fail(where(file, n) + ": " + field + ": expected a list of 3 numbers [x, y, z]");
+    if (!n.IsSequence() || n.size() != 3)
+      fail(where(file, n) + ": " + field + ": expected a list of 3 numbers [x, y, z], got " +
+           (n.IsSequence() ? "a list of " + std::to_string(n.size()) : std::string(kind_of(n))));
     return {number(n[0], field + "[0]"), number(n[1], field + "[1]"), number(n[2], field + "[2]")};
   }
 
@@ -93,13 +154,37 @@ struct Yaml {
     return n ? number(n, field + "." + key) : fallback;
   }
 
+  /// n is a list of at most kMaxEntries entries (`what` describes one entry for the message).
+  void list(const YAML::Node& n, const std::string& field, const char* what, bool non_empty = false) const {
+    if (!n.IsSequence()) fail(where(file, n) + ": " + field + ": expected a list of " + what + ", got " + kind_of(n));
+    if (non_empty && n.size() == 0) fail(where(file, n) + ": " + field + ": empty; expected a non-empty list of " + what);
+    if (n.size() > kMaxEntries)
+      fail(where(file, n) + ": " + field + ": " + std::to_string(n.size()) + " entries; expected at most " + std::to_string(kMaxEntries));
+  }
+
+  /// n is a mapping whose keys are names (scalars), each given once: yaml-cpp keeps a duplicated
+  /// key and answers a lookup with the first, so a second value would be ignored without a word.
+  void map(const YAML::Node& n, const std::string& field, const char* expected = "a mapping") const {
+    if (!n.IsMap()) fail(where(file, n) + ": " + field + ": expected " + expected + ", got " + kind_of(n));
+    std::map<std::string, int> seen;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar())
+        fail(where(file, kv.first) + ": " + field + ": a key that is " + kind_of(kv.first) + "; expected a name (a plain scalar)");
+      const auto [it, fresh] = seen.emplace(kv.first.Scalar(), kv.first.Mark().line + 1);
+      if (!fresh)
+        fail(where(file, kv.first) + ": " + field + "." + excerpt(kv.first.Scalar()) + ": duplicate key (first at line " +
+             std::to_string(it->second) + "); expected each key once");
+    }
+  }
+
   void only_keys(const YAML::Node& n, std::initializer_list<const char*> allowed, const std::string& field) const {
+    map(n, field);
     for (const auto& kv : n) {
       const std::string key = kv.first.Scalar();
       if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
         std::string list;
         for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-        fail(where(file, kv.first) + ": " + field + ": unknown key '" + key + "'; expected one of: " + list);
+        fail(where(file, kv.first) + ": " + field + ": unknown key " + q(key) + "; expected one of: " + list);
       }
     }
   }
@@ -123,20 +208,55 @@ fs::path resolve_mesh_uri(const std::string& uri, const fs::path& urdf_dir, cons
       for (std::string item; std::getline(ss, item, ':');)
         if (!item.empty()) roots.emplace_back(item);
     }
+    // error_code forms: a path the file system refuses (too long) is "not found", not an exception.
+    std::error_code ec;
+    auto exists = [&](const fs::path& f) { return fs::exists(f, ec); };
     for (const auto& root : roots) {
-      if (fs::exists(root / pkg / rel)) return root / pkg / rel;
-      if (root.filename() == pkg && fs::exists(root / rel)) return root / rel;
+      if (exists(root / pkg / rel)) return root / pkg / rel;
+      if (root.filename() == pkg && exists(root / rel)) return root / rel;
     }
     // Walk up from the URDF: a directory named like the package, or a sibling of an ancestor.
-    for (fs::path dir = fs::absolute(urdf_dir); !dir.empty(); dir = dir.parent_path()) {
-      if (dir.filename() == pkg && fs::exists(dir / rel)) return dir / rel;
-      if (fs::exists(dir / pkg / rel)) return dir / pkg / rel;
+    for (fs::path dir = fs::absolute(urdf_dir, ec); !dir.empty(); dir = dir.parent_path()) {
+      if (dir.filename() == pkg && exists(dir / rel)) return dir / rel;
+      if (exists(dir / pkg / rel)) return dir / pkg / rel;
       if (dir == dir.parent_path()) break;
     }
     return {};
   }
   fs::path p(uri);
   return p.is_absolute() ? p : urdf_dir / p;
+}
+
+// The offset of the first byte that is not part of a well-formed UTF-8 sequence, if any.
+std::optional<size_t> first_invalid_utf8(const std::string& s) {
+  const auto* b = reinterpret_cast<const unsigned char*>(s.data());
+  for (size_t i = 0; i < s.size();) {
+    const unsigned c = b[i];
+    size_t n = 0;
+    unsigned min = 0;
+    if (c >= 0x80) {
+      if ((c & 0xE0) == 0xC0) {
+        n = 1;
+        min = 0x80;
+      } else if ((c & 0xF0) == 0xE0) {
+        n = 2;
+        min = 0x800;
+      } else if ((c & 0xF8) == 0xF0) {
+        n = 3;
+        min = 0x10000;
+      } else {
+        return i;
+      }
+    }
+    unsigned cp = n == 0 ? c : c & (0x3Fu >> n);
+    for (size_t k = 1; k <= n; ++k) {
+      if (i + k >= s.size() || (b[i + k] & 0xC0) != 0x80) return i;
+      cp = (cp << 6) | (b[i + k] & 0x3Fu);
+    }
+    if (n > 0 && (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))) return i;
+    i += n + 1;
+  }
+  return std::nullopt;
 }
 
 Pose pose_from_urdf(const urdf::Pose& pose, double scale) {
@@ -150,129 +270,95 @@ Pose pose_from_urdf(const urdf::Pose& pose, double scale) {
 // ---------------------------------------------------------------------------------------------
 // URDF → kinematic tree
 
-void load_urdf(const fs::path& urdf_path, const LoadOptions& options, double scale, HandModel& model) {
-  const std::string xml = read_file(urdf_path, "URDF");
+void load_urdf(const fs::path& urdf_path, const std::string& origin, const LoadOptions& options, double scale, HandModel& model) {
+  std::string xml = read_file(urdf_path, "URDF", origin);
+  const std::string file = shown(urdf_path);
+  model_detail::UrdfSummary summary;
   {
+    // XML is UTF-8 here (tinyxml2 and urdfdom read nothing else); urdfdom's reader trips on bytes tinyxml2 lets pass.
+    if (const auto bad = first_invalid_utf8(xml))
+      fail(file + ":" + std::to_string(1 + std::count(xml.begin(), xml.begin() + static_cast<long>(*bad), '\n')) +
+           ": not valid UTF-8 (byte " + excerpt(xml.substr(*bad, 1)) + "); expected a UTF-8 XML document");
     tinyxml2::XMLDocument doc;
-    if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS)
-      fail(urdf_path.string() + ":" + std::to_string(doc.ErrorLineNum()) + ": malformed XML: " + doc.ErrorStr());
+    if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+      if (doc.ErrorID() == tinyxml2::XML_ERROR_EMPTY_DOCUMENT) fail(file + ": empty file; expected a URDF <robot> document");
+      fail(file + (doc.ErrorLineNum() > 0 ? ":" + std::to_string(doc.ErrorLineNum()) : std::string()) + ": malformed XML (" +
+           doc.ErrorName() + "); expected a well-formed URDF document");
+    }
     if (!doc.RootElement() || std::string(doc.RootElement()->Name()) != "robot")
-      fail(urdf_path.string() + ": root element: expected <robot>");
-    // Names urdfdom would accept silently but that break later stages.
-    for (auto* j = doc.RootElement()->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
-      const char* type = j->Attribute("type");
-      const char* name = j->Attribute("name");
-      const std::string jn = name ? name : "?";
-      if (type && (std::string(type) == "floating" || std::string(type) == "planar"))
-        fail(urdf_path.string() + ":" + std::to_string(j->GetLineNum()) + ": joint '" + jn + "': type '" + type +
-             "' is not supported; expected revolute, continuous, prismatic or fixed");
-      if (auto* lim = j->FirstChildElement("limit")) {
-        for (const char* attr : {"lower", "upper", "velocity", "effort"}) {
-          const char* v = lim->Attribute(attr);
-          if (!v) continue;
-          char* end = nullptr;
-          const double d = std::strtod(v, &end);
-          if (end == v || *end != '\0' || !std::isfinite(d))
-            fail(urdf_path.string() + ":" + std::to_string(lim->GetLineNum()) + ": joint '" + jn + "' <limit " + attr + "=\"" + v +
-                 "\">: expected a finite number");
-        }
-      }
+      fail(file + ": root element: expected <robot>, got " + (doc.RootElement() ? q(doc.RootElement()->Name()) : std::string("none")));
+    summary = model_detail::check_urdf(doc, file);
+    if (summary.normalized) {
+      tinyxml2::XMLPrinter printer;
+      doc.Print(&printer);
+      xml = printer.CStr();
     }
   }
+  if (xml.rfind("\xEF\xBB\xBF", 0) == 0) xml.erase(0, 3);  // a UTF-8 BOM: tinyxml2 skips it, urdfdom's reader may not
 
-  CollectingHandler handler;
-  console_bridge::useOutputHandler(&handler);
+  // urdfdom reports through console_bridge: its lines are captured, never printed; an error it logs
+  // (it may log and drop an element) refuses the file.
   urdf::ModelInterfaceSharedPtr urdf_model;
-  try {
-    urdf_model = urdf::parseURDF(xml);
-  } catch (const std::exception& e) {
-    handler.messages += std::string(handler.messages.empty() ? "" : "; ") + e.what();
+  std::string thrown;
+  const std::string logged = run_capturing_console_bridge([&] {
+    try {
+      urdf_model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      thrown = e.what();
+    }
+  });
+  const std::string errors = logged + (logged.empty() || thrown.empty() ? "" : "; ") + thrown;
+  if (!urdf_model || !errors.empty()) fail(file + ": invalid URDF: urdfdom: " + excerpt(errors.empty() ? "rejected it" : errors, 200));
+
+  // What urdfdom kept must be what the file holds: a link, joint, shape or inertial it left out would
+  // make a hand with fewer collision pairs or a lighter link.
+  if (urdf_model->links_.size() != summary.links.size() || urdf_model->joints_.size() != summary.joint_lines.size())
+    fail(file + ": invalid URDF: urdfdom read " + std::to_string(urdf_model->links_.size()) + " links and " +
+         std::to_string(urdf_model->joints_.size()) + " joints of the file's " + std::to_string(summary.links.size()) + " and " +
+         std::to_string(summary.joint_lines.size()));
+  for (const auto& [name, counts] : summary.links) {
+    const auto link = urdf_model->getLink(name);
+    const std::string ctx = file + ":" + std::to_string(counts.line) + ": link " + q(name);
+    if (!link) fail(ctx + ": urdfdom left the link out; expected every link read");
+    if (static_cast<int>(link->collision_array.size()) != counts.collisions)
+      fail(ctx + ": urdfdom read " + std::to_string(link->collision_array.size()) + " of its " + std::to_string(counts.collisions) +
+           " <collision> elements; expected all");
+    if (static_cast<int>(link->visual_array.size()) != counts.visuals)
+      fail(ctx + ": urdfdom read " + std::to_string(link->visual_array.size()) + " of its " + std::to_string(counts.visuals) +
+           " <visual> elements; expected all");
+    if (static_cast<bool>(link->inertial) != counts.inertial) fail(ctx + ": urdfdom did not read its <inertial>; expected it read");
   }
-  console_bridge::restorePreviousOutputHandler();
-  if (!urdf_model) fail(urdf_path.string() + ": invalid URDF: " + (handler.messages.empty() ? "urdfdom rejected it" : handler.messages));
 
   const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
-  if (!root) fail(urdf_path.string() + ": no root link");
+  if (!root || root->name != summary.root_link) fail(file + ": no root link; expected the link that is no joint's child");
 
   const fs::path urdf_dir = urdf_path.parent_path();
-  // Depth-first over the tree; urdfdom's child lists are sorted by name, so the order is deterministic.
-  std::function<void(const urdf::LinkConstSharedPtr&, int, int)> visit = [&](const urdf::LinkConstSharedPtr& link, int parent_link,
-                                                                             int parent_joint) {
-    const int li = static_cast<int>(model.links.size());
-    model.links.push_back({link->name, parent_joint, parent_link, {}});
-    if (link->inertial) {
-      const double mass = link->inertial->mass;
-      const auto& c = link->inertial->origin.position;
-      if (!std::isfinite(mass) || mass < 0)
-        fail(urdf_path.string() + ": link '" + link->name + "' <inertial><mass>: expected a finite value >= 0 kg, got " +
-             std::to_string(mass));
-      if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z))
-        fail(urdf_path.string() + ": link '" + link->name + "' <inertial><origin>: expected finite xyz");
-      model.links.back().inertia.mass_kg = mass;
-      model.links.back().inertia.com_L = scale * Eigen::Vector3d(c.x, c.y, c.z);
-    }
-
-    for (const auto& col : link->collision_array) {
-      if (!col || !col->geometry) continue;
-      CollisionShape s;
-      s.link = li;
-      s.X_LS = pose_from_urdf(col->origin, scale);
-      const std::string ctx = urdf_path.string() + ": link '" + link->name + "' <collision>";
-      switch (col->geometry->type) {
-        case urdf::Geometry::BOX: {
-          const auto* b = dynamic_cast<const urdf::Box*>(col->geometry.get());
-          s.kind = CollisionShape::Kind::kBox;
-          s.box_size = scale * Eigen::Vector3d(b->dim.x, b->dim.y, b->dim.z);
-          if (!(s.box_size.minCoeff() > 0)) fail(ctx + " <box size>: expected three positive lengths");
-          break;
-        }
-        case urdf::Geometry::SPHERE: {
-          const auto* b = dynamic_cast<const urdf::Sphere*>(col->geometry.get());
-          s.kind = CollisionShape::Kind::kSphere;
-          s.radius = scale * b->radius;
-          if (!(s.radius > 0)) fail(ctx + " <sphere radius>: expected a positive radius");
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          const auto* b = dynamic_cast<const urdf::Cylinder*>(col->geometry.get());
-          // Convention (robots/README.md): a cylinder in a <collision name="capsule..."> is the straight
-          // part of a capsule with hemispherical caps of the same radius.
-          s.kind = col->name.rfind("capsule", 0) == 0 ? CollisionShape::Kind::kCapsule : CollisionShape::Kind::kCylinder;
-          s.radius = scale * b->radius;
-          s.length = scale * b->length;
-          if (!(s.radius > 0) || !(s.length >= 0)) fail(ctx + " <cylinder>: expected radius > 0 and length >= 0");
-          break;
-        }
-        case urdf::Geometry::MESH: {
-          const auto* m = dynamic_cast<const urdf::Mesh*>(col->geometry.get());
-          s.kind = CollisionShape::Kind::kMesh;
-          s.mesh_uri = m->filename;
-          s.mesh_path = resolve_mesh_uri(m->filename, urdf_dir, options.package_paths);
-          if (options.load_meshes) {
-            if (s.mesh_path.empty() || !fs::exists(s.mesh_path))
-              fail(ctx + " <mesh filename=\"" + m->filename + "\">: file not found" +
-                   (s.mesh_path.empty() ? std::string(" (package not found; pass its parent directory as a package path)")
-                                        : " (looked at " + s.mesh_path.string() + ")"));
-            const Eigen::Vector3d mesh_scale = scale * Eigen::Vector3d(m->scale.x, m->scale.y, m->scale.z);
-            try {
-              load_mesh_file(s.mesh_path, mesh_scale, s.vertices_S, s.triangles);
-            } catch (const ModelError& e) {
-              fail(ctx + ": " + e.what());
-            }
-          }
-          break;
-        }
-      }
-      model.collision.push_back(std::move(s));
-    }
-
-    for (const auto& child_joint : link->child_joints) {
-      const auto child_link = urdf_model->getLink(child_joint->child_link_name);
+  auto link_line = [&](const std::string& name) { return file + ":" + std::to_string(summary.links.at(name).line); };
+  auto joint_line = [&](const std::string& name) { return file + ":" + std::to_string(summary.joint_lines.at(name)); };
+  // Depth-first over the tree with an explicit stack (a long chain needs no deeper call stack);
+  // urdfdom's child lists are in joint-name order, so the order is deterministic. The DFS pushes a
+  // link right after its parent joint, so links[i + 1] has parent joint i.
+  struct Pending {
+    urdf::LinkConstSharedPtr link;
+    int parent_link;
+    urdf::JointConstSharedPtr joint;  // null for the root
+  };
+  std::vector<Pending> stack{{root, -1, nullptr}};
+  std::set<std::string> visited;
+  while (!stack.empty()) {
+    const Pending item = stack.back();
+    stack.pop_back();
+    const urdf::LinkConstSharedPtr link = item.link;
+    if (!link || !visited.insert(link->name).second)
+      fail(file + ": the joints do not form a tree (link " + q(link ? link->name : "?") + " reached twice); expected a tree");
+    int parent_joint = -1;
+    if (item.joint) {
+      const auto& child_joint = item.joint;
       Joint j;
       j.name = child_joint->name;
-      j.parent_link = li;
+      j.parent_link = item.parent_link;
       j.X_PJ = pose_from_urdf(child_joint->parent_to_joint_origin_transform, scale);
-      const std::string ctx = urdf_path.string() + ": joint '" + j.name + "'";
+      const std::string ctx = joint_line(j.name) + ": joint " + q(j.name);
       switch (child_joint->type) {
         case urdf::Joint::FIXED: j.type = JointType::kFixed; break;
         case urdf::Joint::REVOLUTE: j.type = JointType::kRevolute; break;
@@ -313,14 +399,88 @@ void load_urdf(const fs::path& urdf_path, const LoadOptions& options, double sca
           j.max_effort = child_joint->limits->effort;
         }
       }
-      const int ji = static_cast<int>(model.joints.size());
+      parent_joint = static_cast<int>(model.joints.size());
       model.joints.push_back(j);
-      // The joint index of link i+1 is i: push the joint before visiting its child.
-      visit(child_link, li, ji);
     }
-  };
+
+    const int li = static_cast<int>(model.links.size());
+    model.links.push_back({link->name, parent_joint, item.parent_link, {}});
+    const std::string lctx = link_line(link->name) + ": link " + q(link->name);
+    if (link->inertial) {
+      const double mass = link->inertial->mass;
+      const auto& c = link->inertial->origin.position;
+      if (!std::isfinite(mass) || mass < 0) fail(lctx + " <inertial><mass>: expected a finite value >= 0 kg");
+      if (!std::isfinite(c.x) || !std::isfinite(c.y) || !std::isfinite(c.z)) fail(lctx + " <inertial><origin>: expected finite xyz");
+      model.links.back().inertia.mass_kg = mass;
+      model.links.back().inertia.com_L = scale * Eigen::Vector3d(c.x, c.y, c.z);
+    }
+
+    for (const auto& col : link->collision_array) {
+      if (!col || !col->geometry) fail(lctx + " <collision>: no geometry read; expected a <box>, <sphere>, <cylinder> or <mesh>");
+      CollisionShape s;
+      s.link = li;
+      s.X_LS = pose_from_urdf(col->origin, scale);
+      const std::string ctx = lctx + " <collision>";
+      switch (col->geometry->type) {
+        case urdf::Geometry::BOX: {
+          const auto* b = dynamic_cast<const urdf::Box*>(col->geometry.get());
+          s.kind = CollisionShape::Kind::kBox;
+          s.box_size = scale * Eigen::Vector3d(b->dim.x, b->dim.y, b->dim.z);
+          if (!(s.box_size.minCoeff() > 0) || !s.box_size.allFinite()) fail(ctx + " <box size>: expected three positive lengths");
+          break;
+        }
+        case urdf::Geometry::SPHERE: {
+          const auto* b = dynamic_cast<const urdf::Sphere*>(col->geometry.get());
+          s.kind = CollisionShape::Kind::kSphere;
+          s.radius = scale * b->radius;
+          if (!(s.radius > 0) || !std::isfinite(s.radius)) fail(ctx + " <sphere radius>: expected a positive radius");
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto* b = dynamic_cast<const urdf::Cylinder*>(col->geometry.get());
+          // Convention (robots/README.md): a cylinder in a <collision name="capsule..."> is the straight
+          // part of a capsule with hemispherical caps of the same radius.
+          s.kind = col->name.rfind("capsule", 0) == 0 ? CollisionShape::Kind::kCapsule : CollisionShape::Kind::kCylinder;
+          s.radius = scale * b->radius;
+          s.length = scale * b->length;
+          if (!(s.radius > 0) || !(s.length >= 0) || !std::isfinite(s.radius) || !std::isfinite(s.length))
+            fail(ctx + " <cylinder>: expected radius > 0 and length >= 0");
+          break;
+        }
+        case urdf::Geometry::MESH: {
+          const auto* m = dynamic_cast<const urdf::Mesh*>(col->geometry.get());
+          s.kind = CollisionShape::Kind::kMesh;
+          s.mesh_uri = m->filename;
+          s.mesh_path = resolve_mesh_uri(m->filename, urdf_dir, options.package_paths);
+          if (options.load_meshes) {
+            const std::string mctx = ctx + " <mesh filename=" + q(m->filename) + ">";
+            std::error_code ec;
+            if (s.mesh_path.empty() || !fs::exists(s.mesh_path, ec))
+              fail(mctx + ": file not found" +
+                   (s.mesh_path.empty() ? std::string(" (package not found; pass its parent directory as a package path)")
+                                        : " (looked at " + q(s.mesh_path.string()) + ")"));
+            if (!fs::is_regular_file(s.mesh_path, ec))
+              fail(mctx + ": " + q(s.mesh_path.string()) + " is not a regular file; expected a mesh file");
+            const Eigen::Vector3d mesh_scale = scale * Eigen::Vector3d(m->scale.x, m->scale.y, m->scale.z);
+            try {
+              load_mesh_file(s.mesh_path, mesh_scale, s.vertices_S, s.triangles);
+            } catch (const ModelError& e) {
+              fail(mctx + ": " + e.what());
+            }
+          }
+          break;
+        }
+      }
+      model.collision.push_back(std::move(s));
+    }
+
+    // Children in reverse so the first (in joint-name order) is taken first.
+    for (auto it = link->child_joints.rbegin(); it != link->child_joints.rend(); ++it) {
+      const auto child_link = urdf_model->getLink((*it)->child_link_name);
+      stack.push_back({child_link, li, *it});
+    }
+  }
   // The DFS pushes a link after its parent joint, so links[i + 1] has parent joint i as documented.
-  visit(root, -1, -1);
   for (size_t i = 1; i < model.links.size(); ++i) {
     if (model.links[i].parent_joint != static_cast<int>(i - 1)) fail("internal: link/joint ordering");
     model.joints[i - 1].child_link = static_cast<int>(i);
@@ -340,23 +500,23 @@ void load_urdf(const fs::path& urdf_path, const LoadOptions& options, double sca
 void read_actuator_map(const Yaml& y, const HandModel& model, const YAML::Node& parent, const char* key, const std::string& f,
                        Eigen::VectorXd& out, bool check_range) {
   const YAML::Node mp = y.require(parent, key, f);
-  if (!mp.IsMap()) fail(where(y.file, mp) + ": " + f + "." + key + ": expected a mapping actuator: value");
+  y.map(mp, f + "." + key, "a mapping actuator: value");
   for (const auto& kv : mp) {
     const std::string an = kv.first.Scalar();
     const int ai = model.find_actuator(an);
-    if (ai < 0) fail(where(y.file, kv.first) + ": " + f + "." + key + ": no actuator named '" + an + "'");
+    if (ai < 0) fail(where(y.file, kv.first) + ": " + f + "." + key + ": no actuator named " + q(an));
     out[ai] = y.number(kv.second, f + "." + key + "." + an);
     const Actuator& a = model.actuators[static_cast<size_t>(ai)];
     if (check_range && (out[ai] < a.min || out[ai] > a.max))
-      fail(where(y.file, kv.second) + ": " + f + "." + key + "." + an + ": expected within [" + std::to_string(a.min) + ", " +
-           std::to_string(a.max) + "] " + a.unit);
+      fail(where(y.file, kv.second) + ": " + f + "." + key + "." + an + ": " + q(kv.second.Scalar()) +
+           " is outside the limits; expected within [" + std::to_string(a.min) + ", " + std::to_string(a.max) + "] " + a.unit);
   }
 }
 
 void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandModel& model) {
   // Actuators.
   const YAML::Node acts = y.require(root, "actuators", "(top level)");
-  if (!acts.IsSequence() || acts.size() == 0) fail(where(y.file, acts) + ": actuators: expected a non-empty list");
+  y.list(acts, "actuators", "actuators", true);
   for (size_t i = 0; i < acts.size(); ++i) {
     const std::string f = "actuators[" + std::to_string(i) + "]";
     const YAML::Node n = acts[i];
@@ -377,7 +537,7 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
     if (!(a.min < a.max)) fail(where(y.file, n) + ": " + f + ": expected min < max");
     if (!(a.max_speed > 0)) fail(where(y.file, n) + ": " + f + ".max_speed: expected > 0 (" + a.unit + "/s)");
     if (a.home < a.min || a.home > a.max) fail(where(y.file, n) + ": " + f + ".home: expected within [min, max]");
-    if (model.find_actuator(a.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate actuator '" + a.name + "'");
+    if (model.find_actuator(a.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate actuator " + q(a.name));
     model.actuators.push_back(a);
   }
 
@@ -387,15 +547,15 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
   auto joint_q = [&](const YAML::Node& n, const std::string& f) {
     const std::string jn = y.string(y.require(n, "joint", f), f + ".joint");
     const int ji = model.find_joint(jn);
-    if (ji < 0) fail(where(y.file, n) + ": " + f + ".joint: no joint '" + jn + "' in " + model.urdf_path.string());
+    if (ji < 0) fail(where(y.file, n) + ": " + f + ".joint: no joint " + q(jn) + " in " + shown(model.urdf_path));
     const int qi = model.joints[ji].q_index;
-    if (qi < 0) fail(where(y.file, n) + ": " + f + ".joint: '" + jn + "' is fixed; expected a movable joint");
-    if (assigned[qi]) fail(where(y.file, n) + ": " + f + ".joint: '" + jn + "' is already coupled or held");
+    if (qi < 0) fail(where(y.file, n) + ": " + f + ".joint: " + q(jn) + " is fixed; expected a movable joint");
+    if (assigned[qi]) fail(where(y.file, n) + ": " + f + ".joint: " + q(jn) + " is already coupled or held");
     assigned[qi] = true;
     return qi;
   };
   if (const YAML::Node cps = root["couplings"]) {
-    if (!cps.IsSequence()) fail(where(y.file, cps) + ": couplings: expected a list");
+    y.list(cps, "couplings", "{joint, actuator, knots or multiplier}");
     for (size_t i = 0; i < cps.size(); ++i) {
       const std::string f = "couplings[" + std::to_string(i) + "]";
       const YAML::Node n = cps[i];
@@ -405,11 +565,13 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
       Coupling& c = model.couplings[qi];
       const std::string an = y.string(y.require(n, "actuator", f), f + ".actuator");
       c.actuator = model.find_actuator(an);
-      if (c.actuator < 0) fail(where(y.file, n) + ": " + f + ".actuator: no actuator named '" + an + "'");
+      if (c.actuator < 0) fail(where(y.file, n) + ": " + f + ".actuator: no actuator named " + q(an));
       const Actuator& act = model.actuators[c.actuator];
       const Joint& jt = model.joints[model.q_joint[qi]];
       const double lin = jt.type == JointType::kPrismatic ? scale : 1.0;
       if (n["knots"] && n["multiplier"]) fail(where(y.file, n) + ": " + f + ": give either knots or multiplier, not both");
+      if (n["knots"] && n["offset"])
+        fail(where(y.file, n["offset"]) + ": " + f + ".offset: applies to a multiplier; expected no offset with knots");
       if (const YAML::Node k = n["knots"]) {
         if (!k.IsSequence() || k.size() < 2)
           fail(where(y.file, k) + ": " + f + ".knots: expected a list of at least two [actuator, joint] pairs");
@@ -432,7 +594,7 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
     }
   }
   if (const YAML::Node held = root["held"]) {
-    if (!held.IsSequence()) fail(where(y.file, held) + ": held: expected a list of {joint, value}");
+    y.list(held, "held", "{joint, value}");
     for (size_t i = 0; i < held.size(); ++i) {
       const std::string f = "held[" + std::to_string(i) + "]";
       y.only_keys(held[i], {"joint", "value"}, f);
@@ -446,8 +608,8 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
   }
   for (size_t qi = 0; qi < assigned.size(); ++qi) {
     if (!assigned[qi])
-      fail(y.file.string() + ": couplings: movable joint '" + model.joints[model.q_joint[qi]].name +
-           "' is neither coupled to an actuator nor listed under held; expected one of the two");
+      fail((root["couplings"] ? where(y.file, root["couplings"]) : shown(y.file) + ":1") + ": couplings: movable joint " +
+           q(model.joints[model.q_joint[qi]].name) + " is neither coupled to an actuator nor listed under held; expected one of the two");
   }
 
   // Palm.
@@ -462,17 +624,17 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
 
   // Fingertips.
   if (const YAML::Node tips = root["fingertips"]) {
-    if (!tips.IsSequence()) fail(where(y.file, tips) + ": fingertips: expected a list");
+    y.list(tips, "fingertips", "fingertips");
     for (size_t i = 0; i < tips.size(); ++i) {
       const std::string f = "fingertips[" + std::to_string(i) + "]";
       const YAML::Node n = tips[i];
       y.only_keys(n, {"name", "link", "position", "normal", "max_force_n", "workspace", "description"}, f);
       Fingertip t;
       t.name = y.string(y.require(n, "name", f), f + ".name");
-      if (model.find_fingertip(t.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate fingertip '" + t.name + "'");
+      if (model.find_fingertip(t.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate fingertip " + q(t.name));
       const std::string ln = y.string(y.require(n, "link", f), f + ".link");
       t.link = model.find_link(ln);
-      if (t.link < 0) fail(where(y.file, n) + ": " + f + ".link: no link '" + ln + "' in " + model.urdf_path.string());
+      if (t.link < 0) fail(where(y.file, n) + ": " + f + ".link: no link " + q(ln) + " in " + shown(model.urdf_path));
       t.p_LF = scale * y.vec3(y.require(n, "position", f), f + ".position");
       if (n["normal"]) {
         t.n_L = y.vec3(n["normal"], f + ".normal");
@@ -499,14 +661,14 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
 
   // Modes.
   if (const YAML::Node modes = root["modes"]) {
-    if (!modes.IsSequence()) fail(where(y.file, modes) + ": modes: expected a list");
+    y.list(modes, "modes", "modes");
     for (size_t i = 0; i < modes.size(); ++i) {
       const std::string f = "modes[" + std::to_string(i) + "]";
       const YAML::Node n = modes[i];
       y.only_keys(n, {"name", "description", "ready", "closing"}, f);
       Mode m;
       m.name = y.string(y.require(n, "name", f), f + ".name");
-      if (model.find_mode(m.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate mode '" + m.name + "'");
+      if (model.find_mode(m.name) >= 0) fail(where(y.file, n) + ": " + f + ".name: duplicate mode " + q(m.name));
       if (n["description"]) m.description = y.string(n["description"], f + ".description");
       m.ready = model.home_actuators();
       m.closing = Eigen::VectorXd::Zero(model.num_actuators());
@@ -521,17 +683,17 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
   // Operator fingers → fingertips.
   static constexpr const char* kOperatorFingers[5] = {"thumb", "index", "middle", "ring", "pinky"};
   if (const YAML::Node of = root["operator_fingers"]) {
-    if (!of.IsMap()) fail(where(y.file, of) + ": operator_fingers: expected a mapping finger: fingertip");
+    y.map(of, "operator_fingers", "a mapping finger: fingertip");
     for (const auto& kv : of) {
       const std::string finger = kv.first.Scalar();
       int k = -1;
       for (int i = 0; i < 5; ++i)
         if (finger == kOperatorFingers[i]) k = i;
       if (k < 0)
-        fail(where(y.file, kv.first) + ": operator_fingers: unknown finger '" + finger + "' (expected thumb, index, middle, ring, pinky)");
+        fail(where(y.file, kv.first) + ": operator_fingers: unknown finger " + q(finger) + " (expected thumb, index, middle, ring, pinky)");
       const std::string tip = y.string(kv.second, "operator_fingers." + finger);
       const int f = model.find_fingertip(tip);
-      if (f < 0) fail(where(y.file, kv.second) + ": operator_fingers." + finger + ": no fingertip named '" + tip + "'");
+      if (f < 0) fail(where(y.file, kv.second) + ": operator_fingers." + finger + ": no fingertip named " + q(tip));
       model.operator_fingertips[static_cast<size_t>(k)] = f;
     }
   } else {
@@ -544,7 +706,7 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
 
   // Joint-to-joint map.
   if (const YAML::Node jm = root["joint_mapping"]) {
-    if (!jm.IsSequence()) fail(where(y.file, jm) + ": joint_mapping: expected a list");
+    y.list(jm, "joint_mapping", "{actuator, from, offset}");
     for (size_t i = 0; i < jm.size(); ++i) {
       const std::string f = "joint_mapping[" + std::to_string(i) + "]";
       const YAML::Node n = jm[i];
@@ -552,30 +714,51 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
       JointMapEntry e;
       const std::string an = y.string(y.require(n, "actuator", f), f + ".actuator");
       e.actuator = model.find_actuator(an);
-      if (e.actuator < 0) fail(where(y.file, n["actuator"]) + ": " + f + ".actuator: no actuator named '" + an + "'");
+      if (e.actuator < 0) fail(where(y.file, n["actuator"]) + ": " + f + ".actuator: no actuator named " + q(an));
+      for (const JointMapEntry& other : model.joint_mapping)
+        if (other.actuator == e.actuator)
+          fail(where(y.file, n["actuator"]) + ": " + f + ".actuator: " + q(an) +
+               " already has a joint_mapping entry; expected one entry per actuator");
       const YAML::Node from = y.require(n, "from", f);
-      if (!from.IsMap() || from.size() == 0) fail(where(y.file, from) + ": " + f + ".from: expected a mapping human_joint: gain");
-      for (const auto& kv : from) e.from.emplace_back(kv.first.Scalar(), y.number(kv.second, f + ".from." + kv.first.Scalar()));
-      e.offset = y.number_or(n, "offset", 0.0, f + ".offset");
+      y.map(from, f + ".from", "a mapping glove_joint: gain");
+      if (from.size() == 0) fail(where(y.file, from) + ": " + f + ".from: empty; expected a mapping glove_joint: gain");
+      for (const auto& kv : from) {
+        const std::string joint = kv.first.Scalar();
+        if (std::find(kHumanHandJointNames.begin(), kHumanHandJointNames.end(), joint) == kHumanHandJointNames.end())
+          fail(where(y.file, kv.first) + ": " + f + ".from: unknown glove joint " + q(joint) +
+               "; expected a human_hand joint (thumb_cmc_abduction, thumb_cmc_flexion, thumb_mcp, thumb_ip, index_abduction ... "
+               "little_dip)");
+        e.from.emplace_back(joint, y.number(kv.second, f + ".from." + joint));
+      }
+      e.offset = y.number_or(n, "offset", 0.0, f);
       model.joint_mapping.push_back(std::move(e));
     }
   }
 
   // Grasp poses.
   if (const YAML::Node gp = root["grasp_poses"]) {
-    if (!gp.IsSequence()) fail(where(y.file, gp) + ": grasp_poses: expected a list");
+    y.list(gp, "grasp_poses", "{grasp, mode, open, closed}");
     for (size_t i = 0; i < gp.size(); ++i) {
       const std::string f = "grasp_poses[" + std::to_string(i) + "]";
       const YAML::Node n = gp[i];
       y.only_keys(n, {"grasp", "mode", "open", "closed"}, f);
       GraspPose pose;
       pose.grasp = y.string(y.require(n, "grasp", f), f + ".grasp");
+      if (!find_grasp(pose.grasp)) {
+        std::string names;
+        for (const auto& g : grasp_table()) names += (names.empty() ? "" : ", ") + std::string(g.name);
+        fail(where(y.file, n["grasp"]) + ": " + f + ".grasp: unknown grasp " + q(pose.grasp) + "; expected one of " + names);
+      }
+      for (const GraspPose& other : model.grasp_poses)
+        if (other.grasp == pose.grasp)
+          fail(where(y.file, n["grasp"]) + ": " + f + ".grasp: " + q(pose.grasp) + " is already given (" + other.where +
+               "); expected one pose per grasp");
       pose.where = where(y.file, n) + ": " + f;
       pose.open = model.home_actuators();
       if (const YAML::Node mn = n["mode"]) {
         const std::string mode = y.string(mn, f + ".mode");
         const int mi = model.find_mode(mode);
-        if (mi < 0) fail(where(y.file, mn) + ": " + f + ".mode: no mode named '" + mode + "'");
+        if (mi < 0) fail(where(y.file, mn) + ": " + f + ".mode: no mode named " + q(mode));
         pose.open = model.modes[static_cast<size_t>(mi)].ready;
       }
       read_actuator_map(y, model, n, "open", f, pose.open, true);
@@ -590,37 +773,51 @@ void load_actuation(const Yaml& y, const YAML::Node& root, double scale, HandMod
 
 // -----------------------------------------------------------------------------------------------
 
+std::string run_capturing_console_bridge(const std::function<void()>& body) {
+  const std::lock_guard<std::mutex> lock(console_bridge_mutex);
+  CollectingHandler handler;
+  console_bridge::useOutputHandler(&handler);
+  struct Restore {
+    ~Restore() { console_bridge::restorePreviousOutputHandler(); }
+  } restore;
+  body();
+  return handler.errors;
+}
+
 HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) {
   HandModel model;
   model.actuation_path = actuation_file;
-  const std::string text = read_file(actuation_file, "actuation file");
+  const std::string text = read_file(actuation_file, "actuation file", options.actuation_source);
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    fail(actuation_file.string() + ":" + std::to_string(e.mark.line + 1) + ": malformed YAML: " + e.msg);
+    fail(shown(actuation_file) + (e.mark.line >= 0 ? ":" + std::to_string(e.mark.line + 1) : std::string()) +
+         ": malformed YAML: " + excerpt(e.msg));
   }
   const Yaml y{actuation_file};
-  if (!root.IsMap()) fail(actuation_file.string() + ": expected a YAML mapping at the top level");
+  if (!root.IsMap())
+    fail(shown(actuation_file) + ":1: (top level): expected a mapping (format, name, urdf, actuators, ...), got " + kind_of(root));
   y.only_keys(root,
               {"format", "name", "description", "urdf", "nominal_hand_length_m", "actuators", "couplings", "held", "fingertips", "modes",
                "operator_fingers", "joint_mapping", "grasp_poses", "palm"},
               "(top level)");
   const std::string format = y.string(y.require(root, "format", "(top level)"), "format");
   if (format != "telegrasp-actuation/1")
-    fail(where(actuation_file, root["format"]) + ": format: expected 'telegrasp-actuation/1', got '" + format + "'");
+    fail(where(actuation_file, root["format"]) + ": format: expected 'telegrasp-actuation/1', got " + q(format));
   model.name = y.string(y.require(root, "name", "(top level)"), "name");
   if (root["description"]) model.description = y.string(root["description"], "description");
 
   double scale = 1.0;
   if (root["nominal_hand_length_m"]) {
     model.nominal_hand_length = y.number(root["nominal_hand_length_m"], "nominal_hand_length_m");
-    if (!(*model.nominal_hand_length > 0))
-      fail(where(actuation_file, root["nominal_hand_length_m"]) + ": nominal_hand_length_m: expected > 0");
+    if (!(*model.nominal_hand_length >= 0.05 && *model.nominal_hand_length <= 0.5))
+      fail(where(actuation_file, root["nominal_hand_length_m"]) + ": nominal_hand_length_m: " + q(root["nominal_hand_length_m"].Scalar()) +
+           " is not a hand length; expected between 0.05 and 0.5 m");
   }
   if (options.hand_length) {
     if (!model.nominal_hand_length)
-      fail(actuation_file.string() +
+      fail(shown(actuation_file) +
            ": hand length given, but this hand declares no nominal_hand_length_m; expected a hand that scales (the human hand)");
     if (!(std::isfinite(*options.hand_length) && *options.hand_length >= 0.10 && *options.hand_length <= 0.30))
       fail("hand length " + std::to_string(*options.hand_length) +
@@ -629,13 +826,16 @@ HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) 
   }
   model.length_scale = scale;
 
+  std::string urdf_origin;
   if (options.urdf_path) {
     model.urdf_path = *options.urdf_path;
+    urdf_origin = options.source;
   } else {
     const std::string rel = y.string(y.require(root, "urdf", "(top level)"), "urdf");
     model.urdf_path = actuation_file.parent_path() / rel;
+    urdf_origin = where(actuation_file, root["urdf"]) + ": urdf";
   }
-  load_urdf(model.urdf_path, options, scale, model);
+  load_urdf(model.urdf_path, urdf_origin, options, scale, model);
   load_actuation(y, root, scale, model);
   return model;
 }
@@ -666,35 +866,39 @@ HandModel load_robot(const std::string& robot, const std::optional<fs::path>& ac
   const fs::path p(robot);
   const std::string ext = p.extension().string();
   if (ext == ".urdf" || ext == ".xml") {
-    if (!fs::exists(p)) fail(robot + ": URDF file not found");
+    require_regular_file(p, "URDF", options.source);
     fs::path act;
     if (actuation_file) {
       act = *actuation_file;
     } else {
       const fs::path a1 = p.parent_path() / (p.stem().string() + ".actuation.yaml");
       const fs::path a2 = p.parent_path() / "actuation.yaml";
-      if (fs::exists(a1)) act = a1;
-      else if (fs::exists(a2)) act = a2;
+      std::error_code ec;
+      if (fs::exists(a1, ec)) act = a1;
+      else if (fs::exists(a2, ec)) act = a2;
       else
-        fail(robot + ": no actuation file; expected " + a1.string() + " or " + a2.string() +
+        fail(path_head(p, "URDF", options.source) + ": no actuation file beside it; expected " + q(a1.string()) + " or " + q(a2.string()) +
              " (or pass --actuation FILE; the schema is in robots/README.md)");
     }
     options.urdf_path = p;
     return load_hand(act, options);
   }
   if (ext == ".yaml" || ext == ".yml") {
-    if (!fs::exists(p)) fail(robot + ": actuation file not found");
+    if (options.actuation_source.empty()) options.actuation_source = options.source;
     return load_hand(p, options);
   }
+  std::error_code ec;
   const fs::path bundled = bundled_robots_dir() / robot / "actuation.yaml";
-  if (robot.find('/') == std::string::npos && fs::exists(bundled)) {
+  if (!robot.empty() && robot.find('/') == std::string::npos && robot != "." && robot != ".." && fs::exists(bundled, ec)) {
     if (actuation_file) return load_hand(*actuation_file, options);
     return load_hand(bundled, options);
   }
   std::string names;
   for (const auto& n : bundled_robot_names()) names += (names.empty() ? "" : ", ") + n;
-  fail("robot '" + robot + "': unknown; expected one of the bundled hands (" + names +
-       "), a path to a .urdf, or a path to an actuation .yaml");
+  const std::string head = (options.source.empty() ? std::string() : options.source + ": ") + "robot " + q(robot);
+  if (fs::is_directory(p, ec))
+    fail(head + ": is a directory; expected one of the bundled hands (" + names + "), a path to a .urdf, or a path to an actuation .yaml");
+  fail(head + ": unknown; expected one of the bundled hands (" + names + "), a path to a .urdf, or a path to an actuation .yaml");
 }
 
 }  // namespace telegrasp
