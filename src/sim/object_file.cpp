@@ -1,6 +1,5 @@
 #include "telegrasp/sim/object_file.hpp"
 
-#include <console_bridge/console.h>
 #include <urdf_model/model.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -8,10 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <mutex>
 #include <set>
 
 #include "telegrasp/model/loader.hpp"
+#include "telegrasp/model/third_party_log.hpp"
 #include "telegrasp/util/excerpt.hpp"
 
 namespace telegrasp {
@@ -46,28 +45,6 @@ void add_mesh_pieces(const std::filesystem::path& file, const Eigen::Vector3d& s
   }
 }
 
-// urdfdom reports what it cannot parse through console_bridge (its own "Error:" lines on stderr) and
-// goes on without the element — an object whose mass or collision geometry was dropped. While an object
-// URDF is parsed its log is captured instead: nothing reaches stderr, and an error it logged refuses the
-// file with urdfdom's words in the one error message (issue 22). console_bridge's handler is process-
-// wide, so parses are serialized.
-class CapturedUrdfLog : public console_bridge::OutputHandler {
- public:
-  CapturedUrdfLog() { console_bridge::useOutputHandler(this); }
-  ~CapturedUrdfLog() override { console_bridge::restorePreviousOutputHandler(); }
-  CapturedUrdfLog(const CapturedUrdfLog&) = delete;
-  CapturedUrdfLog& operator=(const CapturedUrdfLog&) = delete;
-  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error.empty()) first_error = text;
-  }
-  std::string first_error;
-};
-
-std::mutex& urdf_parse_mutex() {
-  static std::mutex m;
-  return m;
-}
-
 }  // namespace
 
 SimObject load_object_file(const std::filesystem::path& path, std::optional<double> mass_kg) {
@@ -85,14 +62,11 @@ SimObject load_object_file(const std::filesystem::path& path, std::optional<doub
   }
   if (ext != ".urdf") throw ModelError(path.string() + ": expected an object .urdf, .obj or .stl file");
 
+  // urdfdom reports what it cannot parse through console_bridge (its own "Error:" lines) and goes on
+  // without the element — an object whose mass or collision geometry was dropped. Its log is captured:
+  // nothing reaches stderr, and an error it logged refuses the file with urdfdom's words (issue 22).
   urdf::ModelInterfaceSharedPtr model;
-  std::string urdf_error;
-  {
-    const std::lock_guard<std::mutex> lock(urdf_parse_mutex());
-    CapturedUrdfLog log;
-    model = urdf::parseURDFFile(path.string());
-    urdf_error = log.first_error;
-  }
+  const std::string urdf_error = run_capturing_console_bridge([&] { model = urdf::parseURDFFile(path.string()); });
   if (!urdf_error.empty()) throw ModelError(path.string() + ": not a valid URDF: " + excerpt(urdf_error, 160));
   if (!model || !model->getRoot()) throw ModelError(path.string() + ": not a valid URDF");
   out.name = model->getName().empty() ? out.name : model->getName();
