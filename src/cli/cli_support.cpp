@@ -22,6 +22,8 @@ HandModel load_hand(const RobotArgs& r, bool load_meshes) {
   LoadOptions opt;
   opt.hand_length = r.hand_length;
   opt.load_meshes = load_meshes;
+  opt.source = "--robot";
+  opt.actuation_source = "--actuation";
   for (const auto& p : r.package_paths) opt.package_paths.emplace_back(p);
   std::optional<std::filesystem::path> act;
   if (r.actuation) act = *r.actuation;

@@ -1,7 +1,7 @@
 // The mutation suite (issue 22): for every input format a seeded generator applies structured
 // mutations and each mutant is run through the command that reads it — in a forked child through
 // run_cli (thousands of cases) and through the binary (a few hundred). For each case: no signal, no
-// hang, the inputs unchanged; exit 2 with exactly one stderr line, `error: ...`, naming the file (short
+// hang, the inputs unchanged; exit 2 with exactly one stderr line, `error: ...`, naming the file (at most 1 KiB
 // and printable), or the statuses that mean the command ran; a neutral mutant (CRLF, BOM, reordered
 // elements, ignored extensions) gives the unmutated input's status and output.
 // TELEGRASP_MUTATION_SCALE multiplies the case counts (`ctest -L full` runs 10x).
@@ -142,7 +142,7 @@ void check_case(const Suite& s, const Mutant& m, const CaseOutcome& o, const Cas
         bool names_input = false;
         for (const auto& [name, content] : inputs) names_input = names_input || e.find(name) != std::string::npos;
         if (!names_input) fail("the error does not name the file");
-        if (e.size() > 600) fail("the error line is " + std::to_string(e.size()) + " characters");
+        if (e.size() > 1024) fail("the error line is " + std::to_string(e.size()) + " characters");
         for (char c : e)
           if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) {
             fail("the error line holds unprintable bytes");
