@@ -21,7 +21,7 @@ endfunction()
 
 # ---- util: poses, the single-producer ring, histograms, the priority-inheritance mutex, sampling ----
 telegrasp_module(util
-  SOURCES util/histogram.cpp util/xml_escape.cpp util/excerpt.cpp
+  SOURCES util/histogram.cpp util/xml_escape.cpp util/excerpt.cpp util/output_file.cpp
   PUBLIC Eigen3::Eigen Threads::Threads)
 
 # ---- model: hand descriptions (URDF + actuation file) and the grasp taxonomy ----

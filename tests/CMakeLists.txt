@@ -144,3 +144,9 @@ add_test(NAME install_consumer
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/install_consumer)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
+
+# Issue 22, output files and the session log's files: the one output helper (util/output_file), and
+# through the binary the exclusive session log and summary, validate --report, write errors, outputs
+# onto inputs, regress --merge DIR, map --mapper joint without glove columns, duplicated/backward ticks.
+telegrasp_test(output_file_test util/output_file_test.cpp)
+target_link_libraries(output_file_test PRIVATE telegrasp::util)
