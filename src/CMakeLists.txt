@@ -103,7 +103,7 @@ telegrasp_module(feedback
 telegrasp_module(session
   SOURCES session/session_log.cpp session/records.cpp session/record_reader.cpp
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE ZLIB::ZLIB)
+  PRIVATE telegrasp::util ZLIB::ZLIB)
 
 # ---- runtime: the teleoperation service (telegrasp run) and its configuration ----
 telegrasp_module(runtime

@@ -119,6 +119,7 @@ struct TeleopService::Impl {
   ServiceConfig config;
   std::shared_ptr<const HandModel> robot;
   AllowedCollisions acm;
+  SessionLogWriter log;  // the session log, reserved first; handed to the recorder
   std::unique_ptr<SessionRecorder> recorder;
   std::unique_ptr<HandDriver> driver;
   std::unique_ptr<OperatorDevice> device;
@@ -138,9 +139,9 @@ struct TeleopService::Impl {
 TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem::path& session_path, RunControl* control)
     : impl_(std::make_unique<Impl>()), session_path_(session_path), control_(control ? control : &own_control_) {
   config.validate();
-  // An existing log is never overwritten (checked before anything slow is built).
-  if (std::filesystem::exists(session_path))
-    throw ConfigError(session_path.string() + ": a session log already exists there (nothing is overwritten: choose another --session)");
+  // An existing log or summary is never overwritten: the log is created exclusively (O_EXCL) before
+  // anything is built or started; a set-up that fails removes it again.
+  impl_->log.open(session_path);
   GripperUri uri;
   try {
     uri = parse_gripper_uri(config.gripper);
@@ -231,7 +232,7 @@ TeleopService::TeleopService(const ServiceConfig& config, const std::filesystem:
   header.config = config.where;
   if (config.hand.find('/') == std::string::npos && config.hand.find(".yaml") == std::string::npos) header.hand = config.hand;
   else header.actuation = std::filesystem::absolute(config.hand).string();
-  I.recorder->open(session_path, header);
+  I.recorder->open(std::move(I.log), header);
 }
 
 TeleopService::~TeleopService() {
@@ -516,7 +517,7 @@ json TeleopService::run(const std::function<void(const ServiceProgress&)>& progr
   summary["min_clearance_m"] = std::isfinite(clearance) ? clearance : -1.0;
   summary["log_records"] = I.recorder->records_written() + 1;
   if (const std::string err = I.recorder->error(); !err.empty()) summary["log_error"] = err;
-  I.recorder->finish(summary, std::filesystem::path(session_path_.string() + ".summary.json"));
+  I.recorder->finish(summary, session_summary_path(session_path_));
   return summary;
 }
 

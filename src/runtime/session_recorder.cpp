@@ -15,8 +15,8 @@ SessionRecorder::SessionRecorder(HandModelPtr robot, const AllowedCollisions& ac
 
 SessionRecorder::~SessionRecorder() { stop(); }
 
-void SessionRecorder::open(const std::filesystem::path& path, const HeaderRecord& header) {
-  writer_.open(path);
+void SessionRecorder::open(SessionLogWriter&& log, const HeaderRecord& header) {
+  writer_ = std::move(log);
   writer_.append(json(header));
 }
 
@@ -31,9 +31,15 @@ void SessionRecorder::stop() {
 }
 
 void SessionRecorder::finish(json summary, const std::filesystem::path& summary_path) {
-  writer_.append(summary);
-  writer_.close();
+  std::string error;
+  try {
+    writer_.append(summary);
+    writer_.close();
+  } catch (const SessionLogError& e) {
+    error = e.what();
+  }
   SessionLogWriter::write_summary(summary_path, summary);
+  if (!error.empty()) throw SessionLogError(error);
 }
 
 void SessionRecorder::push_side(SideRecord record) {

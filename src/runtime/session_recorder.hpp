@@ -79,11 +79,14 @@ class SessionRecorder {
                   std::vector<std::string> object_grasps);
   ~SessionRecorder();
 
-  /// Opens the log (never overwriting: the caller checks) and writes the header.
-  void open(const std::filesystem::path& path, const HeaderRecord& header);
+  /// Takes the log (opened by the caller: SessionLogWriter::open creates it exclusively) and writes the header.
+  void open(SessionLogWriter&& log, const HeaderRecord& header);
   void start();
   /// Drains what is left, flushes; the summary is then appended by finish().
   void stop();
+  /// Appends the summary record, closes the log, and writes the summary file, never over an existing
+  /// one (SessionLogWriter::write_summary). The summary file is written even when closing the log
+  /// failed; the first error is thrown after both.
   void finish(nlohmann::json summary, const std::filesystem::path& summary_path);
 
   /// The tick's side: allocation-free, never blocks.

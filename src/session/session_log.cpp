@@ -1,6 +1,7 @@
 #include "telegrasp/session/session_log.hpp"
 
 #include "telegrasp/session/records.hpp"
+#include "telegrasp/util/output_file.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -11,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace telegrasp {
 namespace fs = std::filesystem;
@@ -74,6 +76,12 @@ std::string format_session_line(const nlohmann::json& record) {
 
 // ---- writer ----
 
+fs::path session_summary_path(const fs::path& log) {
+  fs::path p = log;
+  p += ".summary.json";
+  return p;
+}
+
 SessionLogWriter::~SessionLogWriter() {
   try {
     close();
@@ -82,10 +90,45 @@ SessionLogWriter::~SessionLogWriter() {
   }
 }
 
+SessionLogWriter::SessionLogWriter(SessionLogWriter&& other) noexcept { *this = std::move(other); }
+
+SessionLogWriter& SessionLogWriter::operator=(SessionLogWriter&& other) noexcept {
+  if (this == &other) return *this;
+  release();
+  policy_ = other.policy_;
+  fd_ = std::exchange(other.fd_, -1);
+  path_ = std::move(other.path_);
+  buffer_ = std::move(other.buffer_);
+  records_ = std::exchange(other.records_, 0);
+  bytes_ = std::exchange(other.bytes_, 0);
+  last_flush_ = other.last_flush_;
+  other.buffer_.clear();
+  return *this;
+}
+
+void SessionLogWriter::release() noexcept {
+  if (fd_ < 0) return;
+  ::close(fd_);
+  fd_ = -1;
+  if (records_ == 0) ::unlink(path_.c_str());  // reserved by open(), never written: not a session log
+  buffer_.clear();
+}
+
 void SessionLogWriter::open(const fs::path& path) {
   close();
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw SessionLogError(path.string() + ": cannot create the session log: " + errno_text(errno));
+  const fs::path summary = session_summary_path(path);
+  std::error_code ec;
+  const std::string exists = path.string() + ": a session log already exists there (nothing is overwritten: choose another --session)";
+  if (fs::exists(fs::symlink_status(path, ec))) throw SessionLogExistsError(exists);
+  if (fs::exists(fs::symlink_status(summary, ec)))
+    throw SessionLogExistsError(summary.string() +
+                                ": a session summary already exists there (nothing is overwritten: choose another --session)");
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int e = errno;
+    if (e == EEXIST) throw SessionLogExistsError(exists);  // created meanwhile
+    throw SessionLogError(path.string() + ": cannot create the session log: " + errno_text(e));
+  }
   fd_ = fd;
   path_ = path;
   buffer_.clear();
@@ -116,6 +159,7 @@ void SessionLogWriter::flush() {
 
 void SessionLogWriter::close() {
   if (fd_ < 0) return;
+  if (records_ == 0) return release();
   std::string error;
   try {
     flush();
@@ -132,20 +176,16 @@ void SessionLogWriter::close() {
 
 void SessionLogWriter::write_summary(const fs::path& path, const nlohmann::json& summary) {
   const std::string text = summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
-  fs::path tmp = path;
-  tmp += ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw SessionLogError(path.string() + ": cannot create the summary (" + tmp.string() + "): " + errno_text(errno));
-  const bool ok = write_all(fd, text.data(), text.size()) && ::fsync(fd) == 0;
-  const int err = errno;
-  if (::close(fd) != 0 || !ok) {
-    ::unlink(tmp.c_str());
-    throw SessionLogError(path.string() + ": cannot write the summary: " + errno_text(ok ? errno : err));
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    ::unlink(tmp.c_str());
-    throw SessionLogError(path.string() + ": cannot rename the summary into place: " + errno_text(e));
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(path, ec)))
+    throw SessionLogExistsError(path.string() + ": a session summary already exists there (nothing is overwritten)");
+  try {
+    write_output_file(path, text, OutputReplace::kNoReplace);
+  } catch (const OutputPathError& e) {
+    if (fs::exists(fs::symlink_status(path, ec))) throw SessionLogExistsError(std::string(e.what()) + " (the session summary)");
+    throw SessionLogError(std::string(e.what()) + " (the session summary)");
+  } catch (const OutputFileError& e) {
+    throw SessionLogError(std::string(e.what()) + " (the session summary)");
   }
 }
 

@@ -153,6 +153,7 @@ std::vector<Eigen::VectorXd> clean_path(Hand& h) {
 // Writes records with the writer; returns the path.
 fs::path write(const fs::path& dir, const std::string& file, const std::vector<json>& records) {
   const fs::path p = dir / file;
+  fs::remove(p);  // the writer never overwrites a log
   SessionLogWriter w;
   w.open(p);
   for (const auto& r : records) w.append(r);

@@ -259,7 +259,10 @@ TEST(SessionLog, FlushPolicy) {
     FlushPolicy eager;
     eager.max_buffered_bytes = 1;
     SessionLogWriter w(eager);
-    w.open(p);  // truncates
+    EXPECT_THROW(w.open(p), SessionLogExistsError);  // never truncates an existing log
+    EXPECT_EQ(read_session(p).records.size(), 11u);
+    fs::remove(p);
+    w.open(p);
     w.append({{rf::kKind, record_kind::kTick}, {rf::kTime, 0.0}});
     EXPECT_EQ(read_session(p).records.size(), 1u);
     EXPECT_EQ(w.records_written(), 1u);
@@ -271,9 +274,9 @@ TEST(SessionLog, SummaryIsWrittenAtomically) {
   const auto dir = test::temp_dir("session_log_summary");
   const fs::path p = dir / "session.summary.json";
   SessionLogWriter::write_summary(p, {{"ticks", 5}, {"ok", true}});
-  SessionLogWriter::write_summary(p, {{"ticks", 6}, {"ok", true}});
+  EXPECT_THROW(SessionLogWriter::write_summary(p, {{"ticks", 6}, {"ok", true}}), SessionLogExistsError);  // never replaced
   std::ifstream in(p);
-  EXPECT_EQ(json::parse(in)["ticks"], 6);
+  EXPECT_EQ(json::parse(in)["ticks"], 5);
   int files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
   EXPECT_EQ(files, 1);  // no temporary left behind

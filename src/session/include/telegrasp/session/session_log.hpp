@@ -30,6 +30,16 @@ class SessionLogError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A session log or summary that already exists where a new one was to be created: nothing is
+/// overwritten (`telegrasp run` exits 2 naming the file).
+class SessionLogExistsError : public SessionLogError {
+ public:
+  using SessionLogError::SessionLogError;
+};
+
+/// The summary `telegrasp run` writes beside its session log: "<log>.summary.json".
+std::filesystem::path session_summary_path(const std::filesystem::path& log);
+
 /// zlib's crc32 of the bytes.
 std::uint32_t session_crc32(std::string_view bytes);
 /// One log line for a record: "xxxxxxxx {json}\n". Invalid UTF-8 in strings is replaced (U+FFFD), never thrown.
@@ -48,8 +58,15 @@ class SessionLogWriter {
   ~SessionLogWriter();  ///< closes (errors swallowed: call close() to see them)
   SessionLogWriter(const SessionLogWriter&) = delete;
   SessionLogWriter& operator=(const SessionLogWriter&) = delete;
+  /// The open file moves with the writer (the moved-from writer is closed, owning nothing).
+  SessionLogWriter(SessionLogWriter&& other) noexcept;
+  SessionLogWriter& operator=(SessionLogWriter&& other) noexcept;
 
-  /// Creates or truncates the file. Throws SessionLogError naming the path when it cannot.
+  /// Creates the file exclusively (O_EXCL: an existing file is never truncated or appended to, also
+  /// when two writers race for one path). Throws SessionLogExistsError naming the file when the log,
+  /// or its summary (session_summary_path), already exists, and SessionLogError when it cannot be
+  /// created. A log this writer created but never wrote a record to (a set-up that failed after the
+  /// log was reserved) is removed again by close() and the destructor.
   void open(const std::filesystem::path& path);
   /// Formats and buffers one record (a JSON object); flushes per the policy. Throws SessionLogError
   /// when not open, when the record is not an object, or when a flush fails.
@@ -64,11 +81,15 @@ class SessionLogWriter {
   std::size_t records_written() const { return records_; }
   std::size_t bytes_written() const { return bytes_; }
 
-  /// Writes a JSON document (pretty-printed) atomically: a temporary file beside it, fsync, rename.
-  /// Throws SessionLogError naming the path.
+  /// Writes a JSON document (pretty-printed) atomically and never over an existing file: a temporary
+  /// file beside it, fsync, then moved into place without replacing (renameat2 RENAME_NOREPLACE, or
+  /// link + unlink), so a summary that appeared meanwhile is kept. Throws SessionLogExistsError when
+  /// the path exists (or appeared), SessionLogError naming the path and the OS error when it cannot be
+  /// written; no temporary file is left behind.
   static void write_summary(const std::filesystem::path& path, const nlohmann::json& summary);
 
  private:
+  void release() noexcept;  // closes the descriptor, removing an unwritten log this writer created
   FlushPolicy policy_;
   int fd_ = -1;
   std::filesystem::path path_;
