@@ -10,6 +10,7 @@
 #include "markup.hpp"
 #include "telegrasp/analysis/svg_plot.hpp"
 #include "telegrasp/session/record_reader.hpp"
+#include "telegrasp/util/output_file.hpp"
 
 namespace telegrasp {
 using nlohmann::json;
@@ -193,12 +194,7 @@ std::string session_report_html(const std::vector<json>& records, const Validati
 
 void write_session_report(const std::filesystem::path& path, const std::vector<json>& records, const ValidationReport& report,
                           const ReportOptions& options) {
-  const std::string html = session_report_html(records, report, options);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw SessionLogError(path.string() + ": cannot write the report");
-  out << html;
-  out.close();
-  if (!out) throw SessionLogError(path.string() + ": cannot write the report");
+  write_output_file(path, session_report_html(records, report, options));
 }
 
 }  // namespace telegrasp

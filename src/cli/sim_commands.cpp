@@ -5,6 +5,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli_output.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/model/grasp_taxonomy.hpp"
@@ -187,8 +188,9 @@ int cmd_grasp_plan(const RobotArgs& r, const ObjectArgs& obj, int candidates, in
 
 int cmd_taxonomy_test(const std::string& robots, const std::string& output, const std::optional<std::string>& objects_dir, int threads,
                       bool as_json) {
-  return run_guarded([&] {
+  return run_guarded_output([&] {
     if (threads < 1 || threads > 64) throw InputError("--threads: expected 1..64");
+    check_output_path(output, "--output");  // checked first: a bad path fails before the run, not after it
     std::vector<HandModel> models;
     for (const std::string& name : split(robots, ',')) {
       RobotArgs r;
@@ -212,17 +214,13 @@ int cmd_taxonomy_test(const std::string& robots, const std::string& output, cons
           break;
         }
     }
-    std::ofstream out(output);  // opened first: a bad path fails before the run, not after it
-    if (!out) throw InputError("--output: cannot write '" + output + "'");
     const std::vector<TestObject> objects = cutkosky_test_objects(dir);
     if (objects_dir && !primitives_only &&
         std::all_of(objects.begin(), objects.end(), [](const TestObject& t) { return t.source.rfind("primitive", 0) == 0; }))
       throw InputError("--objects: no object models under '" + *objects_dir + "' (expected the layout of ../shared/reference/objects)");
     const GraspingReport rep = run_grasping_test(hands, objects, threads);
     const std::string md = rep.markdown();
-    out << md;
-    out.close();
-    if (!out) throw InputError("--output: writing '" + output + "' failed");
+    write_output_file(output, md);
     if (as_json) {
       json rows = json::array();
       for (const GraspingResult& r : rep.results)

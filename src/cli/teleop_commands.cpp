@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli_output.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/intent/intent_detector.hpp"
@@ -157,8 +158,10 @@ int cmd_detect(const StreamArgs& a, bool as_json) {
 }
 
 int cmd_calibrate(const StreamArgs& a, const std::string& output, const std::string& name, bool as_json) {
-  return run_guarded([&] {
+  return run_guarded_output([&] {
     if (a.calibration) throw std::invalid_argument("calibrate: --calibration is an input of detect/map, not of calibrate");
+    check_output_path(output, "--output");
+    refuse_output_onto_input(output, "--output", a.input, "--input");
     const Loaded l = load_stream(a);
     const OperatorCalibration c = calibration_from_samples(l.rec.samples, name);
     save_calibration(c, output);
@@ -173,7 +176,12 @@ int cmd_calibrate(const StreamArgs& a, const std::string& output, const std::str
 
 int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_name, const std::optional<std::string>& grasp,
             const std::string& output, bool with_flags, bool as_json) {
-  return run_guarded([&] {
+  return run_guarded_output([&] {
+    check_output_path(output, "--output");
+    refuse_output_onto_input(output, "--output", a.input, "--input");
+    if (a.calibration) refuse_output_onto_input(output, "--output", *a.calibration, "--calibration");
+    refuse_output_onto_input(output, "--output", r.robot, "--robot");
+    if (r.actuation) refuse_output_onto_input(output, "--output", *r.actuation, "--actuation");
     const Loaded l = load_stream(a);
     const HandModelPtr model = std::make_shared<const HandModel>(load_hand(r, false));
     const HandModel& hand = *model;
@@ -190,8 +198,8 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
     po.stale_input_s = std::numeric_limits<double>::infinity();  // a recording: no live-input watchdog
     TeleopPipeline pipeline(model, AllowedCollisions{}, po);
     const Mapper& mapper = pipeline.mapper();
-    std::ofstream out(output);
-    if (!out) throw CsvError(output + ": cannot write");
+    OutputFile file(output);  // written whole at the end (a temporary file renamed into place)
+    std::ostream& out = file.stream();
     out << "t,mode";
     for (const auto& act_i : hand.actuators) out << ',' << act_i.name;
     if (with_flags) out << ",held,unreachable";
@@ -214,7 +222,7 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
       if (with_flags) out << ',' << (res.held ? 1 : 0) << ',' << (res.unreachable ? 1 : 0);
       out << '\n';
     }
-    if (!out) throw CsvError(output + ": write failed");
+    file.commit();
     const json j = {{"samples", l.rec.samples.size()},      {"held", held},    {"unreachable", unreachable}, {"robot", hand.name},
                     {"mapper", std::string(mapper.name())}, {"output", output}};
     if (as_json) std::cout << j.dump() << "\n";
@@ -226,7 +234,12 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
 }
 
 int cmd_simulate_operator(const SimulateArgs& a, bool as_json) {
-  return run_guarded([&] {
+  return run_guarded_output([&] {
+    check_output_path(a.output, "--output");
+    if (a.labels) {
+      check_output_path(*a.labels, "--labels");
+      refuse_same_output(*a.labels, "--labels", a.output, "--output");
+    }
     const OperatorRanges ranges = ranges_named(a.ranges);
     if (a.gestures < 1 || a.gestures > 10000) throw std::invalid_argument("--gestures: expected 1..10000");
     const HandModel human = load_robot("human_hand", std::nullopt, {});
@@ -236,13 +249,13 @@ int cmd_simulate_operator(const SimulateArgs& a, bool as_json) {
     const std::vector<OperatorSample> samples = op.generate();
     write_operator_csv(a.output, samples, a.glove);
     if (a.labels) {
-      std::ofstream lab(*a.labels);
-      if (!lab) throw CsvError(*a.labels + ": cannot write");
+      OutputFile lab(*a.labels);
       for (const GestureLabel& g : op.labels())
-        lab << json{{"mode", to_string(g.mode)}, {"t_close", g.t_close}, {"t_onset", g.t_onset},
-                    {"t_closed", g.t_closed},    {"t_open", g.t_open},   {"t_opened", g.t_opened}}
-                   .dump()
-            << "\n";
+        lab.stream() << json{{"mode", to_string(g.mode)}, {"t_close", g.t_close}, {"t_onset", g.t_onset},
+                             {"t_closed", g.t_closed},    {"t_open", g.t_open},   {"t_opened", g.t_opened}}
+                            .dump()
+                     << "\n";
+      lab.commit();
     }
     const OperatorProfile& p = op.profile();
     const json j = {{"samples", samples.size()},        {"duration_s", op.duration()}, {"gestures", op.labels().size()},

@@ -1,10 +1,13 @@
 // `telegrasp validate SESSION [--report FILE.html] [--json]`: offline validation of a session log
 // (telegrasp/analysis/validate.hpp, docs/session_log.md). Exit 0 when the log was read — even truncated,
-// even with problems found (the output says what, prominently) — and 2 for a corrupt log or bad input.
+// even with problems found (the output says what, prominently) — 2 for a corrupt log or bad input, 1
+// when the report could not be written. The report is written whatever validate finds: to a temporary
+// file renamed into place, never onto the log itself.
 #include <iostream>
 #include <optional>
 #include <string>
 
+#include "cli_output.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/analysis/report.hpp"
@@ -14,7 +17,11 @@
 namespace telegrasp::cli {
 
 int cmd_validate(const std::string& session, const std::optional<std::string>& report_path, bool json) {
-  return run_guarded([&]() -> int {
+  return run_guarded_output([&]() -> int {
+    if (report_path) {
+      check_output_path(*report_path, "--report");
+      refuse_output_onto_input(*report_path, "--report", session, "SESSION");
+    }
     SessionLog log;
     ValidationReport report;
     try {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "telegrasp/geometry/min_sphere.hpp"
+#include "telegrasp/util/output_file.hpp"
 
 namespace telegrasp {
 namespace {
@@ -168,10 +169,7 @@ void save_calibration(const OperatorCalibration& c, const std::filesystem::path&
   for (int f = 0; f < kNumOperatorFingers; ++f)
     out << YAML::Key << operator_finger_name(f) << YAML::Value << c.rho_open[static_cast<size_t>(f)];
   out << YAML::EndMap << YAML::EndMap;
-  std::ofstream file(path);
-  if (!file) throw CalibrationError(path.string() + ": cannot write calibration file");
-  file << "# telegrasp operator calibration: ranges are [closed, open], m (area m^2)\n" << out.c_str() << "\n";
-  if (!file) throw CalibrationError(path.string() + ": write failed");
+  write_output_file(path, std::string("# telegrasp operator calibration: ranges are [closed, open], m (area m^2)\n") + out.c_str() + "\n");
 }
 
 }  // namespace telegrasp

@@ -1,5 +1,7 @@
 #include "telegrasp/operator/operator_csv.hpp"
 
+#include "telegrasp/util/output_file.hpp"
+
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -176,8 +178,8 @@ OperatorRecording read_operator_csv(const std::filesystem::path& path) {
 }
 
 void write_operator_csv(const std::filesystem::path& path, std::span<const OperatorSample> samples, bool with_glove) {
-  std::ofstream out(path);
-  if (!out) throw CsvError(path.string() + ": cannot write");
+  OutputFile file(path);  // written whole on commit(): a temporary file renamed into place, every write checked
+  std::ostream& out = file.stream();
   const std::uint8_t fingers = samples.empty() ? 0b111 : samples[0].fingers;
   out << "t";
   for (int f = 0; f < kNumOperatorFingers; ++f)
@@ -196,7 +198,7 @@ void write_operator_csv(const std::filesystem::path& path, std::span<const Opera
       for (double q : s.glove_q) out << ',' << q;
     out << '\n';
   }
-  if (!out) throw CsvError(path.string() + ": write failed");
+  file.commit();
 }
 
 }  // namespace telegrasp

@@ -21,6 +21,7 @@
 #include "telegrasp/session/records.hpp"
 #include "telegrasp/session/session_log.hpp"
 #include "telegrasp/sim/hold.hpp"
+#include "telegrasp/util/output_file.hpp"
 
 namespace telegrasp {
 namespace {
@@ -573,7 +574,7 @@ TEST(Report, IsSelfContainedHtmlWithPlotsAndMarks) {
   EXPECT_EQ(text.find("<script"), std::string::npos);
   EXPECT_EQ(text.find("src="), std::string::npos);
   EXPECT_EQ(text.find("href="), std::string::npos);
-  EXPECT_THROW(write_session_report(dir / "no" / "dir" / "r.html", log.records, r), SessionLogError);
+  EXPECT_THROW(write_session_report(dir / "no" / "dir" / "r.html", log.records, r), OutputPathError);
 }
 
 TEST(Report, DownsamplingKeepsExtremesAndGaps) {

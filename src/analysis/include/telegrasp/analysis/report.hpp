@@ -28,7 +28,9 @@ struct ReportOptions {
 /// not follow the schema (validate_session refuses the same records first).
 std::string session_report_html(const std::vector<nlohmann::json>& records, const ValidationReport& report,
                                 const ReportOptions& options = {});
-/// Writes it; throws SessionLogError naming the path when it cannot.
+/// Writes it whole (telegrasp/util/output_file.hpp: a temporary file renamed into place); throws
+/// OutputFileError naming the path and the OS error when a write fails (nothing partial left behind),
+/// OutputPathError for a path that cannot be an output, SessionLogError for records off the schema.
 void write_session_report(const std::filesystem::path& path, const std::vector<nlohmann::json>& records, const ValidationReport& report,
                           const ReportOptions& options = {});
 

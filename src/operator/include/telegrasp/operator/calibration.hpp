@@ -56,6 +56,8 @@ OperatorCalibration typical_calibration();
 OperatorCalibration calibration_from_samples(std::span<const OperatorSample> samples, const std::string& name);
 
 OperatorCalibration load_calibration(const std::filesystem::path& path);
+/// Writes the calibration YAML whole (telegrasp/util/output_file.hpp): throws OutputFileError when a
+/// write fails (nothing partial left), OutputPathError for a path that cannot be an output.
 void save_calibration(const OperatorCalibration& calibration, const std::filesystem::path& path);
 
 }  // namespace telegrasp

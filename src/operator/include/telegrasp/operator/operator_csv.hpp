@@ -46,7 +46,8 @@ std::string csv_trim(const std::string& s);
 std::vector<std::string> csv_split_fields(const std::string& line);
 
 /// Writes samples (fingertips present in the first sample decide the columns; glove joints when
-/// with_glove). Full double precision.
+/// with_glove). Full double precision. Written whole (telegrasp/util/output_file.hpp): throws
+/// OutputFileError when a write fails (nothing partial left), OutputPathError for a path that cannot be an output.
 void write_operator_csv(const std::filesystem::path& path, std::span<const OperatorSample> samples, bool with_glove);
 
 }  // namespace telegrasp
