@@ -8,26 +8,38 @@ namespace telegrasp::analysis_detail {
 void check_commands(const std::vector<Command>& commands, const SessionRecords& log, const ActuatorLimits& limits,
                     CollisionRecheck& recheck, ProblemLog& P, ValidationReport& R) {
   R.min_clearance_m = std::numeric_limits<double>::infinity();
-  const Command* prev = nullptr;  // the last command that was finite
+  const Command* prev = nullptr;       // the last command that was finite
+  const Command* prev_tick = nullptr;  // the last tick, finite or not
   IndependentResult prev_result;
   for (std::size_t j = 0; j < commands.size(); ++j) {
     const Command& tk = commands[j];
     const long seq = static_cast<long>(j);
     auto at = [&] { return log.where(tk.record); };
     ++R.commands;
+    // Time: one tick per period, strictly increasing. A tick at the time of the one before (a
+    // duplicated record) or before it is a problem whatever its command.
+    const bool time_ok = !prev_tick || tk.t > prev_tick->t;
+    if (!time_ok) {
+      ++R.discontinuities;
+      if (tk.t == prev_tick->t)
+        P.add(tk.t, "time",
+              "duplicated tick: t = " + figure(tk.t, 10) + " s again (" + at() + ", after " + log.where(prev_tick->record) + ")", seq);
+      else
+        P.add(tk.t, "time",
+              "time went back " + figure((prev_tick->t - tk.t) * 1e3, 4) + " ms (" + at() + ", after " + log.where(prev_tick->record) + ")",
+              seq);
+    }
+    prev_tick = &tk;
     const std::string lim = limits.limit_problem(tk.a);
     if (!lim.empty()) {
       ++R.limit_violations;
       P.add(tk.t, "limit", lim + " (" + at() + ")", seq);
     }
     if (!tk.a.allFinite()) continue;
-    // Continuity against the previous finite command.
-    if (prev) {
+    // Continuity against the previous finite command (a tick out of time order is reported above).
+    if (prev && time_ok && tk.t > prev->t) {
       const double dt = tk.t - prev->t;
-      if (dt < 0.0) {
-        ++R.discontinuities;
-        P.add(tk.t, "time", "time went back " + figure(-dt * 1e3, 4) + " ms (" + at() + ")", seq);
-      } else if (const std::string jump = limits.speed_problem(prev->a, tk.a, dt); !jump.empty()) {
+      if (const std::string jump = limits.speed_problem(prev->a, tk.a, dt); !jump.empty()) {
         ++R.discontinuities;
         P.add(tk.t, "discontinuity", jump + " (" + at() + ")", seq);
       }

@@ -1,8 +1,8 @@
 // `telegrasp validate SESSION [--report FILE.html] [--json]`: offline validation of a session log
-// (telegrasp/analysis/validate.hpp, docs/session_log.md). Exit 0 when the log was read — even truncated,
-// even with problems found (the output says what, prominently) — 2 for a corrupt log or bad input, 1
-// when the report could not be written. The report is written whatever validate finds: to a temporary
-// file renamed into place, never onto the log itself.
+// (telegrasp/analysis/validate.hpp, docs/session_log.md). Exit 0 when the log was read and nothing was
+// found (truncated or not), 3 when problems were found (the output says what, prominently), 2 for a
+// corrupt log or bad input, 1 when the report could not be written. The report is written whatever
+// validate finds (exit 0 or 3): to a temporary file renamed into place, never onto the log itself.
 #include <iostream>
 #include <optional>
 #include <string>
@@ -46,7 +46,10 @@ int cmd_validate(const std::string& session, const std::optional<std::string>& r
       if (log.truncated) std::cout << "note: " << log.truncation << "\n";
       if (report_path) std::cout << "report: " << *report_path << "\n";
     }
-    if (!report.clean()) std::cerr << "warning: " << report.problems << " problem(s) found in " << session << "\n";
+    if (!report.clean()) {
+      std::cerr << "warning: " << report.problems << " problem(s) found in " << session << "\n";
+      return 3;
+    }
     return 0;
   });
 }

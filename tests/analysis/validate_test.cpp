@@ -668,7 +668,7 @@ TEST(Cli, ValidateCommand) {
   recs.insert(recs.end() - 1, tick(t_end + 2.0, h.colliding(7)));
   const fs::path bad = write(dir, "bad.log", recs);
   run = test::run_telegrasp("validate " + bad.string() + " --json");
-  EXPECT_EQ(run.code, 0) << run.err;  // problems found still exit 0; the JSON says what
+  EXPECT_EQ(run.code, 3) << run.err;  // problems found: exit 3; the JSON says what
   EXPECT_EQ(json::parse(run.out)["collisions"], 1);
   run = test::run_telegrasp("validate " + bad.string());
   EXPECT_NE(run.out.find("PROBLEMS FOUND"), std::string::npos) << run.out;
