@@ -1,9 +1,9 @@
 // regress: the collision regression suite from the command line (docs/regress.md).
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli_output.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/regress/regress.hpp"
@@ -13,35 +13,36 @@ namespace {
 
 using nlohmann::json;
 
-void write_file(const std::string& path, const std::string& text, const char* flag) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(std::string(flag) + " " + path + ": cannot write");
-  out << text;
-  out.close();
-  if (!out) throw InputError(std::string(flag) + " " + path + ": write failed");
+// The outputs of one regress invocation: never one of its inputs (the merged results files, the golden
+// file it compares against), never the same file twice. Checked before anything runs.
+void check_outputs(const RegressArgs& args, const std::filesystem::path& golden_path, const std::vector<std::filesystem::path>& merged) {
+  std::vector<std::pair<std::filesystem::path, std::string>> outputs;
+  if (args.output) outputs.emplace_back(*args.output, "--output");
+  if (args.junit) outputs.emplace_back(*args.junit, "--junit");
+  if (args.update_golden) outputs.emplace_back(golden_path, "--golden (--update-golden writes it)");
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const auto& [path, flag] = outputs[i];
+    check_output_path(path, flag);
+    for (const std::filesystem::path& in : merged) refuse_output_onto_input(path, flag, in, "--merge");
+    if (!args.update_golden) refuse_output_onto_input(path, flag, golden_path, "--golden");
+    for (std::size_t k = 0; k < i; ++k) refuse_same_output(path, flag, outputs[k].first, outputs[k].second);
+  }
 }
 
 }  // namespace
 
 int cmd_regress(const RegressArgs& args, bool as_json) {
-  return run_guarded([&] {
+  return run_guarded_output([&] {
     const std::filesystem::path golden_path = args.golden ? std::filesystem::path(*args.golden) : default_golden_path();
     RegressReport report;
+    const std::vector<std::filesystem::path> merged =
+        args.merge.empty() ? std::vector<std::filesystem::path>{} : merge_input_files(args.merge);
+    check_outputs(args, golden_path, merged);
     if (!args.merge.empty()) {
       if (args.shard) throw InputError("--merge and --shard: a merge combines shard results, it runs no shard");
       if (!args.robots.empty()) throw InputError("--merge and --robot: the hands are those the shards ran");
       std::vector<std::pair<std::string, RegressReport>> shards;
-      for (const std::string& f : args.merge) {
-        std::ifstream in(f);
-        if (!in) throw InputError("--merge " + f + ": cannot open");
-        json j;
-        try {
-          j = json::parse(in);
-        } catch (const json::parse_error& e) {
-          throw InputError("--merge " + f + ": not valid JSON: " + e.what());
-        }
-        shards.emplace_back(f, report_from_json(j, f));
-      }
+      for (const std::filesystem::path& f : merged) shards.emplace_back(f.string(), read_results_file(f));
       if (args.update_golden) {
         report = merge_reports(shards, nullptr);
         if (report.errors() > 0) {
@@ -50,7 +51,7 @@ int cmd_regress(const RegressArgs& args, bool as_json) {
           return 1;
         }
         json golden = make_golden(report);
-        write_file(golden_path.string(), golden_text(golden), "--golden");
+        write_output_file(golden_path, golden_text(golden));
         for (CaseResult& c : report.cases) compare(c, golden_case(golden, c.id));
       } else {
         const json golden = load_golden(golden_path);
@@ -76,7 +77,7 @@ int cmd_regress(const RegressArgs& args, bool as_json) {
           return 1;
         }
         json golden = make_golden(report);
-        write_file(golden_path.string(), golden_text(golden), "--golden");
+        write_output_file(golden_path, golden_text(golden));
         for (CaseResult& c : report.cases) compare(c, golden_case(golden, c.id));
       } else {
         const json golden = load_golden(golden_path);
@@ -84,8 +85,8 @@ int cmd_regress(const RegressArgs& args, bool as_json) {
         report = runner.run(shard, &golden);
       }
     }
-    if (args.output) write_file(*args.output, report_json(report).dump(2) + "\n", "--output");
-    if (args.junit) write_file(*args.junit, junit_xml(report), "--junit");
+    if (args.output) write_output_file(*args.output, report_json(report).dump(2) + "\n");
+    if (args.junit) write_output_file(*args.junit, junit_xml(report));
     if (as_json) {
       json s = summary_json(report);
       s["golden"] = golden_path.string();

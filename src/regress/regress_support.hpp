@@ -129,6 +129,8 @@ inline std::string string_field(const json& j, const char* key, const std::strin
 }
 
 inline json read_json_file(const fs::path& path, const std::string& what) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw RegressInputError(what + " " + path.string() + ": is a directory, expected a JSON file");
   std::ifstream in(path);
   if (!in) throw RegressInputError(what + " " + path.string() + ": cannot open");
   try {

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "regress_support.hpp"
+#include "telegrasp/util/output_file.hpp"
 
 namespace telegrasp {
 
@@ -41,6 +42,42 @@ json report_json(const RegressReport& rep) {
               {"wall_time_s", rep.wall_time_s},
               {"passed", rep.failed() == 0 && rep.errors() == 0},
               {"cases", cases}};
+}
+
+std::vector<fs::path> merge_input_files(const std::vector<std::string>& merge_args) {
+  std::vector<fs::path> files;
+  auto add = [&](const fs::path& f) {
+    for (const fs::path& g : files)
+      if (same_regular_file(f, g)) return;
+    files.push_back(f);
+  };
+  for (const std::string& arg : merge_args) {
+    const fs::path p(arg);
+    std::error_code ec;
+    const fs::file_status st = fs::status(p, ec);
+    if (!fs::exists(st)) throw RegressInputError("--merge " + arg + ": no such file or directory");
+    if (!fs::is_directory(st)) {
+      add(p);
+      continue;
+    }
+    std::vector<fs::path> in_dir;
+    for (fs::directory_iterator it(p, ec), end; !ec && it != end; it.increment(ec)) {
+      std::error_code e2;
+      if (it->path().extension() == ".json" && it->is_regular_file(e2)) in_dir.push_back(it->path());
+    }
+    if (ec) throw RegressInputError("--merge " + arg + ": cannot list the directory: " + ec.message());
+    if (in_dir.empty())
+      throw RegressInputError("--merge " + arg +
+                              ": the directory holds no results files (*.json, the shards' --output files); a directory given to "
+                              "--merge means the .json files directly in it");
+    std::sort(in_dir.begin(), in_dir.end());
+    for (const fs::path& f : in_dir) add(f);
+  }
+  return files;
+}
+
+RegressReport read_results_file(const fs::path& path) {
+  return report_from_json(read_json_file(path, "--merge"), "--merge " + path.string());
 }
 
 RegressReport report_from_json(const json& j, const std::string& where) {

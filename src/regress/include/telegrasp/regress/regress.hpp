@@ -206,6 +206,15 @@ void check_golden_options(const nlohmann::json& golden, const nlohmann::json& op
 nlohmann::json report_json(const RegressReport& report);
 RegressReport report_from_json(const nlohmann::json& j, const std::string& where);
 
+/// The results files a --merge list names (docs/regress.md, "Merge"): a file is itself; a directory
+/// means every regular file directly in it whose name ends in ".json", in name order (its other files,
+/// e.g. the shards' JUnit .xml, are not results). The same file named twice (a directory and a file in
+/// it) counts once. Throws RegressInputError naming a path that does not exist and a directory
+/// without any .json file.
+std::vector<std::filesystem::path> merge_input_files(const std::vector<std::string>& merge_args);
+/// Reads one results file (a --output document): RegressInputError naming the file and field.
+RegressReport read_results_file(const std::filesystem::path& path);
+
 /// Combines shard results: every case once (RegressInputError naming duplicated cases and their
 /// files, and the golden cases no shard ran), verdicts recomputed against golden, corpus order.
 /// With golden == nullptr (merging to regenerate the golden file) only the corpus indices are checked.
