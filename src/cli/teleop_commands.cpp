@@ -59,6 +59,27 @@ OperatorRanges ranges_named(const std::string& name) {
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+// The line of an operator CSV's header: the first that is neither blank nor a '#' comment.
+int csv_header_line(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++n;
+    const std::string t = csv_trim(line);
+    if (!t.empty() && t[0] != '#') return n;
+  }
+  return 1;
+}
+
+std::string glove_column_list() {
+  std::string names;
+  for (const char* j : glove_joint_names()) {
+    if (!names.empty()) names += ',';
+    names += j;
+  }
+  return names;
+}
+
 }  // namespace
 
 std::string teleop_tour(bool as_json) {
@@ -183,6 +204,11 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
     refuse_output_onto_input(output, "--output", r.robot, "--robot");
     if (r.actuation) refuse_output_onto_input(output, "--output", *r.actuation, "--actuation");
     const Loaded l = load_stream(a);
+    if (mapper_name == "joint" && !l.rec.has_glove)
+      throw CsvError(a.input + ":" + std::to_string(csv_header_line(a.input)) +
+                     ": --mapper joint maps glove joint angles to actuators, "
+                     "but the CSV has no glove columns (missing: " +
+                     glove_column_list() + ": every human_hand joint, rad)");
     const HandModelPtr model = std::make_shared<const HandModel>(load_hand(r, false));
     const HandModel& hand = *model;
     MapperOptions mo;
