@@ -150,3 +150,6 @@ set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
 # onto inputs, regress --merge DIR, map --mapper joint without glove columns, duplicated/backward ticks.
 telegrasp_test(output_file_test util/output_file_test.cpp)
 target_link_libraries(output_file_test PRIVATE telegrasp::util)
+telegrasp_test(output_files_cli_test cli/output_files_test.cpp)
+add_dependencies(output_files_cli_test telegrasp)
+target_link_libraries(output_files_cli_test PRIVATE telegrasp::regress nlohmann_json::nlohmann_json)
