@@ -143,7 +143,11 @@ void write_output_file(const fs::path& path, std::string_view content, OutputRep
   check_output_path(path, "");
   struct stat st {};
   const bool exists = ::stat(path.c_str(), &st) == 0;
-  if (is_special_place(path) || (exists && !S_ISREG(st.st_mode))) return write_in_place(path, content);
+  // In place: not a regular file, the process's own descriptor, or a link under /dev or /proc (whatever
+  // a /dev/stdout-like link resolves to, it is not ours to replace). A new file under /dev/shm is a file.
+  struct stat lnk {};
+  const bool special_link = is_special_place(path) && ::lstat(path.c_str(), &lnk) == 0 && S_ISLNK(lnk.st_mode);
+  if ((exists && !S_ISREG(st.st_mode)) || own_descriptor(path) >= 0 || special_link) return write_in_place(path, content);
   if (exists && replace == OutputReplace::kNoReplace)
     throw OutputPathError(shown(path) + ": already exists (nothing is overwritten: choose another name)");
 

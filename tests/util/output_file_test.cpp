@@ -117,6 +117,17 @@ TEST(OutputFile, DevNullAndStdoutAreNeverRenamedOver) {
   EXPECT_EQ(before.st_ino, after.st_ino);
 }
 
+// Only links and devices under /dev are special: a new file in /dev/shm (a tmpfs) is an ordinary file.
+TEST(OutputFile, ANewFileUnderDevShmIsAnOrdinaryFile) {
+  if (!fs::is_directory("/dev/shm")) GTEST_SKIP() << "no /dev/shm";
+  const fs::path p = fs::path("/dev/shm") / ("telegrasp_output_test_" + std::to_string(::getpid()));
+  write_output_file(p, "in shared memory\n");
+  EXPECT_EQ(slurp(p), "in shared memory\n");
+  write_output_file(p, "replaced\n");
+  EXPECT_EQ(slurp(p), "replaced\n");
+  fs::remove(p);
+}
+
 TEST(OutputFile, AFifoIsWrittenInPlace) {
   const auto dir = test::temp_dir("output_fifo");
   const fs::path fifo = dir / "pipe";

@@ -6,9 +6,10 @@
 // (".NAME.tmp-XXXXXX" in the same directory), every write, the flush to the disk and the close
 // checked, then renamed into place; on any failure the temporary file is removed and the target is left
 // as it was. A target that exists and is not a regular file (a character device such as /dev/null or
-// /dev/full, a FIFO, a socket) or that lies under /dev or /proc (/dev/stdout, /proc/self/fd/N) is
-// never renamed over: it is opened and written directly, every write still checked. A symbolic link
-// to a regular file keeps being a link: its target is the file replaced.
+// /dev/full, a FIFO, a socket), the process's own descriptor (/dev/stdout, /dev/stderr, /dev/fd/N,
+// /proc/self/fd/N: written through that descriptor, sharing its offset) or another symbolic link under
+// /dev or /proc is never renamed over: it is written directly, every write still checked. Any other
+// symbolic link to a regular file keeps being a link: its target is the file replaced.
 #pragma once
 
 #include <filesystem>
