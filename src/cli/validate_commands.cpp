@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "telegrasp/analysis/report.hpp"
 #include "telegrasp/analysis/validate.hpp"
+#include "telegrasp/session/record_reader.hpp"
 #include "telegrasp/session/session_log.hpp"
 
 namespace telegrasp::cli {
@@ -28,6 +29,9 @@ int cmd_validate(const std::string& session, const std::optional<std::string>& r
       log = read_session(session);
       report = validate_session(log);
       if (report_path) {
+        // The hand's actuation file the header names is an input too.
+        const HeaderRecord header = read_records(log).header;
+        if (header.actuation) refuse_output_onto_input(*report_path, "--report", *header.actuation, "header's actuation");
         ReportOptions ro;
         ro.title = "telegrasp session " + session;
         write_session_report(*report_path, log.records, report, ro);

@@ -161,6 +161,21 @@ TEST(ValidateReport, OntoTheSessionLogItValidatesIsRefusedAndTheLogIsUnchanged) 
   EXPECT_EQ(entries(dir), (std::vector<std::string>{"s.log", "same-inode.html"}));
 }
 
+// The header of a run on a hand given as an actuation file names that file: an input of validate too.
+TEST(ValidateReport, OntoTheActuationFileTheHeaderNamesIsRefused) {
+  const auto dir = test::temp_dir("outputs_report_onto_hand");
+  fs::copy(test::robots_dir() / "robotiq_3f", dir / "hand", fs::copy_options::recursive);
+  const fs::path act = dir / "hand" / "actuation.yaml";
+  const auto run = run_telegrasp("run --duration 1 --quiet --robot " + act.string() + " --session " + (dir / "s.log").string());
+  ASSERT_EQ(run.code, 0) << run.err;
+  const std::string before = slurp(act);
+  const auto r = run_telegrasp("validate " + (dir / "s.log").string() + " --report " + act.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(error_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("is the header's actuation file"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(act), before);
+}
+
 TEST(ValidateReport, IsWrittenWholeOverAnOldReportWhateverValidateFinds) {
   const auto dir = test::temp_dir("outputs_report");
   const fs::path s = dir / "s.log";
