@@ -145,6 +145,16 @@ add_test(NAME install_consumer
                  ${CMAKE_CURRENT_BINARY_DIR}/install_consumer)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 900)
 
+# The mutation suite (issue 22): every input format mutated, each case in a forked child through run_cli
+# (and a few hundred through the binary). `ctest -L full` runs it at 10x the cases.
+telegrasp_test(mutation_test mutation/mutation_test.cpp mutation/mutators.cpp mutation/case_runner.cpp)
+target_link_libraries(mutation_test PRIVATE telegrasp_cli tinyxml2::tinyxml2 yaml-cpp ZLIB::ZLIB nlohmann_json::nlohmann_json)
+add_dependencies(mutation_test telegrasp)
+# GCC 12 reports string concatenation as overlapping memcpy (a false positive, GCC PR 105329).
+target_compile_options(mutation_test PRIVATE -Wno-restrict)
+add_test(NAME mutation_full COMMAND mutation_test)
+set_tests_properties(mutation_full PROPERTIES LABELS full ENVIRONMENT TELEGRASP_MUTATION_SCALE=10 TIMEOUT 3600)
+
 # Issue 22, output files and the session log's files: the one output helper (util/output_file), and
 # through the binary the exclusive session log and summary, validate --report, write errors, outputs
 # onto inputs, regress --merge DIR, map --mapper joint without glove columns, duplicated/backward ticks.
