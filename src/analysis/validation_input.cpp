@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "telegrasp/model/loader.hpp"
+#include "telegrasp/util/excerpt.hpp"
 
 namespace telegrasp {
 namespace fs = std::filesystem;
@@ -55,9 +56,10 @@ std::map<std::string, analysis_detail::HeaderObject> header_objects(const Header
 
 HandModel load_session_hand(const HeaderRecord& header, const std::string& where, const std::string& robots_dir) {
   try {
+    std::error_code ec;  // a name the file system refuses (too long, …) is an unknown file, not an exception
     if (header.actuation) {
       const fs::path p = *header.actuation;
-      if (!fs::exists(p)) fail(where, header_field(rf::kActuation), p.string() + ": no such actuation file");
+      if (!fs::exists(p, ec)) fail(where, header_field(rf::kActuation), telegrasp::quoted(p.string()) + ": no such actuation file");
       return load_hand(p);
     }
     const std::string name = header.hand.value_or(std::string());
@@ -65,11 +67,12 @@ HandModel load_session_hand(const HeaderRecord& header, const std::string& where
       fail(where, header_field(rf::kHand), std::string("expected a bundled hand name (or \"") + rf::kActuation + "\": path)");
     const fs::path dir = robots_dir.empty() ? bundled_robots_dir() : fs::path(robots_dir);
     const fs::path file = dir / name / "actuation.yaml";
-    if (name.find('/') != std::string::npos || name == "." || name == ".." || !fs::exists(file)) {
+    if (name.find('/') != std::string::npos || name == "." || name == ".." || !fs::exists(file, ec)) {
       std::string names;
       if (robots_dir.empty())
         for (const auto& n : bundled_robot_names()) names += (names.empty() ? "" : ", ") + n;
-      fail(where, header_field(rf::kHand), "unknown hand '" + name + "'" + (names.empty() ? std::string() : " (bundled: " + names + ")"));
+      fail(where, header_field(rf::kHand),
+           "unknown hand " + telegrasp::quoted(name) + (names.empty() ? std::string() : " (bundled: " + names + ")"));
     }
     return load_hand(file);
   } catch (const ModelError& e) {

@@ -19,6 +19,7 @@
 #include "support/cli_run.hpp"
 #include "support/test_paths.hpp"
 #include "telegrasp/regress/regress.hpp"
+#include "telegrasp/session/session_log.hpp"
 
 namespace telegrasp {
 namespace {
@@ -251,6 +252,24 @@ TEST(ValidateTicks, ATickThatGoesBackIsAProblemNamingItsLine) {
       found = true;
   }
   EXPECT_TRUE(found) << r.out.substr(0, 3000);
+}
+
+// A header naming a hand the file system cannot even look up (a 3000-character name) is an unknown
+// hand, named in one short line, not a filesystem error echoing the whole name.
+TEST(ValidateTicks, AHeaderHandNameTooLongForTheFileSystemIsAnUnknownHand) {
+  const auto dir = test::temp_dir("outputs_long_hand");
+  auto lines = lines_of(slurp(base_session()));
+  json header = json::parse(lines[0].substr(9));
+  header["hand"] = std::string(3000, 'h');
+  std::string first = format_session_line(header);
+  first.pop_back();
+  lines[0] = first;
+  spit(dir / "long.log", joined(lines));
+  const auto r = run_telegrasp("validate " + (dir / "long.log").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(error_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("error: " + (dir / "long.log").string() + ":1: header.hand: unknown hand 'hhhh"), std::string::npos) << r.err;
+  EXPECT_LT(r.err.size(), 400u) << r.err;
 }
 
 // ---- cause 5: write errors, outputs onto inputs ----
