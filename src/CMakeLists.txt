@@ -21,7 +21,7 @@ endfunction()
 
 # ---- util: poses, the single-producer ring, histograms, the priority-inheritance mutex, sampling ----
 telegrasp_module(util
-  SOURCES util/histogram.cpp util/xml_escape.cpp util/excerpt.cpp
+  SOURCES util/histogram.cpp util/xml_escape.cpp util/excerpt.cpp util/output_file.cpp
   PUBLIC Eigen3::Eigen Threads::Threads)
 
 # ---- model: hand descriptions (URDF + actuation file) and the grasp taxonomy ----
@@ -103,7 +103,7 @@ telegrasp_module(feedback
 telegrasp_module(session
   SOURCES session/session_log.cpp session/records.cpp session/record_reader.cpp
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE ZLIB::ZLIB)
+  PRIVATE telegrasp::util ZLIB::ZLIB)
 
 # ---- runtime: the teleoperation service (telegrasp run) and its configuration ----
 telegrasp_module(runtime

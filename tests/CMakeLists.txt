@@ -178,3 +178,12 @@ target_link_libraries(bad_options_cli_test PRIVATE telegrasp::planning telegrasp
 
 # Issue 22, the hand-model loader: hostile URDFs, actuation files and meshes (tests/model/bad_input_test.cpp).
 telegrasp_test(model_bad_input_test model/bad_input_test.cpp)
+
+# Issue 22, output files and the session log's files: the one output helper (util/output_file), and
+# through the binary the exclusive session log and summary, validate --report, write errors, outputs
+# onto inputs, regress --merge DIR, map --mapper joint without glove columns, duplicated/backward ticks.
+telegrasp_test(output_file_test util/output_file_test.cpp)
+target_link_libraries(output_file_test PRIVATE telegrasp::util)
+telegrasp_test(output_files_cli_test cli/output_files_test.cpp)
+add_dependencies(output_files_cli_test telegrasp)
+target_link_libraries(output_files_cli_test PRIVATE telegrasp::regress telegrasp::session nlohmann_json::nlohmann_json)

@@ -1,26 +1,37 @@
 // `telegrasp validate SESSION [--report FILE.html] [--json]`: offline validation of a session log
-// (telegrasp/analysis/validate.hpp, docs/session_log.md). Exit 0 when the log was read — even truncated,
-// even with problems found (the output says what, prominently) — and 2 for a corrupt log or bad input.
+// (telegrasp/analysis/validate.hpp, docs/session_log.md). Exit 0 when the log was read and nothing was
+// found (truncated or not), 3 when problems were found (the output says what, prominently), 2 for a
+// corrupt log or bad input, 1 when the report could not be written. The report is written whatever
+// validate finds (exit 0 or 3): to a temporary file renamed into place, never onto the log itself.
 #include <iostream>
 #include <optional>
 #include <string>
 
+#include "cli_output.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/analysis/report.hpp"
 #include "telegrasp/analysis/validate.hpp"
+#include "telegrasp/session/record_reader.hpp"
 #include "telegrasp/session/session_log.hpp"
 
 namespace telegrasp::cli {
 
 int cmd_validate(const std::string& session, const std::optional<std::string>& report_path, bool json) {
-  return run_guarded([&]() -> int {
+  return run_guarded_output([&]() -> int {
+    if (report_path) {
+      check_output_path(*report_path, "--report");
+      refuse_output_onto_input(*report_path, "--report", session, "SESSION");
+    }
     SessionLog log;
     ValidationReport report;
     try {
       log = read_session(session);
       report = validate_session(log);
       if (report_path) {
+        // The hand's actuation file the header names is an input too.
+        const HeaderRecord header = read_records(log).header;
+        if (header.actuation) refuse_output_onto_input(*report_path, "--report", *header.actuation, "header's actuation");
         ReportOptions ro;
         ro.title = "telegrasp session " + session;
         write_session_report(*report_path, log.records, report, ro);
@@ -39,7 +50,10 @@ int cmd_validate(const std::string& session, const std::optional<std::string>& r
       if (log.truncated) std::cout << "note: " << log.truncation << "\n";
       if (report_path) std::cout << "report: " << *report_path << "\n";
     }
-    if (!report.clean()) std::cerr << "warning: " << report.problems << " problem(s) found in " << session << "\n";
+    if (!report.clean()) {
+      std::cerr << "warning: " << report.problems << " problem(s) found in " << session << "\n";
+      return 3;
+    }
     return 0;
   });
 }

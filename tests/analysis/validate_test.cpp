@@ -21,6 +21,7 @@
 #include "telegrasp/session/records.hpp"
 #include "telegrasp/session/session_log.hpp"
 #include "telegrasp/sim/hold.hpp"
+#include "telegrasp/util/output_file.hpp"
 
 namespace telegrasp {
 namespace {
@@ -153,6 +154,7 @@ std::vector<Eigen::VectorXd> clean_path(Hand& h) {
 // Writes records with the writer; returns the path.
 fs::path write(const fs::path& dir, const std::string& file, const std::vector<json>& records) {
   const fs::path p = dir / file;
+  fs::remove(p);  // the writer never overwrites a log
   SessionLogWriter w;
   w.open(p);
   for (const auto& r : records) w.append(r);
@@ -572,7 +574,7 @@ TEST(Report, IsSelfContainedHtmlWithPlotsAndMarks) {
   EXPECT_EQ(text.find("<script"), std::string::npos);
   EXPECT_EQ(text.find("src="), std::string::npos);
   EXPECT_EQ(text.find("href="), std::string::npos);
-  EXPECT_THROW(write_session_report(dir / "no" / "dir" / "r.html", log.records, r), SessionLogError);
+  EXPECT_THROW(write_session_report(dir / "no" / "dir" / "r.html", log.records, r), OutputPathError);
 }
 
 TEST(Report, DownsamplingKeepsExtremesAndGaps) {
@@ -666,7 +668,7 @@ TEST(Cli, ValidateCommand) {
   recs.insert(recs.end() - 1, tick(t_end + 2.0, h.colliding(7)));
   const fs::path bad = write(dir, "bad.log", recs);
   run = test::run_telegrasp("validate " + bad.string() + " --json");
-  EXPECT_EQ(run.code, 0) << run.err;  // problems found still exit 0; the JSON says what
+  EXPECT_EQ(run.code, 3) << run.err;  // problems found: exit 3; the JSON says what
   EXPECT_EQ(json::parse(run.out)["collisions"], 1);
   run = test::run_telegrasp("validate " + bad.string());
   EXPECT_NE(run.out.find("PROBLEMS FOUND"), std::string::npos) << run.out;
