@@ -100,6 +100,14 @@ RobotiqDriver::RobotiqDriver(HandModelPtr model_ptr, const RobotiqDriverOptions&
     if (model.actuators[static_cast<size_t>(i)].name != names[i])
       throw DriverError("robotiq driver: hand '" + model.name + "': actuator " + std::to_string(i) + ": expected '" + names[i] +
                         "', got '" + model.actuators[static_cast<size_t>(i)].name + "'");
+  // The registers hold one byte per actuator: a model whose limits reach outside 0..255 counts would
+  // wrap (300 → 44, −10 → 246: closed where open was asked). Such a hand cannot drive this gripper.
+  for (int i = 0; i < 4; ++i) {
+    const Actuator& act = model.actuators[static_cast<size_t>(i)];
+    if (!(act.min >= 0.0 && act.max <= 255.0 && act.min <= act.max) || act.unit != "counts")
+      throw DriverError("robotiq driver: hand '" + model.name + "': actuator '" + act.name + "': expected limits within [0, 255] counts " +
+                        "(the register byte), got [" + std::to_string(act.min) + ", " + std::to_string(act.max) + "] " + act.unit);
+  }
   const bool tcp = options.transport == RobotiqDriverOptions::Transport::kTcp;
   const double max_rate = tcp ? robotiq::kTcpMaxRateHz : robotiq::kRtuMaxRateHz;
   rate_hz_ = options.rate_hz == 0.0 ? max_rate : options.rate_hz;
@@ -298,7 +306,8 @@ void RobotiqDriver::run() {
         c.position.fill(0);
         c.go = true;
       } else {
-        for (int i = 0; i < 4; ++i) c.position[static_cast<size_t>(i)] = static_cast<std::uint8_t>(std::lround(command_[i]));
+        for (int i = 0; i < 4; ++i)
+          c.position[static_cast<size_t>(i)] = static_cast<std::uint8_t>(std::lround(std::clamp(command_[i], 0.0, 255.0)));
       }
       if (!c.activate || robotiq::fault_blocks_motion(status_.fault)) c.go = false;
       cmd = robotiq::encode(c);

@@ -4,6 +4,8 @@
 // only with the hand open, lost and silent links with reconnection, corrupt replies.
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -306,6 +308,27 @@ TEST(RobotiqDriver, UrisAndOptionsAreValidated) {
                           "robotiq_3f_rtu://ttyUSB0", "robotiq://h", "sim"})
     EXPECT_THROW(parse_robotiq_uri(bad), DriverError) << bad;
   EXPECT_THROW(RobotiqDriver(test::bundled("schunk_svh"), o), DriverError);  // not a Robotiq actuator layout
+}
+
+// Issue 22: a hand description whose Robotiq limits reach past the register byte would wrap (300 → 44
+// counts, −10 → 246: nearly closed where open was asked), so such a model cannot drive the gripper.
+TEST(RobotiqDriver, ActuatorLimitsOutsideTheRegisterByteAreRefused) {
+  const RobotiqDriverOptions o = parse_robotiq_uri("robotiq_3f_tcp://127.0.0.1:1");
+  for (auto [i, lo, hi] : {std::tuple{0, 0.0, 300.0}, std::tuple{3, -10.0, 255.0}}) {
+    HandModel m = test::bundled("robotiq_3f");
+    m.actuators[static_cast<size_t>(i)].min = lo;
+    m.actuators[static_cast<size_t>(i)].max = hi;
+    try {
+      RobotiqDriver d(m, o);
+      ADD_FAILURE() << "limits [" << lo << ", " << hi << "] accepted";
+    } catch (const DriverError& e) {
+      EXPECT_NE(std::string(e.what()).find(m.actuators[static_cast<size_t>(i)].name), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("[0, 255]"), std::string::npos) << e.what();
+    }
+  }
+  HandModel wrong_unit = test::bundled("robotiq_3f");
+  wrong_unit.actuators[0].unit = "rad";
+  EXPECT_THROW(RobotiqDriver(wrong_unit, o), DriverError);
 }
 
 }  // namespace
