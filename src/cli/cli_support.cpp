@@ -15,6 +15,7 @@
 #include "telegrasp/operator/calibration.hpp"
 #include "telegrasp/operator/operator_csv.hpp"
 #include "telegrasp/util/excerpt.hpp"
+#include "telegrasp/util/output_file.hpp"
 
 namespace telegrasp::cli {
 
@@ -207,6 +208,13 @@ std::string error_line(std::string_view msg, size_t max_bytes) {
   return out;
 }
 
+void refuse_output_onto_hand(const std::filesystem::path& output, std::string_view flag, const HandModel& hand) {
+  refuse_output_onto_input(output, flag, hand.actuation_path, "hand's actuation");
+  refuse_output_onto_input(output, flag, hand.urdf_path, "hand's URDF");
+  for (const CollisionShape& c : hand.collision)
+    if (!c.mesh_path.empty()) refuse_output_onto_input(output, flag, c.mesh_path, "hand's mesh");
+}
+
 int run_guarded(const std::function<int()>& body) {
   try {
     return body();
@@ -226,6 +234,9 @@ int run_guarded(const std::function<int()>& body) {
     std::cerr << "error: " << error_line(e.what()) << "\n";  // e.g. a name that is not valid UTF-8 in a JSON document
   } catch (const DriverError& e) {
     std::cerr << "error: " << error_line(e.what()) << "\n";  // a device fault, not bad input
+    return 1;
+  } catch (const OutputFileError& e) {
+    std::cerr << "error: " << error_line(e.what()) << "\n";  // a write that failed (full disk, /dev/full): a runtime fault
     return 1;
   }
   return 2;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <filesystem>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -44,8 +45,12 @@ Eigen::VectorXd parse_joints(const HandModel& m, const std::string& text, const 
 /// written \xHH (a newline in a message cannot start a second line), cut at max_bytes ("..." marks the
 /// cut). The backstop under every message; a bad value itself is quoted with telegrasp::quoted().
 std::string error_line(std::string_view msg, size_t max_bytes = 1000);
+/// Refuses an output onto any file the hand was read from — its actuation file, URDF and meshes, also
+/// when --robot named a bundled hand (OutputPathError naming `flag` and the file).
+void refuse_output_onto_hand(const std::filesystem::path& output, std::string_view flag, const HandModel& hand);
 /// Runs body; bad input of any kind (InputError, ModelError, CSV, calibration, invalid_argument) → one
-/// "error:" line (error_line), exit 2; a DriverError (a device fault) → one "error:" line, exit 1.
+/// "error:" line (error_line), exit 2; a DriverError (a device fault) or an OutputFileError (a write that
+/// failed: a full disk, /dev/full) → one "error:" line, exit 1.
 int run_guarded(const std::function<int()>& body);
 
 }  // namespace telegrasp::cli

@@ -3,10 +3,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "cli_output.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/regress/regress.hpp"
+#include "telegrasp/util/output_file.hpp"
 
 namespace telegrasp::cli {
 namespace {
@@ -32,7 +32,7 @@ void check_outputs(const RegressArgs& args, const std::filesystem::path& golden_
 }  // namespace
 
 int cmd_regress(const RegressArgs& args, bool as_json) {
-  return run_guarded_output([&] {
+  return run_guarded([&] {
     const std::filesystem::path golden_path = args.golden ? std::filesystem::path(*args.golden) : default_golden_path();
     RegressReport report;
     const std::vector<std::filesystem::path> merged =
@@ -96,7 +96,10 @@ int cmd_regress(const RegressArgs& args, bool as_json) {
       std::cout << summary_text(report);
       if (args.update_golden) std::cout << "golden results written to " << golden_path.string() << "\n";
     }
-    return report.failed() + report.errors() > 0 ? 1 : 0;
+    // A validator's exit: 3 when a case failed (out of tolerance, an invariant broken); 1 when a case
+    // could not run (a runtime fault).
+    if (report.errors() > 0) return 1;
+    return report.failed() > 0 ? 3 : 0;
   });
 }
 

@@ -5,7 +5,6 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "cli_output.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/model/grasp_taxonomy.hpp"
@@ -14,6 +13,7 @@
 #include "telegrasp/sim/grasping_test.hpp"
 #include "telegrasp/sim/hold.hpp"
 #include "telegrasp/sim/object_file.hpp"
+#include "telegrasp/util/output_file.hpp"
 
 namespace telegrasp::cli {
 namespace {
@@ -188,7 +188,7 @@ int cmd_grasp_plan(const RobotArgs& r, const ObjectArgs& obj, int candidates, in
 
 int cmd_taxonomy_test(const std::string& robots, const std::string& output, const std::optional<std::string>& objects_dir, int threads,
                       bool as_json) {
-  return run_guarded_output([&] {
+  return run_guarded([&] {
     if (threads < 1 || threads > 64) throw InputError("--threads: expected 1..64");
     check_output_path(output, "--output");  // checked first: a bad path fails before the run, not after it
     std::vector<HandModel> models;

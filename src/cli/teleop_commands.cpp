@@ -9,7 +9,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "cli_output.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/intent/intent_detector.hpp"
@@ -20,6 +19,7 @@
 #include "telegrasp/operator/operator_csv.hpp"
 #include "telegrasp/operator/simulated_operator.hpp"
 #include "telegrasp/pipeline/teleop_pipeline.hpp"
+#include "telegrasp/util/output_file.hpp"
 
 namespace telegrasp::cli {
 namespace {
@@ -179,7 +179,7 @@ int cmd_detect(const StreamArgs& a, bool as_json) {
 }
 
 int cmd_calibrate(const StreamArgs& a, const std::string& output, const std::string& name, bool as_json) {
-  return run_guarded_output([&] {
+  return run_guarded([&] {
     if (a.calibration) throw std::invalid_argument("calibrate: --calibration is an input of detect/map, not of calibrate");
     check_output_path(output, "--output");
     refuse_output_onto_input(output, "--output", a.input, "--input");
@@ -197,7 +197,7 @@ int cmd_calibrate(const StreamArgs& a, const std::string& output, const std::str
 
 int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_name, const std::optional<std::string>& grasp,
             const std::string& output, bool with_flags, bool as_json) {
-  return run_guarded_output([&] {
+  return run_guarded([&] {
     check_output_path(output, "--output");
     refuse_output_onto_input(output, "--output", a.input, "--input");
     if (a.calibration) refuse_output_onto_input(output, "--output", *a.calibration, "--calibration");
@@ -211,6 +211,7 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
                      glove_column_list() + ": every human_hand joint, rad)");
     const HandModelPtr model = std::make_shared<const HandModel>(load_hand(r, false));
     const HandModel& hand = *model;
+    refuse_output_onto_hand(output, "--output", hand);  // also the URDF it names, and a bundled hand's files
     MapperOptions mo;
     if (l.calibration) mo.calibration = *l.calibration;
     if (grasp) mo.grasp = *grasp;
@@ -260,7 +261,7 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
 }
 
 int cmd_simulate_operator(const SimulateArgs& a, bool as_json) {
-  return run_guarded_output([&] {
+  return run_guarded([&] {
     check_output_path(a.output, "--output");
     if (a.labels) {
       check_output_path(*a.labels, "--labels");

@@ -7,21 +7,22 @@
 #include <optional>
 #include <string>
 
-#include "cli_output.hpp"
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/analysis/report.hpp"
 #include "telegrasp/analysis/validate.hpp"
 #include "telegrasp/session/record_reader.hpp"
 #include "telegrasp/session/session_log.hpp"
+#include "telegrasp/util/output_file.hpp"
 
 namespace telegrasp::cli {
 
 int cmd_validate(const std::string& session, const std::optional<std::string>& report_path, bool json) {
-  return run_guarded_output([&]() -> int {
+  return run_guarded([&]() -> int {
     if (report_path) {
       check_output_path(*report_path, "--report");
       refuse_output_onto_input(*report_path, "--report", session, "SESSION");
+      refuse_output_onto_input(*report_path, "--report", session_summary_path(session), "SESSION's summary");
     }
     SessionLog log;
     ValidationReport report;
@@ -32,6 +33,8 @@ int cmd_validate(const std::string& session, const std::optional<std::string>& r
         // The hand's actuation file the header names is an input too.
         const HeaderRecord header = read_records(log).header;
         if (header.actuation) refuse_output_onto_input(*report_path, "--report", *header.actuation, "header's actuation");
+        // And every file of the hand it names (a bundled name included: its URDF and actuation file).
+        refuse_output_onto_hand(*report_path, "--report", load_session_hand(header, session));
         ReportOptions ro;
         ro.title = "telegrasp session " + session;
         write_session_report(*report_path, log.records, report, ro);
