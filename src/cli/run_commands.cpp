@@ -5,17 +5,20 @@
 #include <array>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
 #include "telegrasp/driver/hand_driver.hpp"
+#include "telegrasp/operator/calibration.hpp"
 #include "telegrasp/operator/operator_csv.hpp"
 #include "telegrasp/operator/operator_device.hpp"
 #include "telegrasp/operator/udp_link.hpp"
 #include "telegrasp/runtime/service.hpp"
 #include "telegrasp/session/session_log.hpp"
+#include "telegrasp/util/output_file.hpp"
 
 namespace telegrasp::cli {
 namespace {
@@ -74,11 +77,20 @@ std::string default_session_name() {
 
 }  // namespace
 
+namespace {
+// One printable "error:" line (error_line: control bytes escaped, length bounded), then the status.
+int say(const std::exception& e, int status) {
+  std::cerr << "error: " << error_line(e.what()) << "\n";
+  return status;
+}
+}  // namespace
+
 int cmd_run(const RunArgs& a, bool json_out) {
   // First thing: from here on, start-up included, SIGINT/SIGTERM is a clean stop and SIGUSR1 the e-stop.
   g_control.stop = false;
   g_control.estop = false;
   const RunSignals signals;
+  bool started = false;  // past set-up: a session-log failure from here on is a runtime fault, not a bad path
   try {
     ServiceConfig config;
     if (a.config) config = load_service_config(*a.config);
@@ -88,6 +100,7 @@ int cmd_run(const RunArgs& a, bool json_out) {
     config.validate();
     const std::string session = a.session.value_or(default_session_name());
     TeleopService service(config, session, &g_control);
+    started = true;
     if (!json_out && !a.quiet)
       std::cerr << "telegrasp run: " << config.hand << " on " << config.gripper << ", operator " << config.operator_device << ", "
                 << config.rate_hz << " Hz, "
@@ -124,26 +137,31 @@ int cmd_run(const RunArgs& a, bool json_out) {
     }
     return 0;
   } catch (const ConfigError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return say(e, 2);
   } catch (const ModelError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return say(e, 2);
   } catch (const CsvError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return say(e, 2);
+  } catch (const CalibrationError& e) {
+    return say(e, 2);
   } catch (const OperatorDeviceError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return say(e, 2);
   } catch (const LinkError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    return say(e, 2);
+  } catch (const InputError& e) {
+    return say(e, 2);
   } catch (const SessionLogError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
+    // Set-up: the log exists already or its path cannot be created (bad input). Later: a write, sync
+    // or the summary failed (a full disk): a runtime fault.
+    return say(e, started ? 1 : 2);
+  } catch (const OutputFileError& e) {
+    return say(e, 1);
   } catch (const DriverError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
+    return say(e, 1);
+  } catch (const std::invalid_argument& e) {  // e.g. OutputPathError: a path that cannot be an output
+    return say(e, 2);
+  } catch (const std::filesystem::filesystem_error& e) {  // a path the file system refuses (too long, unreadable)
+    return say(e, 2);
   }
 }
 
