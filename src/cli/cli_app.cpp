@@ -109,7 +109,8 @@ int run_cli(int argc, char** argv) {
       "Lengths in m, angles in rad, forces in N; actuator values in the unit each hand's actuation file declares\n"
       "(Robotiq 3F: position counts 0-255; Schunk SVH: channel rad). Poses are in the hand's base link frame.\n"
       "With no command, runs the tour: the bundled hands, and a simulated operator detected and mapped onto them.\n"
-      "Exit status: 0 the command ran, 1 a runtime/device fault stopped it, 2 bad input (one 'error:' line on stderr).",
+      "Exit status: 0 the command ran, 1 a runtime/device fault stopped it (or a write failed), 2 bad input (one 'error:'\n"
+      "line on stderr, nothing written), 3 validate/regress ran and found problems (README: Error contract).",
       "telegrasp"};
   app.require_subcommand(0, 1);
   bool json = false;
@@ -214,7 +215,8 @@ int run_cli(int argc, char** argv) {
       "validate",
       "Offline validation of a session log: re-checks every command and transition on an independent collision path\n"
       "(limits, continuity, collisions), replays in Bullet the holds active during transitions; a torn last record is\n"
-      "reported (truncated) and validation goes up to it. Exit 0 when the log was read, 2 for a corrupt log (docs/session_log.md)");
+      "reported (truncated) and validation goes up to it. Exit 0 clean, 3 problems found (the report is written either way),\n"
+      "2 for a corrupt log or bad input (docs/session_log.md)");
   validate->add_option("session", val_session, "Session log file")->required();
   validate->add_option("--report", val_report, "Also write a self-contained HTML report with plots");
   validate->add_flag("--json", json, "Print only a JSON document on stdout");
@@ -224,7 +226,8 @@ int run_cli(int argc, char** argv) {
       "regress",
       "Collision regression suite: every ordered mode pair x each hand (from ready and closed) and seeded simulated-\n"
       "operator sessions, against the golden results committed in regress/golden.json with tolerances; JUnit XML for CI.\n"
-      "Exit 0 all pass, 1 any failure, 2 bad input. Shards: --shard I/N, or Slurm array / Kubernetes indexed-job\n"
+      "Exit 0 all pass, 3 a case failed, 1 a case could not run, 2 bad input. Shards: --shard I/N, or Slurm array / Kubernetes "
+      "indexed-job\n"
       "variables; --merge combines shard results (docs/regress.md)");
   regress->add_option("--golden", reg.golden, "Golden results file (default: regress/golden.json in the source tree)");
   regress->add_flag("--update-golden", reg.update_golden, "Rewrite the golden file (whole corpus, or with --merge)");
