@@ -1,5 +1,7 @@
 #include "telegrasp/util/output_file.hpp"
 
+#include <fstream>
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -51,9 +53,18 @@ bool is_special_place(const fs::path& p) {
   return *it == "dev" || *it == "proc";
 }
 
+// The mode a new file gets: 0666 less the umask. The umask is read from /proc/self/status (setting it
+// to read it, as umask(2) forces, would race with any other thread creating a file meanwhile); only
+// where /proc has no Umask line is it read that way, once.
 mode_t new_file_mode() {
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
+  static const mode_t mask = [] {
+    std::ifstream status("/proc/self/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("Umask:", 0) == 0) return static_cast<mode_t>(std::stoul(line.substr(6), nullptr, 8));
+    const mode_t m = ::umask(0);
+    ::umask(m);
+    return m;
+  }();
   return 0666 & ~mask;
 }
 
