@@ -14,7 +14,8 @@ namespace telegrasp {
 namespace {
 
 TEST(RobotiqHost, LocalhostIsResolvedAndTheDriverConnectsToIt) {
-  EXPECT_EQ(resolve_robotiq_host("localhost"), "127.0.0.1");
+  // localhost is a loopback address (127.0.0.0/8), whichever one this machine's /etc/hosts gives.
+  EXPECT_EQ(resolve_robotiq_host("localhost").rfind("127.", 0), 0u) << resolve_robotiq_host("localhost");
   EXPECT_EQ(resolve_robotiq_host("127.0.0.1"), "127.0.0.1");
   test::RobotiqPeer peer;
   const RobotiqDriverOptions o = parse_robotiq_uri("robotiq_3f_tcp://localhost:" + std::to_string(peer.port()));
@@ -23,7 +24,7 @@ TEST(RobotiqHost, LocalhostIsResolvedAndTheDriverConnectsToIt) {
   ASSERT_NO_THROW(d.start());
   HandDriverState s;
   bool got = false;
-  for (int i = 0; i < 500 && !got; ++i) {
+  for (int i = 0; i < 2500 && !got; ++i) {  // up to 5 s on a loaded machine
     got = d.read_state(s);
     if (!got) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }

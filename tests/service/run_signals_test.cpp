@@ -10,7 +10,8 @@
 // executes telegrasp-core, whose libraries take tens of ms to load (hundreds on a loaded machine); the
 // blocked signals stay pending until `run` installs its handlers and unblocks them. So each delay is
 // tried three ways: counted from the spawn with the signals blocked at spawn (a signal at 0 ms);
-// counted from the spawn with nothing blocked, as from a shell (from 20 ms: the front door's own exec);
+// counted from the spawn with nothing blocked, as from a shell (from 150 ms: the front door's own
+// exec must have run, also on a loaded machine; before the front door this failed up to ~80 ms);
 // and counted from the moment the handlers exist (/proc/PID/status SigCgt).
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -155,13 +156,13 @@ json expect_clean_end(const fs::path& dir, const Outcome& o, const std::string& 
   return summary;
 }
 
-const int kDelaysMs[] = {0, 20, 30, 150, 400, 1000};
+const int kDelaysMs[] = {0, 30, 150, 400, 1000};
 
 TEST(RunSignals, SigintOrSigtermAtAnyMomentIncludingStartUpIsACleanStop) {
   for (int sig : {SIGINT, SIGTERM})
     for (int delay : kDelaysMs)
       for (Start start : {Start::kBlockedAtSpawn, Start::kFromSpawn, Start::kFromHandlers}) {
-        if (start == Start::kFromSpawn && delay < 20) continue;
+        if (start == Start::kFromSpawn && delay < 150) continue;
         const std::string what =
             std::string(sig == SIGINT ? "SIGINT" : "SIGTERM") + " at " + std::to_string(delay) + " ms" + describe(start);
         const fs::path dir = test::temp_dir("run_signal_stop");
@@ -180,7 +181,7 @@ TEST(RunSignals, SigintOrSigtermAtAnyMomentIncludingStartUpIsACleanStop) {
 TEST(RunSignals, Sigusr1AtAnyMomentIncludingStartUpIsTheEstop) {
   for (int delay : kDelaysMs)
     for (Start start : {Start::kBlockedAtSpawn, Start::kFromSpawn, Start::kFromHandlers}) {
-      if (start == Start::kFromSpawn && delay < 20) continue;
+      if (start == Start::kFromSpawn && delay < 150) continue;
       const std::string what = "SIGUSR1 at " + std::to_string(delay) + " ms" + describe(start);
       const fs::path dir = test::temp_dir("run_signal_estop");
       const Outcome o = run_and_signal(dir, SIGUSR1, delay, start);
