@@ -452,7 +452,7 @@ TEST(Mutation, SessionLog) { run_suite(session_suite(), session_log(), session_c
 // ---- through the binary: a few hundred ----------------------------------------------------------
 
 TEST(MutationBinary, EveryFormat) {
-  const int n = 30 * scale();
+  const int n = 45 * scale();
   run_suite(urdf_suite("robotiq_3f"), xml_base(read(robot_file("robotiq_3f", "robotiq_3f.urdf"))), take(urdf_cases("robotiq_3f", n, 21), n),
             CaseMode::kBinary);
   const std::string act = yaml_base(read(robot_file("schunk_svh", "actuation.yaml")));
