@@ -441,5 +441,40 @@ TEST(RegressMerge, AnEmptyDirectoryOrOneWithoutResultsFilesIsRefusedNamingIt) {
   EXPECT_NE(r.err.find("no such file or directory"), std::string::npos) << r.err;
 }
 
+// Found by review: the same-file check compared only the paths given on the command line, so map could
+// replace the URDF an actuation file names and validate --report the run's summary.
+TEST(WriteErrors, MapOutputOntoTheHandsUrdfIsRefusedAndTheUrdfUnchanged) {
+  const auto dir = test::temp_dir("outputs_map_onto_urdf");
+  for (const char* f : {"robotiq_3f.urdf", "actuation.yaml"}) fs::copy_file(test::robots_dir() / "robotiq_3f" / f, dir / f);
+  const std::string before = slurp(dir / "robotiq_3f.urdf");
+  const auto r = run_telegrasp("map --input " + operator_csv().string() + " --robot " + (dir / "actuation.yaml").string() + " --output " +
+                               (dir / "robotiq_3f.urdf").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(error_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("is the hand's URDF file"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(dir / "robotiq_3f.urdf"), before);
+}
+
+TEST(ValidateReport, OntoTheSessionsSummaryIsRefusedAndTheSummaryUnchanged) {
+  const auto dir = test::temp_dir("outputs_report_onto_summary");
+  const fs::path s = dir / "s.log";
+  fs::copy_file(base_session(), s);
+  fs::copy_file(fs::path(base_session().string() + ".summary.json"), dir / "s.log.summary.json");
+  const std::string before = slurp(dir / "s.log.summary.json");
+  const auto r = run_telegrasp("validate " + s.string() + " --report " + (dir / "s.log.summary.json").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(error_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("is the SESSION's summary file"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(dir / "s.log.summary.json"), before);
+}
+
+TEST(SessionFiles, ASessionPathWithANewlineGivesOnePrintableErrorLine) {
+  const auto dir = test::temp_dir("outputs_session_newline");
+  const auto r = run_telegrasp("run --duration 0.1 --quiet --session '" + (dir / "no\ndir" / "x.log").string() + "'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(lines_of(r.err).size(), 1u) << r.err;
+  EXPECT_NE(r.err.find("no\\x0Adir"), std::string::npos) << r.err;
+}
+
 }  // namespace
 }  // namespace telegrasp
