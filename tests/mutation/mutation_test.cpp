@@ -367,7 +367,8 @@ Suite operator_csv_suite() {
 std::vector<Mutant> operator_csv_cases(int n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   CsvRules rules;
-  rules.nan_is_dropped = true;  // "nan" marks a dropped value (docs/intent.md)
+  rules.nan_is_dropped = true;    // "nan" marks a dropped value (docs/intent.md)
+  rules.any_finite_value = true;  // positions in m, angles in rad: no range
   TextRules text;
   return concat(csv_mutants(operator_csv(), rules, rng, n), text_mutants(operator_csv(), text, rng, std::max(8, n / 10)));
 }
