@@ -7,6 +7,7 @@
 // TELEGRASP_MUTATION_SCALE multiplies the case counts (`ctest -L full` runs 10x).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -191,6 +192,12 @@ void run_suite(const Suite& s, const std::string& base_text, const std::vector<M
   }
   std::ostringstream summary;
   summary << s.format << (mode == CaseMode::kBinary ? " (binary)" : " (in-process)") << ": " << mutants.size() << " mutants;";
+  std::vector<double> times;
+  for (size_t i = 1; i < outcomes.size(); ++i) times.push_back(outcomes[i].seconds);
+  std::sort(times.begin(), times.end());
+  auto at = [&](double q) { return times.empty() ? 0.0 : 1e3 * times[static_cast<size_t>(q * static_cast<double>(times.size() - 1))]; };
+  summary << " case time p50 " << static_cast<int>(at(0.5)) << " ms, p99 " << static_cast<int>(at(0.99)) << " ms, max "
+          << static_cast<int>(at(1.0)) << " ms;";
   for (const auto& [code, n] : t.by_code)
     summary << " " << (code < 0 ? "signal " + std::to_string(-code) : "exit " + std::to_string(code)) << " x" << n;
   std::cout << summary.str() << "\n";
