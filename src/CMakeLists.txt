@@ -24,11 +24,17 @@ telegrasp_module(util
   SOURCES util/histogram.cpp util/xml_escape.cpp util/excerpt.cpp util/output_file.cpp
   PUBLIC Eigen3::Eigen Threads::Threads)
 
+# ---- yaml: the checks every reader of a YAML mapping makes on its keys (scalar, once, known), one wording ----
+telegrasp_module(yaml
+  SOURCES yaml/keys.cpp
+  PUBLIC yaml-cpp
+  PRIVATE telegrasp::util)
+
 # ---- model: hand descriptions (URDF + actuation file) and the grasp taxonomy ----
 telegrasp_module(model
   SOURCES model/hand_model.cpp model/loader.cpp model/urdf_check.cpp model/mesh_io.cpp model/grasp_taxonomy.cpp
   PUBLIC Eigen3::Eigen telegrasp::util
-  PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2 yaml-cpp assimp::assimp)
+  PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2 telegrasp::yaml yaml-cpp assimp::assimp)
 target_compile_definitions(telegrasp_model PRIVATE TELEGRASP_DEFAULT_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
 
 # ---- kinematics: FK, Jacobians, coupling, IK ----
@@ -46,7 +52,7 @@ telegrasp_module(operator
   SOURCES operator/operator_sample.cpp operator/grasp_metrics.cpp operator/calibration.cpp operator/glove_fk.cpp
           operator/operator_csv.cpp operator/simulated_operator.cpp operator/operator_device.cpp operator/udp_link.cpp
   PUBLIC telegrasp::kinematics telegrasp::util Threads::Threads
-  PRIVATE telegrasp::geometry yaml-cpp PkgConfig::SODIUM)
+  PRIVATE telegrasp::geometry telegrasp::yaml yaml-cpp PkgConfig::SODIUM)
 
 # ---- intent: grasp intent detection (seed 001) and its scoring against labelled gestures ----
 telegrasp_module(intent
@@ -110,7 +116,7 @@ telegrasp_module(runtime
   SOURCES runtime/service.cpp runtime/service_config.cpp runtime/driver_factory.cpp runtime/session_recorder.cpp
   PUBLIC telegrasp::driver nlohmann_json::nlohmann_json
   PRIVATE telegrasp::pipeline telegrasp::planning telegrasp::mapping telegrasp::feedback telegrasp::driver
-          telegrasp::operator telegrasp::sim telegrasp::session yaml-cpp)
+          telegrasp::operator telegrasp::sim telegrasp::session telegrasp::yaml yaml-cpp)
 
 # ---- analysis: offline validation of a session log and its HTML report ----
 telegrasp_module(analysis

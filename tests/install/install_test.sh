@@ -20,7 +20,7 @@ unset TELEGRASP_ROBOTS_DIR TELEGRASP_REGRESS_GOLDEN
 [ -f "$p/share/telegrasp/robots/robotiq_3f/actuation.yaml" ] || fail "no bundled robots"
 [ -f "$p/share/telegrasp/regress/golden.json" ] || fail "no regression golden results"
 [ -d "$p/share/telegrasp/planners" ] || fail "no planner data"
-for m in util model kinematics geometry operator intent mapping collision planning driver pipeline sim feedback session runtime analysis regress; do
+for m in util model kinematics geometry operator intent mapping collision planning driver pipeline sim feedback session runtime analysis regress yaml; do
   [ -f "$p/lib/libtelegrasp_$m.a" ] || fail "no library telegrasp_$m"
   [ -d "$p/include/telegrasp/$m" ] || fail "no headers for $m"
 done
