@@ -22,6 +22,7 @@
 #include "telegrasp/model/human_hand_joints.hpp"
 #include "telegrasp/model/third_party_log.hpp"
 #include "telegrasp/util/excerpt.hpp"
+#include "telegrasp/yaml/keys.hpp"
 #include "urdf_check.hpp"
 
 namespace telegrasp {
@@ -98,16 +99,7 @@ constexpr double kMaxMagnitude = 1e9;
 // The most entries an actuation-file list may hold (a hand has tens): bounds the loader's work.
 constexpr size_t kMaxEntries = 10000;
 
-const char* kind_of(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Undefined: return "nothing";
-    case YAML::NodeType::Scalar: break;
-  }
-  return "a scalar";
-}
+using yaml::kind_of;  // "a list", "a mapping", "a scalar", "nothing"
 
 // ---------------------------------------------------------------------------------------------
 // YAML field access with messages naming file, line and field
@@ -164,29 +156,17 @@ struct Yaml {
 
   /// n is a mapping whose keys are names (scalars), each given once: yaml-cpp keeps a duplicated
   /// key and answers a lookup with the first, so a second value would be ignored without a word.
+  /// field: the mapping's dotted name, "" for the document.
   void map(const YAML::Node& n, const std::string& field, const char* expected = "a mapping") const {
-    if (!n.IsMap()) fail(where(file, n) + ": " + field + ": expected " + expected + ", got " + kind_of(n));
-    std::map<std::string, int> seen;
-    for (const auto& kv : n) {
-      if (!kv.first.IsScalar())
-        fail(where(file, kv.first) + ": " + field + ": a key that is " + kind_of(kv.first) + "; expected a name (a plain scalar)");
-      const auto [it, fresh] = seen.emplace(kv.first.Scalar(), kv.first.Mark().line + 1);
-      if (!fresh)
-        fail(where(file, kv.first) + ": " + field + "." + excerpt(kv.first.Scalar()) + ": duplicate key (first at line " +
-             std::to_string(it->second) + "); expected each key once");
-    }
+    if (!n.IsMap())
+      fail(where(file, n) + ": " + (field.empty() ? std::string("(top level)") : field) + ": expected " + expected + ", got " + kind_of(n));
+    yaml::check_keys<ModelError>(n, shown(file), field);
   }
 
+  /// map(), and each key one of `allowed`.
   void only_keys(const YAML::Node& n, std::initializer_list<const char*> allowed, const std::string& field) const {
     map(n, field);
-    for (const auto& kv : n) {
-      const std::string key = kv.first.Scalar();
-      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
-        std::string list;
-        for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
-        fail(where(file, kv.first) + ": " + field + ": unknown key " + q(key) + "; expected one of: " + list);
-      }
-    }
+    yaml::check_keys<ModelError>(n, shown(file), field, std::vector<std::string>(allowed.begin(), allowed.end()));
   }
 };
 
@@ -801,7 +781,7 @@ HandModel load_hand(const fs::path& actuation_file, const LoadOptions& options) 
   y.only_keys(root,
               {"format", "name", "description", "urdf", "nominal_hand_length_m", "actuators", "couplings", "held", "fingertips", "modes",
                "operator_fingers", "joint_mapping", "grasp_poses", "palm"},
-              "(top level)");
+              "");
   const std::string format = y.string(y.require(root, "format", "(top level)"), "format");
   if (format != "telegrasp-actuation/1")
     fail(where(actuation_file, root["format"]) + ": format: expected 'telegrasp-actuation/1', got " + q(format));

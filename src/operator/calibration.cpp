@@ -11,6 +11,7 @@
 #include "telegrasp/geometry/min_sphere.hpp"
 #include "telegrasp/util/excerpt.hpp"
 #include "telegrasp/util/output_file.hpp"
+#include "telegrasp/yaml/keys.hpp"
 
 namespace telegrasp {
 namespace {
@@ -104,31 +105,6 @@ OperatorCalibration calibration_from_samples(std::span<const OperatorSample> sam
   return c;
 }
 
-namespace {
-
-// The keys of a mapping: each a scalar, each once, each one of `known`. yaml-cpp keeps a repeated key
-// and a key that is a sequence or a mapping without a word; which value a reader then sees is an
-// accident, so both are refused, naming the line.
-void check_keys(const YAML::Node& map, const std::string& where, const std::string& field, const std::vector<std::string>& known) {
-  std::vector<std::string> seen;
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    const std::string at = where + ":" + std::to_string(it->first.Mark().line + 1) + ": " + field;
-    if (!it->first.IsScalar())
-      throw CalibrationError(at + (field.empty() ? "(top level)" : "") + ": a key must be a name, got a " +
-                             (it->first.IsMap() ? "mapping" : "sequence"));
-    const std::string key = it->first.Scalar();
-    if (std::find(seen.begin(), seen.end(), key) != seen.end()) throw CalibrationError(at + excerpt(key) + ": given twice");
-    if (std::find(known.begin(), known.end(), key) == known.end()) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw CalibrationError(at + excerpt(key) + ": unknown field (expected " + list + ")");
-    }
-    seen.push_back(key);
-  }
-}
-
-}  // namespace
-
 OperatorCalibration load_calibration(const std::filesystem::path& path) {
   const std::string where = path.string();
   YAML::Node root;
@@ -146,7 +122,7 @@ OperatorCalibration load_calibration(const std::filesystem::path& path) {
   {
     std::vector<std::string> known{"format", "operator", "rho_open"};
     for (int k = 0; k < kNumGraspDistances; ++k) known.emplace_back(kDistanceNames[k]);
-    check_keys(root, where, "", known);
+    yaml::check_keys<CalibrationError>(root, where, "", known);  // each key a name, once, known
   }
   if (!root["format"] || root["format"].as<std::string>("") != kFormat)
     throw CalibrationError(where + ": format: expected '" + std::string(kFormat) + "'");
@@ -175,7 +151,7 @@ OperatorCalibration load_calibration(const std::filesystem::path& path) {
     if (!r.IsMap()) throw CalibrationError(where + ": rho_open: expected a mapping finger: m");
     std::vector<std::string> fingers;
     for (int k = 0; k < kNumOperatorFingers; ++k) fingers.emplace_back(operator_finger_name(k));
-    check_keys(r, where, "rho_open.", fingers);
+    yaml::check_keys<CalibrationError>(r, where, "rho_open", fingers);
     for (auto it = r.begin(); it != r.end(); ++it) {
       const std::string key = it->first.as<std::string>("");
       int f = -1;

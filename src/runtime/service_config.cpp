@@ -14,6 +14,7 @@
 #include "telegrasp/operator/udp_link.hpp"
 #include "telegrasp/runtime/driver_factory.hpp"
 #include "telegrasp/util/excerpt.hpp"
+#include "telegrasp/yaml/keys.hpp"
 
 namespace telegrasp {
 namespace {
@@ -46,23 +47,16 @@ class Reader {
   std::string line_of(const YAML::Node& n) const { return file_ + ":" + std::to_string(n.Mark().line + 1); }
 
   // The mapping's fields by key; a key that is not a plain scalar, appears twice or is not in `known`
-  // is an error naming its line. prefix: "operator." for nested fields.
+  // is an error naming its line (telegrasp::yaml's one wording). prefix: "operator." for nested fields.
   std::map<std::string, std::pair<YAML::Node, YAML::Node>> fields(const YAML::Node& map, const std::string& prefix,
                                                                   const std::set<std::string>& known) const {
+    yaml::check_keys<ConfigError>(map, file_, prefix.empty() ? prefix : prefix.substr(0, prefix.size() - 1),
+                                  std::vector<std::string>(known.begin(), known.end()));
     std::map<std::string, std::pair<YAML::Node, YAML::Node>> out;
     for (const auto& kv : map) {
-      const YAML::Node& k = kv.first;
-      if (!k.IsScalar())
-        throw ConfigError(line_of(k) + ": " + (prefix.empty() ? std::string("(top level)") : prefix.substr(0, prefix.size() - 1)) +
-                          ": a key must be a plain name, got a " + kind(k) + " (expected one of " + list(known) + ")");
-      const std::string key = k.Scalar();
-      if (!known.count(key))
-        throw ConfigError(line_of(k) + ": unknown field " + telegrasp::quoted(prefix + key) + " (expected one of " + list(known) + ")");
-      if (out.count(key))
-        throw ConfigError(line_of(k) + ": " + prefix + key + ": appears twice (first at line " +
-                          std::to_string(out[key].first.Mark().line + 1) + ")");
-      out[key] = {k, kv.second};
-      c_.origin[prefix + key] = line_of(k);
+      const std::string key = kv.first.Scalar();
+      out[key] = {kv.first, kv.second};
+      c_.origin[prefix + key] = line_of(kv.first);
     }
     return out;
   }
@@ -122,11 +116,6 @@ class Reader {
     if (!s.empty() && s[0] == '+') s.erase(0, 1);
     const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), n);
     return !s.empty() && ec == std::errc() && end == s.data() + s.size();
-  }
-  static std::string list(const std::set<std::string>& names) {
-    std::string out;
-    for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
-    return out;
   }
 
   std::string file_;

@@ -171,10 +171,10 @@ TEST(RunCli, BadConfigurationsNameTheFileLineAndField) {
     const char* expect;
   } cases[] = {
       {"rate_hz: 5\n", "rate_hz"},
-      {"ratehz: 1000\n", ":1: unknown field 'ratehz'"},
+      {"ratehz: 1000\n", "cfg.yaml:1: (top level): unknown key 'ratehz'; expected one of: "},
       {"operator:\n  device: telepathy\n", "operator.device"},
       {"operator:\n  device: csv\n", "operator.csv"},
-      {"operator:\n  bogus: 1\n", ":2: unknown field 'operator.bogus'"},
+      {"operator:\n  bogus: 1\n", "cfg.yaml:2: operator: unknown key 'bogus'; expected one of: csv, device, gestures, seed, udp"},
       {"margin_m: [1, 2]\n", "margin_m: expected a finite number, got a sequence"},
       {"gripper: ftp://x\n", "gripper"},
       {"hand: no_such_hand\n", "no_such_hand"},

@@ -271,10 +271,13 @@ TEST(Calibration, BadFilesNameTheField) {
   expect_error(ok + "rho_open: {toe: 0.05}\n", "toe");
   expect_error("d0: [0.02\n", "YAML");
   // A key given twice or a key that is not a name: which value is meant cannot be known (issue 22).
-  expect_error(ok + "d1: [0.01, 0.06]\n", "c.yaml:6: d1: given twice");
-  expect_error(ok + "? [a, b]\n: 1\n", "c.yaml:6: (top level): a key must be a name");
-  expect_error(ok + "rho_open: {thumb: 0.05, thumb: 0.06}\n", "rho_open.thumb: given twice");
-  expect_error(ok + "d4: [0.01, 0.06]\n", "c.yaml:6: d4: unknown field");
+  expect_error(ok + "d1: [0.01, 0.06]\n", "c.yaml:6: d1: given twice (first at line 3); expected each key once");
+  expect_error(ok + "? [a, b]\n: 1\n",
+               "c.yaml:6: (top level): a key that is a list; expected a plain name (one of: format, operator, rho_open, d0");
+  expect_error(ok + "rho_open: {thumb: 0.05, thumb: 0.06}\n",
+               "c.yaml:6: rho_open.thumb: given twice (first at line 6); expected each key once");
+  expect_error(ok + "d4: [0.01, 0.06]\n",
+               "c.yaml:6: (top level): unknown key 'd4'; expected one of: format, operator, rho_open, d0, d1, d2, d3");
   expect_error("format: telegrasp-calibration/1\nd0: [0.02, .nan]\nd1: [0.01, 0.05]\nd2: [0.02, 0.1]\nd3: [0.02, 0.12]\n", "d0");
   EXPECT_THROW((void)load_calibration(dir / "missing.yaml"), CalibrationError);
   // A recording that never closes the hand cannot calibrate.

@@ -257,7 +257,7 @@ name: t
 urdf: hand.urdf
 actuators: [{name: m, unit: rad, min: -1, max: 1, max_speed: 1, speed: 3}]
 )",
-                {"actuators[0]", "unknown key 'speed'", "max_speed"}},
+                {"actuators[0]: unknown key 'speed'; expected one of: name, unit, min, max, max_speed"}},
         BadCase{"mode out of range",
                 nullptr,
                 R"(format: telegrasp-actuation/1

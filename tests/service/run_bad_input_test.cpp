@@ -56,15 +56,17 @@ std::string config_error(const std::string& yaml) {
 }
 
 TEST(RunBadInput, ConfigWithANonScalarKeyIsRefusedNamingItsLine) {
-  expect_refused("rate_hz: 1000\n? [a, b]\n: 1\n", "cfg.yaml:2: (top level): a key must be a plain name, got a sequence");
-  expect_refused("{x: 1}: 2\n", "cfg.yaml:1: (top level): a key must be a plain name, got a mapping");
-  expect_refused("operator:\n  device: simulated\n  ? {a: 1}\n  : 2\n", "cfg.yaml:3: operator: a key must be a plain name");
-  expect_refused("operator:\n  udp:\n    ? [1]\n    : 2\n", "cfg.yaml:3: operator.udp: a key must be a plain name");
+  expect_refused("rate_hz: 1000\n? [a, b]\n: 1\n", "cfg.yaml:2: (top level): a key that is a list; expected a plain name (one of: ");
+  expect_refused("{x: 1}: 2\n", "cfg.yaml:1: (top level): a key that is a mapping; expected a plain name");
+  expect_refused("operator:\n  device: simulated\n  ? {a: 1}\n  : 2\n",
+                 "cfg.yaml:3: operator: a key that is a mapping; expected a plain name (one of: csv, device, gestures, seed, udp)");
+  expect_refused("operator:\n  udp:\n    ? [1]\n    : 2\n", "cfg.yaml:3: operator.udp: a key that is a list; expected a plain name");
 }
 
 TEST(RunBadInput, ConfigWithADuplicateKeyIsRefusedNamingBothLines) {
-  expect_refused("rate_hz: 1000\nmargin_m: 0.001\nrate_hz: 500\n", "cfg.yaml:3: rate_hz: appears twice (first at line 1)");
-  expect_refused("operator:\n  seed: 1\n  seed: 2\n", "cfg.yaml:3: operator.seed: appears twice (first at line 2)");
+  expect_refused("rate_hz: 1000\nmargin_m: 0.001\nrate_hz: 500\n",
+                 "cfg.yaml:3: rate_hz: given twice (first at line 1); expected each key once");
+  expect_refused("operator:\n  seed: 1\n  seed: 2\n", "cfg.yaml:3: operator.seed: given twice (first at line 2); expected each key once");
 }
 
 TEST(RunBadInput, ConfigFieldsOfTheWrongTypeOrNotFiniteAreRefusedNamingTheField) {
@@ -84,7 +86,7 @@ TEST(RunBadInput, ConfigFieldsOfTheWrongTypeOrNotFiniteAreRefusedNamingTheField)
   expect_refused("mapper: telepathic\n", "cfg.yaml:1: mapper: expected contact_sphere, joint or pose, got 'telepathic'");
   expect_refused("- a\n- b\n", "cfg.yaml:1: (top level): expected a mapping of configuration fields, got a sequence");
   expect_refused("rate_hz: 1000\n---\nrate_hz: 500\n", "cfg.yaml:3: a second YAML document");
-  expect_refused("ratehz: 1000\n", "cfg.yaml:1: unknown field 'ratehz'");
+  expect_refused("ratehz: 1000\n", "cfg.yaml:1: (top level): unknown key 'ratehz'; expected one of: duration_s, feedback, gripper");
   // A value quoted in a message is a short printable excerpt, never the raw field.
   const std::string e = config_error("mapper: \"" + std::string(5000, 'x') + "\\x01\"\n");
   EXPECT_NE(e.find("cfg.yaml:1: mapper:"), std::string::npos) << e;
