@@ -2,9 +2,11 @@
 
 #include <tinyxml2.h>
 
+#include <locale.h>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <optional>
 #include <string_view>
 #include <unordered_map>
@@ -151,7 +153,17 @@ std::optional<std::vector<double>> Checker::numbers(XMLElement* e, const char* a
     const auto r = std::from_chars(tok.data(), tok.data() + tok.size(), v);
     if (r.ptr != tok.data() + tok.size() || r.ec == std::errc::invalid_argument)
       fail_at(e, ctx, attr, q(s) + " is not a number list; expected " + expected);
-    if (r.ec == std::errc::result_out_of_range) fail_at(e, ctx, attr, q(s) + " is outside the range of a double; expected " + expected);
+    if (r.ec == std::errc::result_out_of_range) {
+      // from_chars refuses both ends of the range; the program's rule (README, "Numbers") is that a
+      // magnitude above the largest double is refused and one below the smallest subnormal rounds to 0
+      // (as the CLI, the service config and yaml-cpp read it). Then the field's own range decides (a size must be > 0).
+      static const locale_t c_locale = newlocale(LC_ALL_MASK, "C", locale_t{});  // not the process's locale
+      const std::string copy(tok);
+      const double u = strtod_l(copy.c_str(), nullptr, c_locale);
+      if (std::isinf(u) || std::abs(u) > std::numeric_limits<double>::max())
+        fail_at(e, ctx, attr, q(s) + " is outside the range of a double; expected " + expected);
+      v = u;  // 0 (or a subnormal) with the token's sign: urdfdom's stream reads it the same way
+    }
     if (!std::isfinite(v)) fail_at(e, ctx, attr, q(s) + " is not finite; expected " + expected);
     if (!in_range(v, range)) fail_at(e, ctx, attr, q(s) + " is not " + range_text(range) + "; expected " + expected);
     out.push_back(v);

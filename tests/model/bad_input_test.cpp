@@ -314,6 +314,39 @@ TEST(BadInput, NeutralUrdfMutationsGiveTheSameHand) {
   fs::remove_all(h.dir);
 }
 
+// One underflow rule for every number the program reads (README, "Numbers"): a value below the smallest
+// subnormal rounds to 0 (as the CLI, the service config and yaml-cpp read it), then the field's own range
+// decides; only a magnitude above the largest double is outside the range. The URDF check refused 1e-400
+// as "outside the range of a double".
+TEST(BadInput, UrdfNumberBelowTheSmallestSubnormalRoundsToZeroThenTheFieldsRangeDecides) {
+  HandCopy h = copy_hand("robotiq_3f", "underflow");
+  const HandModel ref = load_robot(h.urdf.string(), std::nullopt);
+  const std::string palm_origin = "<origin xyz=\"-0.00378 -0.00159 0.00000\"";
+  const std::string palm_box = "<box size=\"0.13364 0.10518 0.13057\"/>";
+  // Where 0 is in range the value is 0: the same hand as with "0.00000".
+  for (const char* tiny : {"1e-400", "-1e-400", "+1e-400", "2.4703282292062e-324"}) {
+    SCOPED_TRACE(tiny);
+    write(h.urdf, replaced(h.xml, palm_origin, "<origin xyz=\"-0.00378 -0.00159 " + std::string(tiny) + "\""));
+    ASSERT_EQ(load_error(h.urdf), "");
+    const HandModel m = load_robot(h.urdf.string(), std::nullopt);
+    ASSERT_EQ(m.collision.size(), ref.collision.size());
+    for (size_t i = 0; i < m.collision.size(); ++i) EXPECT_TRUE(m.collision[i].X_LS.p.isApprox(ref.collision[i].X_LS.p));
+  }
+  write(h.urdf, replaced(h.xml, "<mass value=\"1.3\"/>", "<mass value=\"1e-400\"/>"));
+  EXPECT_EQ(load_error(h.urdf), "") << "a mass >= 0 may be 0";
+  // Where 0 is not in range the field's own check refuses it, naming the field (not "outside the range").
+  write(h.urdf, replaced(h.xml, palm_box, "<box size=\"0.13364 1e-400 0.13057\"/>"));
+  std::string msg = load_error(h.urdf);
+  expect_mentions(msg, {"robotiq_3f.urdf:", "link 'palm'", "<box size>", "'0.13364 1e-400 0.13057' is not positive"}, "box 1e-400");
+  EXPECT_EQ(msg.find("range of a double"), std::string::npos) << msg;
+  write(h.urdf, replaced(h.xml, palm_box, "<sphere radius=\"1e-400\"/>"));
+  expect_mentions(load_error(h.urdf), {"<sphere radius>", "'1e-400' is not positive"}, "sphere 1e-400");
+  // Above the largest double is still outside the range.
+  write(h.urdf, replaced(h.xml, palm_origin, "<origin xyz=\"-0.00378 -0.00159 -1e400\""));
+  expect_mentions(load_error(h.urdf), {"<origin xyz>", "outside the range of a double"}, "origin -1e400");
+  fs::remove_all(h.dir);
+}
+
 TEST(BadInput, UrdfdomLogLinesAreCapturedIntoTheMessageNotPrinted) {
   ::testing::internal::CaptureStderr();
   ::testing::internal::CaptureStdout();
