@@ -1,18 +1,26 @@
 #include "urdf_check.hpp"
 
 #include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <locale.h>
+#include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <string_view>
 #include <unordered_map>
 #include <vector>
 
 #include "telegrasp/model/hand_model.hpp"
+#include "telegrasp/model/third_party_log.hpp"
+#include "telegrasp/model/urdf_file.hpp"
 #include "telegrasp/util/excerpt.hpp"
 
 namespace telegrasp::model_detail {
@@ -453,4 +461,128 @@ UrdfSummary Checker::run() {
 
 UrdfSummary check_urdf(tinyxml2::XMLDocument& doc, const std::string& file) { return Checker(doc, file).run(); }
 
+namespace {
+
+// The offset of the first byte that is not part of a well-formed UTF-8 sequence, if any.
+std::optional<size_t> first_invalid_utf8(const std::string& s) {
+  const auto* b = reinterpret_cast<const unsigned char*>(s.data());
+  for (size_t i = 0; i < s.size();) {
+    const unsigned c = b[i];
+    size_t n = 0;
+    unsigned min = 0;
+    if (c >= 0x80) {
+      if ((c & 0xE0) == 0xC0) {
+        n = 1;
+        min = 0x80;
+      } else if ((c & 0xF0) == 0xE0) {
+        n = 2;
+        min = 0x800;
+      } else if ((c & 0xF8) == 0xF0) {
+        n = 3;
+        min = 0x10000;
+      } else {
+        return i;
+      }
+    }
+    unsigned cp = n == 0 ? c : c & (0x3Fu >> n);
+    for (size_t k = 1; k <= n; ++k) {
+      if (i + k >= s.size() || (b[i + k] & 0xC0) != 0x80) return i;
+      cp = (cp << 6) | (b[i + k] & 0x3Fu);
+    }
+    if (n > 0 && (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))) return i;
+    i += n + 1;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 }  // namespace telegrasp::model_detail
+
+namespace telegrasp {
+
+using model_detail::fail;
+using model_detail::q;
+
+CheckedUrdf parse_checked_urdf(std::string xml, const std::string& file) {
+  model_detail::UrdfSummary summary;
+  {
+    // XML is UTF-8 here (tinyxml2 and urdfdom read nothing else); urdfdom's reader trips on bytes tinyxml2 lets pass.
+    if (const auto bad = model_detail::first_invalid_utf8(xml))
+      fail(file + ":" + std::to_string(1 + std::count(xml.begin(), xml.begin() + static_cast<long>(*bad), '\n')) +
+           ": not valid UTF-8 (byte " + excerpt(xml.substr(*bad, 1)) + "); expected a UTF-8 XML document");
+    tinyxml2::XMLDocument doc;
+    if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+      if (doc.ErrorID() == tinyxml2::XML_ERROR_EMPTY_DOCUMENT) fail(file + ": empty file; expected a URDF <robot> document");
+      fail(file + (doc.ErrorLineNum() > 0 ? ":" + std::to_string(doc.ErrorLineNum()) : std::string()) + ": malformed XML (" +
+           doc.ErrorName() + "); expected a well-formed URDF document");
+    }
+    if (!doc.RootElement() || std::string(doc.RootElement()->Name()) != "robot")
+      fail(file + ": root element: expected <robot>, got " + (doc.RootElement() ? q(doc.RootElement()->Name()) : std::string("none")));
+    summary = model_detail::check_urdf(doc, file);
+    if (summary.normalized) {
+      tinyxml2::XMLPrinter printer;
+      doc.Print(&printer);
+      xml = printer.CStr();
+    }
+  }
+  if (xml.rfind("\xEF\xBB\xBF", 0) == 0) xml.erase(0, 3);  // a UTF-8 BOM: tinyxml2 skips it, urdfdom's reader may not
+
+  // urdfdom reports through console_bridge: its lines are captured, never printed; an error it logs
+  // (it may log and drop an element) refuses the file.
+  urdf::ModelInterfaceSharedPtr urdf_model;
+  std::string thrown;
+  const std::string logged = run_capturing_console_bridge([&] {
+    try {
+      urdf_model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      thrown = e.what();
+    }
+  });
+  const std::string errors = logged + (logged.empty() || thrown.empty() ? "" : "; ") + thrown;
+  if (!urdf_model || !errors.empty()) fail(file + ": invalid URDF: urdfdom: " + excerpt(errors.empty() ? "rejected it" : errors, 200));
+
+  // What urdfdom kept must be what the file holds: a link, joint, shape or inertial it left out would
+  // make a hand with fewer collision pairs or a lighter link, an object with a missing piece.
+  if (urdf_model->links_.size() != summary.links.size() || urdf_model->joints_.size() != summary.joint_lines.size())
+    fail(file + ": invalid URDF: urdfdom read " + std::to_string(urdf_model->links_.size()) + " links and " +
+         std::to_string(urdf_model->joints_.size()) + " joints of the file's " + std::to_string(summary.links.size()) + " and " +
+         std::to_string(summary.joint_lines.size()));
+  CheckedUrdf out;
+  for (const auto& [name, counts] : summary.links) {
+    const auto link = urdf_model->getLink(name);
+    const std::string ctx = file + ":" + std::to_string(counts.line) + ": link " + q(name);
+    if (!link) fail(ctx + ": urdfdom left the link out; expected every link read");
+    if (static_cast<int>(link->collision_array.size()) != counts.collisions)
+      fail(ctx + ": urdfdom read " + std::to_string(link->collision_array.size()) + " of its " + std::to_string(counts.collisions) +
+           " <collision> elements; expected all");
+    if (static_cast<int>(link->visual_array.size()) != counts.visuals)
+      fail(ctx + ": urdfdom read " + std::to_string(link->visual_array.size()) + " of its " + std::to_string(counts.visuals) +
+           " <visual> elements; expected all");
+    if (static_cast<bool>(link->inertial) != counts.inertial) fail(ctx + ": urdfdom did not read its <inertial>; expected it read");
+    out.link_lines[name] = counts.line;
+  }
+  const urdf::LinkConstSharedPtr root = urdf_model->getRoot();
+  if (!root || root->name != summary.root_link) fail(file + ": no root link; expected the link that is no joint's child");
+  out.model = std::move(urdf_model);
+  out.joint_lines = std::move(summary.joint_lines);
+  out.root_link = std::move(summary.root_link);
+  return out;
+}
+
+CheckedUrdf read_checked_urdf(const std::filesystem::path& path, const std::string& file) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(path, ec);
+  if (st.type() == std::filesystem::file_type::not_found) fail(file + ": no such file; expected an existing URDF file");
+  if (ec) fail(file + ": cannot be read (" + ec.message() + "); expected a readable URDF file");
+  if (st.type() == std::filesystem::file_type::directory) fail(file + ": is a directory; expected a URDF file");
+  if (st.type() != std::filesystem::file_type::regular) fail(file + ": is not a regular file; expected a URDF file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(file + ": cannot open it (" + std::strerror(errno) + "); expected a readable URDF file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) fail(file + ": read error (" + std::strerror(errno) + ")");
+  return parse_checked_urdf(s.str(), file);
+}
+
+}  // namespace telegrasp

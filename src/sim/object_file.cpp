@@ -7,10 +7,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <set>
 
 #include "telegrasp/model/loader.hpp"
-#include "telegrasp/model/third_party_log.hpp"
+#include "telegrasp/model/urdf_file.hpp"
 #include "telegrasp/util/excerpt.hpp"
 
 namespace telegrasp {
@@ -48,66 +47,57 @@ void add_mesh_pieces(const std::filesystem::path& file, const Eigen::Vector3d& s
 }  // namespace
 
 SimObject load_object_file(const std::filesystem::path& path, std::optional<double> mass_kg) {
-  if (mass_kg && !(*mass_kg >= 0.0 && std::isfinite(*mass_kg)))
-    throw ModelError(path.string() + ": mass override: expected a finite value >= 0 kg");
-  if (!std::filesystem::exists(path)) throw ModelError(path.string() + ": no such file");
+  const std::string file = excerpt(path.string(), 4096);  // printable: a newline in a path must not split the line
+  if (mass_kg && !(*mass_kg >= 0.0 && std::isfinite(*mass_kg))) throw ModelError(file + ": mass override: expected a finite value >= 0 kg");
+  if (!std::filesystem::exists(path)) throw ModelError(file + ": no such file; expected an object .urdf, .obj or .stl file");
   const std::string ext = lower_ext(path);
   SimObject out;
   out.name = path.stem().string();
   if (ext == ".obj" || ext == ".stl") {
     add_mesh_pieces(path, Eigen::Vector3d::Ones(), Pose{}, out);
     out.mass_kg = mass_kg.value_or(0.1);
-    if (out.pieces.empty()) throw ModelError(path.string() + ": no mesh part with 4 or more vertices");
+    if (out.pieces.empty()) throw ModelError(file + ": no mesh part with 4 or more vertices; expected a mesh with volume");
     return out;
   }
-  if (ext != ".urdf") throw ModelError(path.string() + ": expected an object .urdf, .obj or .stl file");
+  if (ext != ".urdf") throw ModelError(file + ": expected an object .urdf, .obj or .stl file");
 
-  // urdfdom reports what it cannot parse through console_bridge (its own "Error:" lines) and goes on
-  // without the element — an object whose mass or collision geometry was dropped. Its log is captured:
-  // nothing reaches stderr, and an error it logged refuses the file with urdfdom's words (issue 22).
-  urdf::ModelInterfaceSharedPtr model;
-  const std::string urdf_error = run_capturing_console_bridge([&] { model = urdf::parseURDFFile(path.string()); });
-  if (!urdf_error.empty()) throw ModelError(path.string() + ": not a valid URDF: " + excerpt(urdf_error, 160));
-  if (!model || !model->getRoot()) throw ModelError(path.string() + ": not a valid URDF");
-  out.name = model->getName().empty() ? out.name : model->getName();
+  // The hand loader's URDF check, the same rule and wording for objects (issue 22): every number
+  // finite and in its range (box sizes and radii > 0, masses >= 0), required attributes present, one
+  // tree of links (a cycle or a second parent named with its joints), and what urdfdom kept compared with
+  // what the file holds (it logs and drops an element it cannot parse). Its log lines are captured.
+  const CheckedUrdf checked = read_checked_urdf(path, file);
+  const urdf::ModelInterface& model = *checked.model;
+  auto link_at = [&](const std::string& name) { return file + ":" + std::to_string(checked.link_lines.at(name)); };
+  auto joint_at = [&](const std::string& name) { return file + ":" + std::to_string(checked.joint_lines.at(name)); };
+  out.name = model.getName().empty() ? out.name : model.getName();
   if (out.name == "model.urdf" || out.name == "model") out.name = path.parent_path().filename().string();
   const std::filesystem::path dir = path.parent_path();
   double mass = 0.0;
-  // Walk the tree from the root through fixed joints.
-  // A link reached twice is a cycle or a second parent (urdfdom accepts both): refused, never walked for
-  // ever.
-  std::vector<std::pair<urdf::LinkConstSharedPtr, Pose>> stack{{model->getRoot(), Pose{}}};
-  std::set<std::string> visited;
+  // Walk the tree from the root through fixed joints (the check has made it a tree: each link is
+  // reached once).
+  std::vector<std::pair<urdf::LinkConstSharedPtr, Pose>> stack{{model.getLink(checked.root_link), Pose{}}};
   while (!stack.empty()) {
     const auto [link, X_OL] = stack.back();
     stack.pop_back();
-    const std::string where = path.string() + ": link " + telegrasp::quoted(link->name);
-    if (!visited.insert(link->name).second) {
-      const std::string parent = link->getParent() ? link->getParent()->name : std::string("?");
-      throw ModelError(where + " is reached twice from the root (a cycle or a second parent, e.g. through joint " +
-                       telegrasp::quoted(link->parent_joint ? link->parent_joint->name : std::string("?")) + " from " +
-                       telegrasp::quoted(parent) + "): an object's links must form a tree");
-    }
-    if (link->inertial) {
-      if (!(link->inertial->mass >= 0.0) || !std::isfinite(link->inertial->mass))
-        throw ModelError(where + ": <mass>: expected a finite value >= 0");
-      mass += link->inertial->mass;
-    }
+    const std::string where = link_at(link->name) + ": link " + telegrasp::quoted(link->name);
+    if (link->inertial) mass += link->inertial->mass;
     for (const urdf::CollisionSharedPtr& c : link->collision_array) {
-      if (!c || !c->geometry) continue;
       const Pose X_OC = X_OL * to_pose(c->origin);
       switch (c->geometry->type) {
         case urdf::Geometry::MESH: {
           const auto* mesh = static_cast<const urdf::Mesh*>(c->geometry.get());
-          std::string file = mesh->filename;
-          if (file.rfind("file://", 0) == 0) file = file.substr(7);
-          if (file.rfind("package://", 0) == 0)
-            throw ModelError(where + ": mesh '" + file +
-                             "': package:// URIs are not supported for objects; use a path relative to the URDF");
-          const std::filesystem::path fp = std::filesystem::path(file).is_absolute() ? std::filesystem::path(file) : dir / file;
+          std::string uri = mesh->filename;
+          if (uri.rfind("file://", 0) == 0) uri = uri.substr(7);
+          if (uri.rfind("package://", 0) == 0)
+            throw ModelError(where + " <mesh filename>: " + telegrasp::quoted(uri) +
+                             ": package:// URIs are not supported for objects; expected a path relative to the URDF");
+          const std::filesystem::path fp = std::filesystem::path(uri).is_absolute() ? std::filesystem::path(uri) : dir / uri;
           const Eigen::Vector3d scale(mesh->scale.x, mesh->scale.y, mesh->scale.z);
-          if (!scale.allFinite() || !(scale.array() > 0).all()) throw ModelError(where + ": mesh scale: expected three values > 0");
-          if (!std::filesystem::exists(fp)) throw ModelError(where + ": mesh '" + fp.string() + "': no such file");
+          // A hand's mesh may be mirrored (a negative factor); an object's convex pieces may not.
+          if (!(scale.array() > 0).all())
+            throw ModelError(where + " <mesh scale>: a factor is not positive; expected three positive factors for an object");
+          if (!std::filesystem::exists(fp))
+            throw ModelError(where + " <mesh filename>: " + telegrasp::quoted(fp.string()) + ": no such file; expected a mesh file");
           try {
             add_mesh_pieces(fp, scale, X_OC, out);
           } catch (const ModelError& e) {
@@ -147,14 +137,16 @@ SimObject load_object_file(const std::filesystem::path& path, std::optional<doub
     }
     for (const urdf::JointSharedPtr& j : link->child_joints) {
       if (j->type != urdf::Joint::FIXED)
-        throw ModelError(path.string() + ": joint '" + j->name + "' is not fixed: articulated objects are not supported");
-      const urdf::LinkConstSharedPtr child = model->getLink(j->child_link_name);
+        throw ModelError(joint_at(j->name) + ": joint " + telegrasp::quoted(j->name) +
+                         " <joint type>: not fixed; expected fixed joints only (articulated objects are not supported)");
+      const urdf::LinkConstSharedPtr child = model.getLink(j->child_link_name);
       if (child) stack.emplace_back(child, X_OL * to_pose(j->parent_to_joint_origin_transform));
     }
   }
   for (const CollisionShape& s : out.pieces)
-    if (!s.X_LS.p.allFinite() || !s.X_LS.R.allFinite()) throw ModelError(path.string() + ": a collision origin is not finite");
-  if (out.pieces.empty()) throw ModelError(path.string() + ": no <collision> geometry");
+    if (!s.X_LS.p.allFinite() || !s.X_LS.R.allFinite())
+      throw ModelError(file + ": a collision origin is not finite; expected finite poses");
+  if (out.pieces.empty()) throw ModelError(file + ": robot: no <collision> geometry in any link; expected at least one shape");
   out.mass_kg = mass_kg.value_or(mass);
   return out;
 }

@@ -282,7 +282,9 @@ TEST(BadInput, OmplPrintsNothingOnceAPlannerExists) {
   EXPECT_TRUE(out.empty()) << out;
 }
 
-TEST(BadInput, ObjectUrdfUrdfdomCannotParseIsRefusedWithItsWordsAndNoLibraryLines) {
+// Object URDFs go through the hand loader's URDF check (tests/sim/object_file_test.cpp): the field is
+// named with file:line before urdfdom could log and drop it.
+TEST(BadInput, ObjectUrdfUrdfdomCannotParseIsRefusedNamingTheFieldAndNoLibraryLines) {
   const std::string dir = test::temp_dir("bad_object_urdf").string();
   const std::string link =
       "<link name=\"a\"><inertial><mass value=\"MASS\"/><inertia ixx=\"1e-4\" ixy=\"0\" ixz=\"0\" iyy=\"1e-4\" iyz=\"0\" "
@@ -296,12 +298,14 @@ TEST(BadInput, ObjectUrdfUrdfdomCannotParseIsRefusedWithItsWordsAndNoLibraryLine
   const std::string box = "<box size=\"0.05 0.05 0.05\"/>";
   for (const std::string& verb : {std::string("hold"), std::string("grasp-plan")}) {
     const std::string cmd = verb + " --robot robotiq_3f " + (verb == "hold" ? "--grasp power_sphere " : "--candidates 2 --validate 0 ");
-    expect_refused(cmd + "--object " + object("nanmass.urdf", "nan", box), {"nanmass.urdf: not a valid URDF: ", "mass [nan]"});
-    expect_refused(cmd + "--object " + object("flatbox.urdf", "0.1", "<box size=\"0.05 0.05\"/>"), {"flatbox.urdf: not a valid URDF: "});
+    expect_refused(cmd + "--object " + object("nanmass.urdf", "nan", box),
+                   {"nanmass.urdf:1: link 'a' <inertial> <mass value>: 'nan' is not finite"});
+    expect_refused(cmd + "--object " + object("flatbox.urdf", "0.1", "<box size=\"0.05 0.05\"/>"),
+                   {"flatbox.urdf:1: link 'a'", "<box size>: '0.05 0.05' has 2 values"});
     expect_refused(
         cmd + "--object " +
             object("dangling.urdf", "0.1", box, "<joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"z\"/></joint>"),
-        {"dangling.urdf: not a valid URDF: ", "[z]"});
+        {"dangling.urdf:1: joint 'j' <child link>: no link named 'z'"});
   }
 }
 

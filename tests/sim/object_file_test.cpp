@@ -135,23 +135,78 @@ TEST(ObjectFile, MalformedFilesAreRefusedWithTheFileAndTheReason) {
 }
 
 // Issue 22, cause 1 for object files: urdfdom accepts a link given a second parent (a cycle below the
-// root); the walk from the root then went round it for ever (hold and grasp-plan hung).
-TEST(ObjectFile, AnObjectUrdfWithACycleIsRefusedNamingTheLink) {
+// root); the walk from the root then went round it for ever (hold and grasp-plan hung). Object files go
+// through the hand loader's URDF check: the same message, naming the joints and links of the cycle.
+TEST(ObjectFile, AnObjectUrdfWithACycleIsRefusedNamingItsJointsAndLinks) {
   const auto dir = test::temp_dir("object_cycle");
   const std::string box = "<collision><geometry><box size=\"0.05 0.05 0.05\"/></geometry></collision>";
-  write(dir / "cycle.urdf", "<?xml version=\"1.0\"?><robot name=\"o\"><link name=\"a\">" + box + "</link><link name=\"b\">" + box +
-                                "</link><link name=\"c\">" + box +
-                                "</link><joint name=\"ab\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>"
-                                "<joint name=\"bc\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/></joint>"
-                                "<joint name=\"cb\" type=\"fixed\"><parent link=\"c\"/><child link=\"b\"/></joint></robot>");
+  write(dir / "cycle.urdf", "<?xml version=\"1.0\"?>\n<robot name=\"o\">\n<link name=\"a\">" + box + "</link>\n<link name=\"b\">" + box +
+                                "</link>\n<link name=\"c\">" + box +
+                                "</link>\n<joint name=\"ab\" type=\"fixed\"><parent link=\"a\"/><child link=\"b\"/></joint>\n"
+                                "<joint name=\"bc\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/></joint>\n"
+                                "<joint name=\"cb\" type=\"fixed\"><parent link=\"c\"/><child link=\"b\"/></joint>\n</robot>\n");
   try {
     (void)load_object_file(dir / "cycle.urdf");
     ADD_FAILURE() << "a cycle was accepted";
   } catch (const ModelError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("cycle.urdf"), std::string::npos) << what;
-    EXPECT_NE(what.find("reached twice"), std::string::npos) << what;
+    // The wording of the hand loader's check (tests/model/bad_input_test.cpp), with the line of the joint.
+    EXPECT_NE(what.find("cycle.urdf:8: joint 'cb' <child link>: the joints 'bc' (line 7), 'cb' (line 8) form a cycle through "
+                        "the links 'b' -> 'c' -> 'b'"),
+              std::string::npos)
+        << what;
   }
+}
+
+/// load_object_file's message for the one-link object whose collision shape is `shape`, or "".
+std::string object_error(const std::string& tag, const std::string& shape) {
+  const auto dir = test::temp_dir(tag);
+  const std::filesystem::path p = dir / (tag + ".urdf");
+  write(p, "<?xml version=\"1.0\"?>\n<robot name=\"o\">\n  <link name=\"body\">\n    <collision>\n      <geometry>\n        " + shape +
+               "\n      </geometry>\n    </collision>\n  </link>\n</robot>\n");
+  try {
+    (void)load_object_file(p);
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void expect_has(const std::string& msg, std::initializer_list<const char*> needles) {
+  EXPECT_FALSE(msg.empty()) << "accepted";
+  for (const char* n : needles) EXPECT_NE(msg.find(n), std::string::npos) << "'" << msg << "' lacks '" << n << "'";
+}
+
+// Zero or negative sizes were accepted silently (object_file checked only masses and mesh scales): an
+// object with a flat or inside-out box went into the grasp simulation.
+TEST(ObjectFile, AnObjectUrdfWithAZeroBoxSizeIsRefusedNamingFileLineAndField) {
+  expect_has(object_error("zero_box", "<box size=\"0.05 0 0.05\"/>"),
+             {"zero_box.urdf:6: link 'body' <collision> (line 4) <geometry> <box size>: '0.05 0 0.05' is not positive; expected three "
+              "positive lengths"});
+  expect_has(object_error("neg_box", "<box size=\"0.05 0.05 -0.05\"/>"), {"neg_box.urdf:6:", "<box size>", "not positive"});
+  EXPECT_EQ(object_error("good_box", "<box size=\"0.05 0.05 0.05\"/>"), "");
+}
+
+TEST(ObjectFile, AnObjectUrdfWithANegativeOrZeroRadiusIsRefusedNamingFileLineAndField) {
+  expect_has(object_error("neg_sphere", "<sphere radius=\"-0.02\"/>"),
+             {"neg_sphere.urdf:6: link 'body' <collision> (line 4) <geometry> <sphere radius>: '-0.02' is not positive; expected a "
+              "positive radius in m"});
+  expect_has(object_error("neg_cyl", "<cylinder radius=\"-0.02\" length=\"0.1\"/>"),
+             {"neg_cyl.urdf:6:", "<cylinder radius>", "not positive"});
+  expect_has(object_error("zero_cyl", "<cylinder radius=\"0\" length=\"0.1\"/>"),
+             {"zero_cyl.urdf:6:", "<cylinder radius>", "not positive"});
+  expect_has(object_error("nan_len", "<cylinder radius=\"0.02\" length=\"nan\"/>"), {"nan_len.urdf:6:", "<cylinder length>", "not finite"});
+  EXPECT_EQ(object_error("good_cyl", "<cylinder radius=\"0.02\" length=\"0.1\"/>"), "");
+}
+
+// The rest of the hand loader's check holds for objects too: urdfdom's own log lines never decide alone,
+// an empty <geometry> or a mesh without a file name is named, a mirrored mesh is refused for an object.
+TEST(ObjectFile, AnObjectUrdfWithMalformedGeometryIsRefusedWithTheHandLoadersWording) {
+  expect_has(object_error("empty_geom", ""), {"empty_geom.urdf:5:", "<geometry>: empty"});
+  expect_has(object_error("no_file", "<mesh/>"), {"no_file.urdf:6:", "<mesh filename>", "missing"});
+  expect_has(object_error("mirrored", "<mesh filename=\"m.obj\" scale=\"-1 1 1\"/>"),
+             {"mirrored.urdf:3: link 'body' <mesh scale>", "not positive"});
+  expect_has(object_error("two_values", "<box size=\"0.05 0.05\"/>"), {"two_values.urdf:6:", "has 2 values"});
 }
 
 }  // namespace
