@@ -187,3 +187,8 @@ target_link_libraries(output_file_test PRIVATE telegrasp::util)
 telegrasp_test(output_files_cli_test cli/output_files_test.cpp)
 add_dependencies(output_files_cli_test telegrasp)
 target_link_libraries(output_files_cli_test PRIVATE telegrasp::regress telegrasp::session nlohmann_json::nlohmann_json)
+# Issue 22 (tactile): feedback and the service read the tactile CSV through one reader.
+telegrasp_test(tactile_csv_reader_test cli/tactile_csv_reader_test.cpp)
+add_dependencies(tactile_csv_reader_test telegrasp)
+target_link_libraries(tactile_csv_reader_test PRIVATE telegrasp::operator)
+target_compile_options(tactile_csv_reader_test PRIVATE -Wno-restrict)  # GCC 12 false positive on string concatenation, as for mutation_test

@@ -1,8 +1,12 @@
 #include "telegrasp/operator/operator_device.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -14,13 +18,16 @@ namespace {
 
 // ---- CSV reading: the tactile reader uses the intent CSV's field helpers ----
 
-/// Reads lines, skipping blank lines and '#' comments, keeping the 1-based line number.
+/// Reads lines, skipping blank lines and '#' comments, keeping the 1-based line number. The file is
+/// named in messages as an excerpt (printable, at most 256 characters).
 class CsvLines {
  public:
-  explicit CsvLines(const std::filesystem::path& path) : file_(path.string()) {
-    if (std::filesystem::is_directory(path)) throw CsvError(file_ + ": is a directory, expected a CSV file");
-    in_.open(path);
-    if (!in_) throw CsvError(file_ + ": cannot open");
+  explicit CsvLines(const std::filesystem::path& path) : file_(telegrasp::excerpt(path.string(), 256)) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw CsvError(file_ + ": is a directory, expected a CSV file");
+    errno = 0;
+    in_.open(path, std::ios::binary);
+    if (!in_) throw CsvError(file_ + ": cannot open" + (errno != 0 ? std::string(": ") + std::strerror(errno) : std::string()));
   }
   bool next(std::vector<std::string>& fields) {
     std::string line;
@@ -38,22 +45,44 @@ class CsvLines {
   const std::string& file() const { return file_; }
   std::string where() const { return file_ + ":" + std::to_string(line_); }
   [[noreturn]] void fail(const std::string& what) const { throw CsvError(where() + ": " + what); }
-  double number(const std::string& text, const std::string& column) const {
-    double v = 0.0;
-    const char* first = text.data();
-    const char* last = text.data() + text.size();
-    if (!text.empty() && *first == '+') ++first;
-    const auto [end, ec] = std::from_chars(first, last, v, std::chars_format::general);
-    if (text.empty() || ec != std::errc() || end != last || !std::isfinite(v))
-      fail("column " + telegrasp::quoted(column) + ": " + telegrasp::quoted(text) + " is not a finite number");
-    return v;
-  }
 
  private:
   std::string file_;
   std::ifstream in_;
   int line_ = 0;
 };
+
+/// Why `t` (trimmed) is not a finite decimal number — empty when it is one, stored in `value`. The
+/// command line's rules for numbers: one leading '+', decimal only (no hexadecimal, no nan/inf), every
+/// finite double including subnormals, a value below the smallest subnormal rounds to zero, a
+/// magnitude above the largest double is refused.
+std::string number_problem(const std::string& text, double& value) {
+  if (text.empty()) return "empty value; expected a number";
+  std::string_view t = text;
+  if (t.size() > 1 && t[0] == '+' && t[1] != '-') t.remove_prefix(1);
+  double v = 0.0;
+  const auto r = std::from_chars(t.data(), t.data() + t.size(), v, std::chars_format::general);
+  const bool whole = r.ptr == t.data() + t.size();
+  if (whole && r.ec == std::errc() && !std::isfinite(v)) return telegrasp::quoted(text) + " is not a finite number";
+  const size_t d = t[0] == '-' ? 1 : 0;
+  const bool decimal_start = d < t.size() && (std::isdigit(static_cast<unsigned char>(t[d])) || t[d] == '.');
+  if (!decimal_start) return telegrasp::quoted(text) + " is not a number";
+  if (!whole) {
+    if (r.ptr < t.data() + t.size() && (*r.ptr == 'x' || *r.ptr == 'X'))
+      return telegrasp::quoted(text) + " is not a decimal number (hexadecimal is not accepted)";
+    return telegrasp::quoted(text) + " is not a number";
+  }
+  if (r.ec == std::errc::result_out_of_range) {
+    // Too large or below the smallest subnormal: strtod tells them apart (±HUGE_VAL for the first).
+    const double s = std::strtod(std::string(t).c_str(), nullptr);
+    if (std::isinf(s)) return telegrasp::quoted(text) + " is too large for a number (largest magnitude 1.8e308)";
+    v = t[0] == '-' ? -0.0 : 0.0;
+  } else if (r.ec != std::errc()) {
+    return telegrasp::quoted(text) + " is not a number";
+  }
+  value = v;
+  return {};
+}
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() > suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -199,38 +228,57 @@ SimulatedOperatorDevice::SimulatedOperatorDevice(SimulatedOperator op, const Rep
 
 TactileCsvSource::TactileCsvSource(const std::filesystem::path& csv, std::span<const std::string> fingertips,
                                    std::span<const std::string> actuators) {
-  read(csv, fingertips, actuators, {});
+  read(csv, fingertips, actuators, {}, {});
 }
 
-TactileCsvSource::TactileCsvSource(const std::filesystem::path& csv, const HandModel& robot) {
+TactileCsvSource::TactileCsvSource(const std::filesystem::path& csv, const HandModel& robot, std::span<const std::string> glove_joints) {
   std::vector<std::string> tips, acts;
   std::vector<Limits> limits;
   for (const Fingertip& f : robot.fingertips) tips.push_back(f.name);
   for (const Actuator& a : robot.actuators) acts.push_back(a.name), limits.push_back({a.min, a.max, a.unit});
-  read(csv, tips, acts, limits);
+  read(csv, tips, acts, limits, glove_joints);
 }
 
 void TactileCsvSource::read(const std::filesystem::path& csv, std::span<const std::string> fingertips,
-                            std::span<const std::string> actuators, const std::vector<Limits>& limits) {
+                            std::span<const std::string> actuators, const std::vector<Limits>& limits,
+                            std::span<const std::string> glove_joints) {
   CsvLines in(csv);
   std::vector<std::string> header;
-  if (!in.next(header)) throw CsvError(in.file() + ": empty file (expected a header line: t, actuators, <fingertip>_c0..c3)");
+  if (!in.next(header))
+    throw CsvError(in.file() + ":" + std::to_string(std::max(1, in.line())) +
+                   ": empty file; expected a header line (t, the actuators, <fingertip>_c0..c3)");
+  const int header_line = in.line();
   std::map<std::string, size_t> col;
   for (size_t i = 0; i < header.size(); ++i) {
-    if (header[i].empty()) in.fail("column " + std::to_string(i + 1) + " has an empty name");
-    if (col.count(header[i])) in.fail("column " + telegrasp::quoted(header[i]) + " appears twice");
+    if (header[i].empty()) in.fail("column " + std::to_string(i + 1) + ": empty column name");
+    if (col.count(header[i])) in.fail("column " + std::to_string(i + 1) + ": duplicate column " + telegrasp::quoted(header[i]));
     col[header[i]] = i;
   }
-  const int header_line = in.line();
+  // A cell's place: "<column name> (column <n>)".
+  auto field = [&](size_t c) { return telegrasp::excerpt(header[c]) + " (column " + std::to_string(c + 1) + ")"; };
   auto need = [&](const std::string& name, const std::string& why) {
     const auto it = col.find(name);
     if (it == col.end())
       throw CsvError(in.file() + ":" + std::to_string(header_line) + ": missing column " + telegrasp::quoted(name) + " (" + why + ")");
     return it->second;
   };
+  auto number = [&](const std::vector<std::string>& fields, size_t c) {
+    double v = 0.0;
+    const std::string problem = number_problem(fields[c], v);
+    if (!problem.empty()) in.fail(field(c) + ": " + problem);
+    return v;
+  };
   const size_t ct = need("t", "time in s");
   std::vector<bool> used(header.size(), false);
   used[ct] = true;
+  // The columns are looked for in the command's order: the actuators, the fingertips' cells, the glove.
+  std::vector<size_t> ca;
+  actuators_.assign(actuators.begin(), actuators.end());
+  for (const std::string& a : actuators_) {
+    const size_t c = need(a, "actuator");
+    ca.push_back(c);
+    used[c] = true;
+  }
   if (!fingertips.empty()) {
     fingertips_.assign(fingertips.begin(), fingertips.end());
   } else {
@@ -240,28 +288,29 @@ void TactileCsvSource::read(const std::filesystem::path& csv, std::span<const st
   std::vector<size_t> cc;
   for (const std::string& f : fingertips_)
     for (int k = 0; k < 4; ++k) {
-      const size_t c = need(f + "_c" + std::to_string(k), "raw counts of fingertip '" + f + "', cells c0..c3");
+      const size_t c = need(f + "_c" + std::to_string(k), "raw counts of fingertip " + telegrasp::quoted(f) + ", cells c0..c3");
       cc.push_back(c);
       used[c] = true;
     }
-  std::vector<size_t> ca;
+  std::vector<size_t> cg;
+  glove_joints_.assign(glove_joints.begin(), glove_joints.end());
+  for (const std::string& g : glove_joints_) {
+    const size_t c = need(g, "the operator's glove joint angle in rad");
+    cg.push_back(c);
+    used[c] = true;
+  }
   if (!actuators.empty()) {
-    actuators_.assign(actuators.begin(), actuators.end());
-    for (const std::string& a : actuators_) {
-      const size_t c = need(a, "actuator");
-      ca.push_back(c);
-      used[c] = true;
-    }
     for (size_t i = 0; i < header.size(); ++i)
       if (!used[i])
-        throw CsvError(in.file() + ":" + std::to_string(header_line) + ": unknown column " + telegrasp::quoted(header[i]) +
-                       " (expected t, the hand's actuators and <fingertip>_c0..c3)");
+        throw CsvError(in.file() + ":" + std::to_string(header_line) + ": column " + std::to_string(i + 1) + ": unknown column " +
+                       telegrasp::quoted(header[i]) + " (expected t, the hand's actuators, <fingertip>_c0..c3" +
+                       (glove_joints_.empty() ? "" : " and the glove's joint angles") + ")");
   } else {
     for (size_t i = 0; i < header.size(); ++i)
       if (!used[i]) {
         if (ends_with(header[i], "_c1") || ends_with(header[i], "_c2") || ends_with(header[i], "_c3"))
-          throw CsvError(in.file() + ":" + std::to_string(header_line) + ": column " + telegrasp::quoted(header[i]) +
-                         " without its fingertip's _c0 column (expected all of _c0.._c3)");
+          throw CsvError(in.file() + ":" + std::to_string(header_line) + ": " + field(i) +
+                         ": a tactile column without its fingertip's _c0 column (expected all of _c0.._c3)");
         actuators_.push_back(header[i]);
         ca.push_back(i);
       }
@@ -270,27 +319,29 @@ void TactileCsvSource::read(const std::filesystem::path& csv, std::span<const st
     throw CsvError(in.file() + ":" + std::to_string(header_line) + ": no tactile columns (expected <fingertip>_c0 … _c3)");
 
   std::vector<std::string> fields;
-  double last_t = -INFINITY;
+  double last_t = 0.0;
   while (in.next(fields)) {
     if (fields.size() != header.size())
-      in.fail(std::to_string(fields.size()) + " fields, expected " + std::to_string(header.size()) + " as in the header");
+      in.fail(std::string(fields.size() < header.size() ? "short" : "long") + " row: " + std::to_string(fields.size()) +
+              " values, expected " + std::to_string(header.size()) + " (one per header column)");
     TactileCsvFrame fr;
     fr.line = in.line();
-    fr.t_s = in.number(fields[ct], "t");
-    if (!(fr.t_s > last_t)) {
+    fr.t_s = number(fields, ct);
+    if (!frames_.empty() && !(fr.t_s > last_t)) {
       std::ostringstream m;
-      m << "t " << fr.t_s << " s is not after the previous row's " << last_t << " s (times must increase)";
+      m << field(ct) << ": " << telegrasp::quoted(fields[ct]) << " is not after the previous row's " << last_t
+        << " s; expected t to increase";
       in.fail(m.str());
     }
     last_t = fr.t_s;
     fr.actuators.reserve(ca.size());
     for (size_t i = 0; i < ca.size(); ++i) {
       const size_t c = ca[i];
-      const double v = in.number(fields[c], header[c]);
+      const double v = number(fields, c);
       if (i < limits.size() && !(v >= limits[i].min && v <= limits[i].max)) {
         std::ostringstream m;
-        m << "column " << telegrasp::quoted(header[c]) << ": " << telegrasp::quoted(fields[c])
-          << " is outside the actuator's limits (expected " << limits[i].min << " .. " << limits[i].max << " " << limits[i].unit << ")";
+        m << field(c) << ": " << telegrasp::quoted(fields[c]) << " is outside " << telegrasp::excerpt(actuators_[i]) << "'s limits ["
+          << limits[i].min << ", " << limits[i].max << "] " << limits[i].unit;
         in.fail(m.str());
       }
       fr.actuators.push_back(v);
@@ -299,15 +350,16 @@ void TactileCsvSource::read(const std::filesystem::path& csv, std::span<const st
     for (size_t f = 0; f < fingertips_.size(); ++f)
       for (size_t k = 0; k < 4; ++k) {
         const size_t c = cc[4 * f + k];
-        const double v = in.number(fields[c], header[c]);
+        const double v = number(fields, c);
         if (v != std::floor(v) || v < 0 || v > 1023)
-          in.fail("column " + telegrasp::quoted(header[c]) + ": " + telegrasp::quoted(fields[c]) +
-                  " is not a raw count (expected an integer 0..1023)");
+          in.fail(field(c) + ": " + telegrasp::quoted(fields[c]) + " is not a raw count; expected an integer 0..1023");
         fr.raw[f][k] = static_cast<int>(v);
       }
+    fr.glove.reserve(cg.size());
+    for (const size_t c : cg) fr.glove.push_back(number(fields, c));
     frames_.push_back(std::move(fr));
   }
-  if (frames_.empty()) throw CsvError(in.file() + ": no data rows after the header");
+  if (frames_.empty()) throw CsvError(in.file() + ": no samples after the header line; expected at least one row");
 }
 
 long TactileCsvSource::frame_at(double t_s) const noexcept {

@@ -263,7 +263,7 @@ TEST(BadInput, TactileCsvShortLongEmptyAndHeaderOnlyFilesAreEachNamed) {
   expect_refused("feedback --robot robotiq_3f --input " + dir, {"is a directory"});
   expect_refused("feedback --robot robotiq_3f --input " +
                      write(dir, "back.csv", head + "0.0,150,150,150,132.3,846,846,846,846,800,800,800,800,800,800,800,800\n"),
-                 {"back.csv:3: t (column 1): '0.0' after", "expected t to increase"});
+                 {"back.csv:3: t (column 1): '0.0' is not after the previous row's 0 s", "expected t to increase"});
 }
 
 // ---- third-party output ----

@@ -279,7 +279,7 @@ TEST(TactileCsvSource, ReadsFramesOfRawCounts) {
   EXPECT_EQ(named.frames()[0].actuators, (std::vector<double>{20, 10}));
   const std::vector<std::string> one_act = {"a0"};
   const std::string e = error_of([&] { TactileCsvSource s(file, tips, one_act); });
-  EXPECT_NE(e.find("tactile.csv:2: unknown column 'a1'"), std::string::npos) << e;
+  EXPECT_NE(e.find("tactile.csv:2: column 3: unknown column 'a1'"), std::string::npos) << e;
   const std::vector<std::string> missing_tip = {"finger_2"};
   EXPECT_NE(error_of([&] { TactileCsvSource s(file, missing_tip); }).find("missing column 'finger_2_c0'"), std::string::npos);
   std::filesystem::remove_all(dir);
@@ -292,13 +292,15 @@ TEST(TactileCsvSource, MalformedRowsReportTheirLineNumber) {
     std::string needle;
   };
   const std::vector<Case> cases = {
-      {"0,1,2,1,2,3,4,5,6,7,8\n0.1,1,2,1,2,3,1024,5,6,7,8\n", "bad.csv:3: column 'finger_1_c3': '1024' is not a raw count"},
-      {"0,1,2,1,2,3,4,5,6,7,8\n0.1,1,2,1,2,3,4.5,5,6,7,8\n", "bad.csv:3: column 'finger_1_c3'"},
-      {"0,1,2,1,2,3,4,5,6,7,8\n\n0.1,1,2,1,2,3,4,5,6,7\n", "bad.csv:4: 10 fields, expected 11"},
-      {"0,1,2,1,2,3,4,5,6,7,8\n0.1,1,abc,1,2,3,4,5,6,7,8\n", "bad.csv:3: column 'a1': 'abc' is not a finite number"},
-      {"0.2,1,2,1,2,3,4,5,6,7,8\n0.1,1,2,1,2,3,4,5,6,7,8\n", "bad.csv:3: t 0.1 s is not after"},
-      {"0,1,2,1,2,3,-1,5,6,7,8\n", "bad.csv:2: column 'finger_1_c3'"},
-      {"", "bad.csv: no data rows"},
+      {"0,1,2,1,2,3,4,5,6,7,8\n0.1,1,2,1,2,3,1024,5,6,7,8\n",
+       "bad.csv:3: finger_1_c3 (column 7): '1024' is not a raw count; expected an integer 0..1023"},
+      {"0,1,2,1,2,3,4,5,6,7,8\n0.1,1,2,1,2,3,4.5,5,6,7,8\n", "bad.csv:3: finger_1_c3 (column 7): '4.5' is not a raw count"},
+      {"0,1,2,1,2,3,4,5,6,7,8\n\n0.1,1,2,1,2,3,4,5,6,7\n", "bad.csv:4: short row: 10 values, expected 11"},
+      {"0,1,2,1,2,3,4,5,6,7,8\n0.1,1,abc,1,2,3,4,5,6,7,8\n", "bad.csv:3: a1 (column 3): 'abc' is not a number"},
+      {"0.2,1,2,1,2,3,4,5,6,7,8\n0.1,1,2,1,2,3,4,5,6,7,8\n",
+       "bad.csv:3: t (column 1): '0.1' is not after the previous row's 0.2 s; expected t to increase"},
+      {"0,1,2,1,2,3,-1,5,6,7,8\n", "bad.csv:2: finger_1_c3 (column 7): '-1' is not a raw count"},
+      {"", "bad.csv: no samples after the header line"},
   };
   for (const Case& c : cases) {
     std::ofstream(dir / "bad.csv") << kTactileHeader << c.rows;
@@ -310,7 +312,7 @@ TEST(TactileCsvSource, MalformedRowsReportTheirLineNumber) {
   std::ofstream(dir / "bad.csv") << "a0,x_c0\n";
   EXPECT_NE(error_of([&] { TactileCsvSource s(dir / "bad.csv"); }).find("bad.csv:1: missing column 't'"), std::string::npos);
   std::ofstream(dir / "bad.csv") << "t,t,x_c0\n";
-  EXPECT_NE(error_of([&] { TactileCsvSource s(dir / "bad.csv"); }).find("appears twice"), std::string::npos);
+  EXPECT_NE(error_of([&] { TactileCsvSource s(dir / "bad.csv"); }).find("bad.csv:1: column 2: duplicate column 't'"), std::string::npos);
   EXPECT_NE(error_of([&] { TactileCsvSource s(dir / "absent.csv"); }).find("absent.csv: cannot open"), std::string::npos);
   std::filesystem::remove_all(dir);
 }

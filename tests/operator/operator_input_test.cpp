@@ -60,15 +60,19 @@ TEST(TactileCsvBadInput, ActuatorValuesOutsideTheHandsLimitsAreRefusedNamingLine
   for (const std::string bad : {"1e300", "-1", "255.5", "-1e300"}) {
     std::ofstream(dir / "bad.csv") << tactile_csv(robot, {"10", bad});
     const std::string e = error_of([&] { TactileCsvSource s(dir / "bad.csv", robot); });
-    EXPECT_NE(e.find("bad.csv:3: column '" + a0.name + "': '" + bad + "' is outside the actuator's limits (expected 0 .. 255"),
+    EXPECT_NE(e.find("bad.csv:3: " + a0.name + " (column 2): '" + bad + "' is outside " + a0.name + "'s limits [0, 255] counts"),
               std::string::npos)
         << bad << " -> " << e;
   }
-  for (const std::string bad : {"inf", "nan", "1e999"}) {
+  for (const std::string bad : {"inf", "nan"}) {
     std::ofstream(dir / "bad.csv") << tactile_csv(robot, {bad});
     const std::string e = error_of([&] { TactileCsvSource s(dir / "bad.csv", robot); });
-    EXPECT_NE(e.find("bad.csv:2: column '" + a0.name + "': '" + bad + "' is not a finite number"), std::string::npos) << bad << " -> " << e;
+    EXPECT_NE(e.find("bad.csv:2: " + a0.name + " (column 2): '" + bad + "' is not a finite number"), std::string::npos)
+        << bad << " -> " << e;
   }
+  std::ofstream(dir / "bad.csv") << tactile_csv(robot, {"1e999"});
+  const std::string huge = error_of([&] { TactileCsvSource s(dir / "bad.csv", robot); });
+  EXPECT_NE(huge.find("bad.csv:2: " + a0.name + " (column 2): '1e999' is too large for a number"), std::string::npos) << huge;
   // Without the robot (names only) the values are not judged.
   std::ofstream(dir / "bad.csv") << tactile_csv(robot, {"1e300"});
   EXPECT_EQ(TactileCsvSource(dir / "bad.csv").frames().size(), 1u);

@@ -224,15 +224,20 @@ struct TactileCsvFrame {
   int line = 0;                         ///< the CSV line it came from (1-based)
   std::vector<double> actuators;        ///< in actuator_names() order, the actuation file's unit
   std::vector<std::array<int, 4>> raw;  ///< per fingertip (fingertip_names() order): c0..c3, 0..1023
+  std::vector<double> glove;            ///< the operator's glove joint angles (glove_joint_names() order), rad
 };
 
-/// Reads a tactile recording: header `t`, actuator columns, and `<fingertip>_c0` … `<fingertip>_c3`
-/// raw counts (integers 0..1023) per fingertip, in any column order. With `fingertips` / `actuators`
-/// given (the robot's HandModel names) those columns are required and any other column is an error;
-/// with them empty, fingertips are every prefix with all four _c0.._c3 columns and the remaining
-/// columns are actuators. Blank lines and lines starting with '#' are skipped, a UTF-8 byte order mark
-/// and CRLF line ends are accepted (as by the operator CSV). Every error is a CsvError naming the file,
-/// the line and the column.
+/// Reads a tactile recording — the one reader of the tactile CSV (`telegrasp feedback`, the service's
+/// tactile path): header `t`, actuator columns, and `<fingertip>_c0` … `<fingertip>_c3` raw counts
+/// (integers 0..1023) per fingertip, in any column order, optionally the operator's glove joint angles
+/// by name (rad). With `fingertips` / `actuators` given (the robot's HandModel names) those columns are
+/// required and any other column is an error (unknown columns are refused, never ignored); with them
+/// empty, fingertips are every prefix with all four _c0.._c3 columns and the remaining columns are
+/// actuators. `t` must be finite and strictly increasing. Numbers follow the command line's rules
+/// (decimal, finite, subnormals accepted). Blank lines and lines starting with '#' are skipped, a UTF-8
+/// byte order mark and CRLF line ends are accepted (as by the operator CSV). Every error is one CsvError
+/// `<file>:<line>: <column> (column <n>): <what is wrong; what was expected>` (the header's problems
+/// name its line; the file is quoted as a printable excerpt).
 class TactileCsvSource {
  public:
   explicit TactileCsvSource(const std::filesystem::path& csv, std::span<const std::string> fingertips = {},
@@ -240,10 +245,13 @@ class TactileCsvSource {
   /// The robot's recording: its fingertips' and actuators' columns are required, no other column is
   /// allowed, and every actuator value must lie within that actuator's limits (the actuation file's
   /// min … max): one outside them is a CsvError naming the file, line and column.
-  TactileCsvSource(const std::filesystem::path& csv, const HandModel& robot);
+  /// With `glove_joints` (the human hand's joint names, for a data-glove operator) those columns are
+  /// required too and read into TactileCsvFrame::glove (finite numbers, rad).
+  TactileCsvSource(const std::filesystem::path& csv, const HandModel& robot, std::span<const std::string> glove_joints = {});
 
   const std::vector<std::string>& fingertip_names() const { return fingertips_; }
   const std::vector<std::string>& actuator_names() const { return actuators_; }
+  const std::vector<std::string>& glove_joint_names() const { return glove_joints_; }
   const std::vector<TactileCsvFrame>& frames() const { return frames_; }
   /// Index of the latest frame with t_s ≤ t (−1 before the first). O(log n), allocation-free.
   long frame_at(double t_s) const noexcept;
@@ -254,9 +262,9 @@ class TactileCsvSource {
     std::string unit;
   };
   void read(const std::filesystem::path& csv, std::span<const std::string> fingertips, std::span<const std::string> actuators,
-            const std::vector<Limits>& limits);
+            const std::vector<Limits>& limits, std::span<const std::string> glove_joints);
 
-  std::vector<std::string> fingertips_, actuators_;
+  std::vector<std::string> fingertips_, actuators_, glove_joints_;
   std::vector<TactileCsvFrame> frames_;
 };
 
