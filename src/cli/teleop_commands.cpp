@@ -1,6 +1,8 @@
 // Commands of the intent and mapping core: detect, calibrate, map, simulate-operator, intent-eval.
+#include <unistd.h>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iomanip>
@@ -8,6 +10,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <system_error>
 
 #include "cli_support.hpp"
 #include "commands.hpp"
@@ -19,6 +22,7 @@
 #include "telegrasp/operator/operator_csv.hpp"
 #include "telegrasp/operator/simulated_operator.hpp"
 #include "telegrasp/pipeline/teleop_pipeline.hpp"
+#include "telegrasp/util/excerpt.hpp"
 #include "telegrasp/util/output_file.hpp"
 
 namespace telegrasp::cli {
@@ -260,6 +264,59 @@ int cmd_map(const StreamArgs& a, const RobotArgs& r, const std::string& mapper_n
   });
 }
 
+namespace {
+// simulate-operator's two outputs as a pair (issue 22): either both are in place or neither.
+
+/// True when output_file writes `p` in place (a device, a FIFO, /dev/stdout, anything under /dev or
+/// /proc) rather than by rename: such a write cannot be taken back.
+bool written_in_place(const std::filesystem::path& p) {
+  const std::string s = p.lexically_normal().string();
+  if (s.rfind("/dev/", 0) == 0 || s.rfind("/proc/", 0) == 0) return true;
+  std::error_code ec;
+  const auto st = std::filesystem::status(p, ec);
+  return !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st);
+}
+
+/// The previous content of a regular output, kept (as a hard link, else a copy, beside it) until the
+/// pair is complete: restore() puts it back (or removes a file that did not exist before), the
+/// destructor drops the backup.
+class PreviousOutput {
+ public:
+  explicit PreviousOutput(const std::filesystem::path& path) {
+    std::error_code ec;
+    target_ = std::filesystem::is_symlink(path, ec) ? std::filesystem::canonical(path, ec) : path;
+    if (ec || !std::filesystem::is_regular_file(target_, ec)) return;  // a new file: restore() removes it
+    const std::filesystem::path dir = target_.has_parent_path() ? target_.parent_path() : std::filesystem::path(".");
+    for (int i = 0; i < 100 && backup_.empty(); ++i) {
+      std::string name(".");
+      name.append(target_.filename().string()).append(".prev-").append(std::to_string(::getpid()));
+      name.append("-").append(std::to_string(i));
+      const std::filesystem::path b = dir / name;
+      std::error_code e;
+      std::filesystem::create_hard_link(target_, b, e);
+      if (e && e != std::errc::file_exists) std::filesystem::copy_file(target_, b, e);
+      if (!e) backup_ = b;
+    }
+    if (backup_.empty())
+      throw OutputFileError(telegrasp::excerpt(target_.string(), 256) + ": cannot keep the previous file while the outputs are written");
+  }
+  PreviousOutput(const PreviousOutput&) = delete;
+  PreviousOutput& operator=(const PreviousOutput&) = delete;
+  ~PreviousOutput() {
+    std::error_code ec;
+    if (!backup_.empty()) std::filesystem::remove(backup_, ec);
+  }
+  void restore() noexcept {
+    std::error_code ec;
+    if (backup_.empty()) std::filesystem::remove(target_, ec);
+    else if (std::filesystem::rename(backup_, target_, ec); !ec) backup_.clear();
+  }
+
+ private:
+  std::filesystem::path target_, backup_;
+};
+}  // namespace
+
 int cmd_simulate_operator(const SimulateArgs& a, bool as_json) {
   return run_guarded([&] {
     check_output_path(a.output, "--output");
@@ -274,15 +331,34 @@ int cmd_simulate_operator(const SimulateArgs& a, bool as_json) {
     const std::vector<ControlMode> script = SimulatedOperator::balanced_script(a.gestures, rng);
     SimulatedOperator op(human, OperatorProfile::draw(a.seed, ranges), script);
     const std::vector<OperatorSample> samples = op.generate();
-    write_operator_csv(a.output, samples, a.glove);
-    if (a.labels) {
-      OutputFile lab(*a.labels);
+    if (!a.labels) {
+      write_operator_csv(a.output, samples, a.glove);
+    } else {
+      std::ostringstream labels;
       for (const GestureLabel& g : op.labels())
-        lab.stream() << json{{"mode", to_string(g.mode)}, {"t_close", g.t_close}, {"t_onset", g.t_onset},
-                             {"t_closed", g.t_closed},    {"t_open", g.t_open},   {"t_opened", g.t_opened}}
-                            .dump()
-                     << "\n";
-      lab.commit();
+        labels << json{{"mode", to_string(g.mode)}, {"t_close", g.t_close}, {"t_onset", g.t_onset},
+                       {"t_closed", g.t_closed},    {"t_open", g.t_open},   {"t_opened", g.t_opened}}
+                      .dump()
+               << "\n";
+      // Both outputs or neither: a write that cannot be taken back (a device) goes first; a regular
+      // --output written before the labels is taken back (its previous content restored, or the new
+      // file removed) when the labels fail.
+      if (written_in_place(*a.labels)) {
+        write_output_file(*a.labels, labels.str());
+        write_operator_csv(a.output, samples, a.glove);
+      } else if (written_in_place(a.output)) {
+        write_operator_csv(a.output, samples, a.glove);
+        write_output_file(*a.labels, labels.str());
+      } else {
+        PreviousOutput previous(a.output);
+        write_operator_csv(a.output, samples, a.glove);
+        try {
+          write_output_file(*a.labels, labels.str());
+        } catch (...) {
+          previous.restore();
+          throw;
+        }
+      }
     }
     const OperatorProfile& p = op.profile();
     const json j = {{"samples", samples.size()},        {"duration_s", op.duration()}, {"gestures", op.labels().size()},

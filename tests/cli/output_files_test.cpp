@@ -359,6 +359,49 @@ TEST(WriteErrors, AnOutputInAMissingDirectoryIsBadInputBeforeAnyWork) {
   EXPECT_NE(r.err.find("--output /no/such/dir/cal.yaml: no directory '/no/such/dir'"), std::string::npos) << r.err;
 }
 
+// simulate-operator writes --output and --labels as a pair: when the labels cannot be written, the
+// operator CSV is not left behind — a new one is removed, a previous one keeps its content — and no
+// temporary or backup file remains.
+TEST(WriteErrors, SimulateOperatorLeavesNeitherOutputWhenTheLabelsFail) {
+  const auto dir = test::temp_dir("outputs_pair");
+  // Labels to a device (written first, as a device write cannot be taken back).
+  auto r = run_telegrasp("simulate-operator --gestures 2 --output " + (dir / "new.csv").string() + " --labels /dev/full");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_EQ(error_lines(r.err), 1) << r.err;
+  EXPECT_EQ(entries(dir), std::vector<std::string>{}) << "the complete operator CSV was left behind";
+  spit(dir / "op.csv", "previous\n");
+  r = run_telegrasp("simulate-operator --gestures 2 --output " + (dir / "op.csv").string() + " --labels /dev/full");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_EQ(slurp(dir / "op.csv"), "previous\n");
+  // Labels to a regular file that cannot be replaced (immutable: even root's rename fails), written
+  // after the operator CSV: the CSV is taken back.
+  spit(dir / "labels.jsonl", "old labels\n");
+  if (std::system(("chattr +i " + (dir / "labels.jsonl").string() + " 2>/dev/null").c_str()) != 0) {
+    fs::remove_all(dir);
+    GTEST_SKIP() << "chattr +i is not available here";
+  }
+  r = run_telegrasp("simulate-operator --gestures 2 --output " + (dir / "op.csv").string() + " --labels " +
+                    (dir / "labels.jsonl").string());
+  const auto r_new = run_telegrasp("simulate-operator --gestures 2 --output " + (dir / "new.csv").string() + " --labels " +
+                                   (dir / "labels.jsonl").string());
+  EXPECT_EQ(std::system(("chattr -i " + (dir / "labels.jsonl").string()).c_str()), 0);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_EQ(error_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("labels.jsonl: cannot"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(dir / "op.csv"), "previous\n") << "the previous operator CSV was replaced";
+  EXPECT_EQ(r_new.code, 1) << r_new.out;
+  EXPECT_EQ(slurp(dir / "labels.jsonl"), "old labels\n");
+  EXPECT_EQ(entries(dir), (std::vector<std::string>{"labels.jsonl", "op.csv"}));
+  // Both writable: both written.
+  r = run_telegrasp("simulate-operator --gestures 2 --output " + (dir / "op.csv").string() + " --labels " +
+                    (dir / "labels.jsonl").string());
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(slurp(dir / "op.csv"), "previous\n");
+  EXPECT_NE(slurp(dir / "labels.jsonl"), "old labels\n");
+  EXPECT_EQ(entries(dir), (std::vector<std::string>{"labels.jsonl", "op.csv"}));
+  fs::remove_all(dir);
+}
+
 // ---- map --mapper joint without glove columns ----
 
 TEST(MapJoint, ACsvWithoutGloveColumnsIsRefusedNamingTheMissingColumns) {
