@@ -372,7 +372,7 @@ TEST(WriteErrors, SimulateOperatorLeavesNeitherOutputWhenTheLabelsFail) {
   spit(dir / "op.csv", "previous\n");
   r = run_telegrasp("simulate-operator --gestures 2 --output " + (dir / "op.csv").string() + " --labels /dev/full");
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_EQ(slurp(dir / "op.csv"), "previous\n");
+  EXPECT_TRUE(slurp(dir / "op.csv") == "previous\n") << "the previous operator CSV was replaced";
   // Labels to a regular file that cannot be replaced (immutable: even root's rename fails), written
   // after the operator CSV: the CSV is taken back.
   spit(dir / "labels.jsonl", "old labels\n");
@@ -388,7 +388,7 @@ TEST(WriteErrors, SimulateOperatorLeavesNeitherOutputWhenTheLabelsFail) {
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_EQ(error_lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("labels.jsonl: cannot"), std::string::npos) << r.err;
-  EXPECT_EQ(slurp(dir / "op.csv"), "previous\n") << "the previous operator CSV was replaced";
+  EXPECT_TRUE(slurp(dir / "op.csv") == "previous\n") << "the previous operator CSV was replaced";
   EXPECT_EQ(r_new.code, 1) << r_new.out;
   EXPECT_EQ(slurp(dir / "labels.jsonl"), "old labels\n");
   EXPECT_EQ(entries(dir), (std::vector<std::string>{"labels.jsonl", "op.csv"}));
@@ -396,7 +396,7 @@ TEST(WriteErrors, SimulateOperatorLeavesNeitherOutputWhenTheLabelsFail) {
   r = run_telegrasp("simulate-operator --gestures 2 --output " + (dir / "op.csv").string() + " --labels " +
                     (dir / "labels.jsonl").string());
   EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(slurp(dir / "op.csv"), "previous\n");
+  EXPECT_TRUE(slurp(dir / "op.csv").rfind("t,", 0) == 0) << "the new operator CSV was not written";
   EXPECT_NE(slurp(dir / "labels.jsonl"), "old labels\n");
   EXPECT_EQ(entries(dir), (std::vector<std::string>{"labels.jsonl", "op.csv"}));
   fs::remove_all(dir);
