@@ -191,3 +191,9 @@ target_link_libraries(output_files_cli_test PRIVATE telegrasp::regress telegrasp
 # Issue 22, one strict YAML-mapping reader (h/yaml): telegrasp::yaml's key checks (scalar, once, known).
 telegrasp_test(yaml_keys_test yaml/keys_test.cpp)
 target_link_libraries(yaml_keys_test PRIVATE telegrasp::yaml)
+
+# Issue 22 (tactile): feedback and the service read the tactile CSV through one reader.
+telegrasp_test(tactile_csv_reader_test cli/tactile_csv_reader_test.cpp)
+add_dependencies(tactile_csv_reader_test telegrasp)
+target_link_libraries(tactile_csv_reader_test PRIVATE telegrasp::operator)
+target_compile_options(tactile_csv_reader_test PRIVATE -Wno-restrict)  # GCC 12 false positive on string concatenation, as for mutation_test
