@@ -39,6 +39,9 @@ bool is_number(const std::string& s) {
   return end == s.c_str() + s.size() && s.find_first_of("xXnNiI") == std::string::npos;
 }
 
+// Zero, a signed zero or a subnormal: numbers every reader must take as they are.
+bool is_tiny(const std::string& s) { return s == "4.9e-324" || s == "1e-310" || s == "-0" || s == "0"; }
+
 std::vector<std::string> split_lines(const std::string& text) {
   std::vector<std::string> lines;
   std::string cur;
@@ -196,6 +199,9 @@ Mutant urdf_mutant(const std::string& base, Rng& rng) {
       const size_t i = pick(rng, toks.size());
       toks[i] = pick_of(rng, kOddNumbers);
       m.name = n.path + "@" + a->Name() + " token " + std::to_string(i) + " -> " + toks[i];
+      // An origin's position and angles have no range: a subnormal or a signed zero there is a valid
+      // number and must load (cause 11).
+      if (n.used && std::string(n.e->Name()) == "origin" && is_tiny(toks[i])) m.allowed = {0};
       n.e->SetAttribute(a->Name(), join_on(toks, ' ').c_str());
       break;
     }
@@ -576,6 +582,7 @@ Mutant csv_mutant(const std::string& base, const CsvRules& rules, Rng& rng) {
       const size_t c = pick(rng, cols);
       rows[r][c] = pick_of(rng, kOddNumbers);
       m.name = "line " + std::to_string(r + 1) + " column " + rows[0][c] + " -> " + rows[r][c];
+      if (rules.any_finite_value && c != tcol && is_tiny(rows[r][c])) m.allowed = {0};  // cause 11: a subnormal is a number
       break;
     }
     case 4: {  // a column deleted

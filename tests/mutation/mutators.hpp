@@ -56,6 +56,9 @@ struct CsvRules {
   std::string time_column = "t";
   bool nan_is_dropped = false;
   std::set<int> unknown_column = kUsedOrRejected;
+  /// Every finite number is a valid value outside the time column (positions, angles: no range), so a
+  /// subnormal, zero or negative zero there must be used (exit 0), not refused.
+  bool any_finite_value = false;
 };
 std::vector<Mutant> csv_mutants(const std::string& csv, const CsvRules& rules, std::mt19937_64& rng, int count);
 
