@@ -135,6 +135,11 @@ int cmd_run(const RunArgs& a, bool json_out) {
                 << (s["safety"]["estop"].get<bool>() ? "yes" : "no") << "\n"
                 << "  session log " << session << " (" << s["log_records"] << " records), summary " << session << ".summary.json\n";
     }
+    // The run ended, its log and summary are written; a fault that stopped commanding is exit 1.
+    if (s.contains("fault")) {
+      std::cerr << "error: " << error_line(s["fault"].get<std::string>()) << " (session log " << error_line(session) << ")\n";
+      return 1;
+    }
     return 0;
   } catch (const ConfigError& e) {
     return say(e, 2);

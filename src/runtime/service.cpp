@@ -571,6 +571,15 @@ json TeleopService::finish() {
       {"operator_faults", I.device ? I.device->faults() : std::vector<std::string>{}},
       {"log_records_dropped", I.recorder->dropped()},
       {"session", session_path_.string()}};
+  // A fault that stopped commanding (issue 16's contract: run exits 1 for it): an exception on the
+  // control tick, or a device or link fault the pipeline halted on. Overruns, freezes on stale input and
+  // signal stops are reported above and are not faults.
+  if (I.stats.failed) {
+    summary["fault"] = "the control tick failed: commanding stopped";
+  } else if (S.driver_faults_seen.load() > 0) {
+    summary["fault"] = "the hand's driver reported a fault and commanding halted (" +
+                       (driver_faults.empty() ? std::string("no detail") : driver_faults.back()) + ")";
+  }
   I.recorder->stop();
   const double clearance = I.recorder->min_clearance_m();
   summary["min_clearance_m"] = std::isfinite(clearance) ? clearance : -1.0;

@@ -3,6 +3,8 @@
 // the run cleanly with a complete log; SIGUSR1 is the e-stop; bad configurations name file, line and field.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -141,7 +143,8 @@ TEST(RunCli, SigintStopsCleanlyAndSigusr1IsTheEstop) {
 
 // The service with the real Robotiq driver against the Modbus peer: activation, the fingers follow the
 // operator through individual control at the device's rate; when the gripper goes silent the service
-// halts commanding (a driver fault) and still ends cleanly.
+// halts commanding (a driver fault), still ends with its log and summary, and exits 1 (a device fault
+// stopped commanding) with one error line.
 TEST(RunCli, DrivesARobotiqOverModbusAndHaltsWhenItsLinkIsLost) {
   test::RobotiqPeer peer;
   const auto dir = test::temp_dir("run_robotiq");
@@ -152,8 +155,11 @@ TEST(RunCli, DrivesARobotiqOverModbusAndHaltsWhenItsLinkIsLost) {
   });
   const auto r = run_telegrasp("run --quiet --json --config " + (dir / "cfg.yaml").string() + " --session " + (dir / "s.log").string());
   silence.join();
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(r.err.rfind("error: the hand's driver reported a fault", 0), 0u) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   const json s = json::parse(r.out);
+  EXPECT_TRUE(s.contains("fault")) << s.dump();
   EXPECT_TRUE(peer.status().activated);
   EXPECT_TRUE(peer.last_command().individual_fingers && peer.last_command().individual_scissor);
   EXPECT_GT(peer.writes(), 200u);          // ~100 Hz for the seconds before the silence
