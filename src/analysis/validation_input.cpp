@@ -60,7 +60,9 @@ HandModel load_session_hand(const HeaderRecord& header, const std::string& where
     if (header.actuation) {
       const fs::path p = *header.actuation;
       if (!fs::exists(p, ec)) fail(where, header_field(rf::kActuation), telegrasp::quoted(p.string()) + ": no such actuation file");
-      return load_hand(p);
+      // A run on a hand given as a .urdf records that path: loaded as --robot loads it (the actuation
+      // file beside it), not parsed as YAML.
+      return load_robot(p.string(), std::nullopt);
     }
     const std::string name = header.hand.value_or(std::string());
     if (name.empty())

@@ -208,5 +208,22 @@ TEST(RunCli, BadConfigurationsNameTheFileLineAndField) {
   EXPECT_NE(r.err.find("/no/such/dir/s.log"), std::string::npos) << r.err;
 }
 
+// Issue 16: a session of a hand given as a URDF records that .urdf path in its header; validate read it
+// as an actuation YAML file and refused every such session (exit 2).
+TEST(RunCli, ASessionOfAHandGivenAsAUrdfValidates) {
+  const auto dir = test::temp_dir("run_urdf_hand");
+  for (const char* f : {"robotiq_3f.urdf", "actuation.yaml"}) std::filesystem::copy_file(test::robots_dir() / "robotiq_3f" / f, dir / f);
+  const auto session = dir / "s.log";
+  const auto r =
+      run_telegrasp("run --quiet --duration 0.5 --robot " + (dir / "robotiq_3f.urdf").string() + " --session " + session.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto v = run_telegrasp("validate " + session.string() + " --json");
+  EXPECT_EQ(v.code, 0) << v.err;
+  const json j = json::parse(v.out);
+  EXPECT_EQ(j["hand"], "robotiq_3f");
+  EXPECT_GT(j["ticks"].get<int>(), 100);
+  EXPECT_EQ(j["problems"], 0) << v.out;
+}
+
 }  // namespace
 }  // namespace telegrasp
