@@ -29,6 +29,16 @@ void check_commands(const std::vector<Command>& commands, const SessionRecords& 
               "time went back " + figure((prev_tick->t - tk.t) * 1e3, 4) + " ms (" + at() + ", after " + log.where(prev_tick->record) + ")",
               seq);
     }
+    // Lost records: the tick numbers of consecutive tick records must follow one another (a log that
+    // has them; the ring between the tick and the writer counts what it drops, this sees it).
+    if (prev_tick && prev_tick->index && tk.index && *tk.index > *prev_tick->index + 1) {
+      ++R.lost_ticks;
+      P.add(tk.t, "lost",
+            std::to_string(*tk.index - *prev_tick->index - 1) + " tick record(s) missing between tick " +
+                std::to_string(*prev_tick->index) + " and tick " + std::to_string(*tk.index) + " (" + log.where(prev_tick->record) +
+                " .. " + at() + ")",
+            seq);
+    }
     prev_tick = &tk;
     const std::string lim = limits.limit_problem(tk.a);
     if (!lim.empty()) {

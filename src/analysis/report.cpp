@@ -120,6 +120,7 @@ std::string session_report_html(const std::vector<json>& records, const Validati
   count("margin violations", rep.margin_violations, true);
   count("limit violations", rep.limit_violations, true);
   count("discontinuities", rep.discontinuities, true);
+  count("lost tick records", rep.lost_ticks, true);
   count("transitions re-checked", rep.transitions, false);
   count("transition collisions", rep.transition_collisions, true);
   count("transition margin violations", rep.transition_margin_violations, true);

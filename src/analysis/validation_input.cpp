@@ -114,7 +114,7 @@ ValidationInput prepare_validation(const SessionRecords& log, const ValidationOp
   const std::string tick_a = field_path(record_kind::kTick, rf::kActuators);
   for (const auto& [index, tick] : log.ticks)
     in.commands.push_back(
-        {index, tick.t, hand_actuators(tick.a, na, log.where(index), tick_a), tick.state == record_value::kStateTransition});
+        {index, tick.t, hand_actuators(tick.a, na, log.where(index), tick_a), tick.state == record_value::kStateTransition, tick.index});
   R.samples = log.samples.size();
   for (const auto& located : log.plans) {
     const PlanRecord& plan = located.record;

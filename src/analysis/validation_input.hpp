@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,8 +22,9 @@ namespace telegrasp::analysis_detail {
 struct Command {
   std::size_t record = 0;  ///< index in the log
   double t = 0.0;
-  Eigen::VectorXd a;        ///< the hand's actuators (NaN where the log has null)
-  bool transition = false;  ///< the supervisor was streaming a plan
+  Eigen::VectorXd a;                   ///< the hand's actuators (NaN where the log has null)
+  bool transition = false;             ///< the supervisor was streaming a plan
+  std::optional<std::uint64_t> index;  ///< the tick's number when the log has it
 };
 
 /// A time interval [t0, t1] (s).

@@ -23,6 +23,7 @@ json ValidationReport::to_json() const {
   j["margin_violations"] = margin_violations;
   j["limit_violations"] = limit_violations;
   j["discontinuities"] = discontinuities;
+  j["lost_ticks"] = lost_ticks;
   j["transitions"] = transitions;
   j["transition_collisions"] = transition_collisions;
   j["transition_margin_violations"] = transition_margin_violations;
@@ -55,6 +56,7 @@ std::string ValidationReport::to_text() const {
     line("margin violations", margin_violations);
     line("limit violations", limit_violations);
     line("discontinuities", discontinuities);
+    line("lost tick records (gaps)", lost_ticks);
     line("transition collisions", transition_collisions);
     line("transition margin violations", transition_margin_violations);
     line("transition limit violations", transition_limit_violations);

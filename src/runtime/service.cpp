@@ -384,6 +384,7 @@ void TeleopService::Impl::tick_loop(RunControl& control, Clock::time_point) {
     // The tick's record (its clearance is filled in by the recorder's own checker).
     TickItem ti;
     ti.t = t;
+    ti.index = static_cast<std::uint64_t>(tick_index);
     ti.na = na;
     const Eigen::VectorXd& cmd = pipeline->command();
     const Eigen::VectorXd& target = pipeline->target();

@@ -71,6 +71,7 @@ json SessionRecorder::record(const LogItem& item) const {
           out.area_rate = r.area_rate;
           out.d_hat = r.d_hat;
           out.work_us = r.work_us;
+          out.index = r.index;
           return out;
         } else if constexpr (std::is_same_v<T, SampleItem>) {
           SampleRecord out;

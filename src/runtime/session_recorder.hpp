@@ -41,6 +41,7 @@ struct TickItem {
   double area_hat = 0.0, area_rate = 0.0;
   std::array<double, 4> d_hat{};
   double work_us = 0.0;
+  std::uint64_t index = 0;  ///< the tick's number (validate finds lost records by its gaps)
 };
 struct SampleItem {
   std::uint64_t seq = 0;

@@ -58,6 +58,7 @@ const char* const kAreaRate = "area_rate";
 const char* const kDHat = "d_hat";
 const char* const kWorkUs = "work_us";
 const char* const kSeq = "seq";
+const char* const kTickIndex = "i";
 const char* const kTips = "tips";
 const char* const kGlove = "glove";
 const char* const kEvent = "event";
@@ -294,6 +295,7 @@ void to_json(json& j, const TickRecord& r) {
        {f::kMeasured, r.measured},     {f::kMode, r.mode},        {f::kState, r.state},        {f::kClearanceM, r.clearance_m},
        {f::kGrasping, r.grasping},     {f::kAreaHat, r.area_hat}, {f::kAreaRate, r.area_rate}, {f::kDHat, r.d_hat},
        {f::kWorkUs, r.work_us}};
+  if (r.index) j[f::kTickIndex] = *r.index;
 }
 
 void from_json(const json& j, TickRecord& r) {
@@ -310,6 +312,12 @@ void from_json(const json& j, TickRecord& r) {
   r.area_rate = in.nullable(f::kAreaRate);
   r.d_hat = in.fixed<4>(f::kDHat, true);
   r.work_us = in.nullable(f::kWorkUs);
+  r.index.reset();
+  if (const json* i = in.find(f::kTickIndex)) {
+    if (!i->is_number_unsigned() && !(i->is_number_integer() && i->get<std::int64_t>() >= 0))
+      throw SessionRecordError(in.path(f::kTickIndex), "expected a non-negative integer");
+    r.index = i->get<std::uint64_t>();
+  }
 }
 
 void to_json(json& j, const SampleRecord& r) {

@@ -231,6 +231,31 @@ TEST(ValidateTicks, ADuplicatedTickRecordIsAProblemNamingItsLine) {
   EXPECT_NE(r.err.find("warning: 1 problem(s) found"), std::string::npos) << r.err;
 }
 
+// Issue 16: tick records carry their number; records lost on the way to the log (a ring overflow, a
+// deleted line) are a problem, not an unseen hole in what was checked.
+TEST(ValidateTicks, MissingTickRecordsAreAProblemNamingTheGap) {
+  const auto dir = test::temp_dir("outputs_lost_ticks");
+  auto lines = lines_of(slurp(base_session()));
+  std::vector<std::size_t> ticks;
+  for (std::size_t i = 1; i < lines.size(); ++i)
+    if (lines[i].find("\"k\":\"tick\"") != std::string::npos) ticks.push_back(i);
+  ASSERT_GT(ticks.size(), 100u);
+  ASSERT_NE(lines[ticks[40]].find("\"i\":"), std::string::npos) << "tick records carry no index";
+  for (int n = 0; n < 3; ++n) lines.erase(lines.begin() + static_cast<long>(ticks[41]));  // three ticks (no other record between?)
+  // What was erased must be ticks only: the lines that followed tick 40 were ticks 41..43.
+  ASSERT_TRUE(ticks[42] == ticks[41] + 1 && ticks[43] == ticks[42] + 1) << "records between the ticks";
+  spit(dir / "lost.log", joined(lines));
+  const auto r = run_telegrasp("validate " + (dir / "lost.log").string() + " --json");
+  EXPECT_EQ(r.code, 3) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["lost_ticks"].get<long>(), 1) << r.out.substr(0, 3000);
+  bool named = false;
+  for (const auto& p : j["first_problems"])
+    named |= p["kind"] == "lost" &&
+             p["detail"].get<std::string>().find("3 tick record(s) missing between tick 40 and tick 44") != std::string::npos;
+  EXPECT_TRUE(named) << r.out.substr(0, 3000);
+}
+
 TEST(ValidateTicks, ATickThatGoesBackIsAProblemNamingItsLine) {
   const auto dir = test::temp_dir("outputs_back_tick");
   auto lines = lines_of(slurp(base_session()));

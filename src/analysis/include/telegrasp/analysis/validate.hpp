@@ -63,6 +63,7 @@ struct ValidationReport {
   std::size_t collisions = 0;              ///< commands in collision + motions between clear commands passing through one
   std::size_t margin_violations = 0;       ///< the same for "closer than margin_m" (not counting collisions)
   std::size_t limit_violations = 0;        ///< commands with an actuator outside [min, max] (or not finite)
+  std::size_t lost_ticks = 0;              ///< gaps in the tick numbers: tick records lost on the way to the log
   std::size_t discontinuities = 0;         ///< tick pairs with an actuator faster than max_speed (or time going back)
   std::size_t transitions = 0;             ///< solved plans re-checked
   std::size_t transition_collisions = 0, transition_margin_violations = 0, transition_limit_violations = 0;

@@ -80,6 +80,7 @@ extern const char* const kDHat;
 extern const char* const kWorkUs;
 // sample
 extern const char* const kSeq;
+extern const char* const kTickIndex;  ///< "i"
 extern const char* const kTips;
 extern const char* const kGlove;
 // intent
@@ -180,6 +181,9 @@ struct TickRecord {
   double area_rate = 0.0;         ///< req, nullable
   std::array<double, 4> d_hat{};  ///< req, nullable entries
   double work_us = 0.0;           ///< req, nullable: the previous tick's work
+  /// opt: the tick's number, 0 at the first tick and one more each tick; a gap means records were lost
+  /// (absent in logs written before it existed).
+  std::optional<std::uint64_t> index;
 };
 
 struct SampleRecord {
