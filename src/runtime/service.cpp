@@ -577,9 +577,10 @@ json TeleopService::finish() {
   // signal stops are reported above and are not faults.
   if (I.stats.failed) {
     summary["fault"] = "the control tick failed: commanding stopped";
-  } else if (S.driver_faults_seen.load() > 0) {
-    summary["fault"] = "the hand's driver reported a fault and commanding halted (" +
-                       (driver_faults.empty() ? std::string("no detail") : driver_faults.back()) + ")";
+  } else if (!driver_faults.empty()) {
+    // A fault the driver named (a lost link, a device fault). A simulated hand whose state lags on a
+    // loaded machine, or goes stale after an e-stop, halts the pipeline too but is not a device fault.
+    summary["fault"] = "the hand's driver reported a fault and commanding halted (" + driver_faults.back() + ")";
   }
   I.recorder->stop();
   const double clearance = I.recorder->min_clearance_m();
