@@ -186,7 +186,7 @@ telegrasp_test(output_file_test util/output_file_test.cpp)
 target_link_libraries(output_file_test PRIVATE telegrasp::util)
 telegrasp_test(output_files_cli_test cli/output_files_test.cpp)
 add_dependencies(output_files_cli_test telegrasp)
-target_link_libraries(output_files_cli_test PRIVATE telegrasp::regress telegrasp::session nlohmann_json::nlohmann_json)
+target_link_libraries(output_files_cli_test PRIVATE telegrasp::regress telegrasp::session nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 # Issue 22, one strict YAML-mapping reader (h/yaml): telegrasp::yaml's key checks (scalar, once, known).
 telegrasp_test(yaml_keys_test yaml/keys_test.cpp)

@@ -19,6 +19,10 @@ void check_commands(const std::vector<Command>& commands, const SessionRecords& 
     // Time: one tick per period, strictly increasing. A tick at the time of the one before (a
     // duplicated record) or before it is a problem whatever its command.
     const bool time_ok = !prev_tick || tk.t > prev_tick->t;
+    if (tk.t < 0.0) {  // before the session started: the first tick has no predecessor to be out of order with
+      ++R.discontinuities;
+      P.add(tk.t, "time", "negative time: t = " + figure(tk.t, 10) + " s (" + at() + "; t counts from the session's start)", seq);
+    }
     if (!time_ok) {
       ++R.discontinuities;
       if (tk.t == prev_tick->t)

@@ -8,6 +8,9 @@
 
 #include <gtest/gtest.h>
 
+#include <zlib.h>
+#include <cstdio>
+
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
@@ -254,6 +257,27 @@ TEST(ValidateTicks, MissingTickRecordsAreAProblemNamingTheGap) {
     named |= p["kind"] == "lost" &&
              p["detail"].get<std::string>().find("3 tick record(s) missing between tick 40 and tick 44") != std::string::npos;
   EXPECT_TRUE(named) << r.out.substr(0, 3000);
+}
+
+// Found by the 10x mutation suite: the first tick record with a negative time had no predecessor to be
+// out of order with and validated clean.
+TEST(ValidateTicks, ANegativeTickTimeIsAProblemEvenOnTheFirstTick) {
+  const auto dir = test::temp_dir("outputs_negative_tick");
+  auto lines = lines_of(slurp(base_session()));
+  std::size_t k = 0;
+  for (std::size_t i = 1; i < lines.size() && k == 0; ++i)
+    if (lines[i].find("\"k\":\"tick\"") != std::string::npos) k = i;
+  ASSERT_GT(k, 0u);
+  json j = json::parse(lines[k].substr(9));
+  j["t"] = -5.0;
+  const std::string text = j.dump();
+  char crc[16];
+  std::snprintf(crc, sizeof crc, "%08lx", crc32(0L, reinterpret_cast<const Bytef*>(text.data()), static_cast<uInt>(text.size())));
+  lines[k] = std::string(crc) + " " + text;
+  spit(dir / "neg.log", joined(lines));
+  const auto r = run_telegrasp("validate " + (dir / "neg.log").string() + " --json");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.out.find("negative time: t = -5 s"), std::string::npos) << r.out.substr(0, 3000);
 }
 
 TEST(ValidateTicks, ATickThatGoesBackIsAProblemNamingItsLine) {
