@@ -32,7 +32,7 @@ telegrasp_module(yaml
 
 # ---- model: hand descriptions (URDF + actuation file) and the grasp taxonomy ----
 telegrasp_module(model
-  SOURCES model/hand_model.cpp model/loader.cpp model/urdf_check.cpp model/mesh_io.cpp model/grasp_taxonomy.cpp
+  SOURCES model/hand_model.cpp model/loader.cpp model/urdf_tree.cpp model/urdf_check.cpp model/mesh_io.cpp model/grasp_taxonomy.cpp
   PUBLIC Eigen3::Eigen telegrasp::util
   PRIVATE urdfdom::urdfdom_model tinyxml2::tinyxml2 telegrasp::yaml yaml-cpp assimp::assimp)
 target_compile_definitions(telegrasp_model PRIVATE TELEGRASP_DEFAULT_ROBOTS_DIR="${TELEGRASP_ROBOTS_DIR}")
